@@ -20,10 +20,11 @@ constant Hertz law k_h = πEb/(4(1 − ν²)); they differ in
   h_f = r_f/r_int to the fitted range [1.4, 7] (only the 48-tooth wheel of 16/48, h_f = 7.4).
   With ROSS's three conventions the project's Sainsot formula gives ROSS's value (2e-4).
 
-These differences make the project's pair 10.5–12.3 % stiffer than ROSS at the pitch point
-(foundation 9.5–11.6 %, plane strain 0.7–1.0 %); along the path the foundation share changes,
-and the benchmark finds the single-pair, double-pair and mean ratios within 1 % of the
-pitch-point ratio, hence the ±1.5 % band of the last test.
+At the pitch point these make the project's pair compliance 10.4–10.9 % smaller than ROSS's
+(foundation 9.7–10.5 % of ROSS's total, plane strain 0.45–0.7 %), the pair 11.6–12.3 %
+stiffer; along the path the foundation share changes, and the benchmark finds the single-pair,
+double-pair and mean ratios 0.8–1.0 % below the pitch-point ratio, hence the ±1.5 % band of
+the last test (pipeline/gears/README.md has the table).
 """
 
 import numpy as np
@@ -159,7 +160,7 @@ def test_mesh_stiffness_within_explained_band_of_ross(name):
     c_ross = 1 / ref["kh"] + sum(ref["pitch"][k][t] for k in ("pinion", "wheel") for t in TERMS)
     c_ours = 1 / ref["kh"] + sum(sum(g[-1].values()) for g in gears)
     ratio = c_ross / c_ours
-    assert 1.10 < ratio < 1.13
+    assert 1.11 < ratio < 1.13
     res = loaded_ste(spec, [10.0], default_angles(spec, 256), STEOptions(contact_model="linear"))
     k = (10.0 / res.reference_radius) / res.ste[0]
     n = res.in_contact[0].sum(axis=1)
