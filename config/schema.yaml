@@ -292,7 +292,7 @@ properties:
       properties:
         driver: {$ref: "#/$defs/name", description: "Driving gear (the pinion of eq. 1–6; power flows from it)."}
         driven: {$ref: "#/$defs/name", description: "Driven gear."}
-        flank: {type: string, enum: [drive, coast], default: drive, description: "Loaded flank."}
+        flank: {type: string, enum: [drive, coast], default: drive, description: "Loaded flank: drive (the input torque acts in the sense of rotation, power flows from input to output) or coast (the input torque opposes the rotation: overrun, power flows back from the output). One flank for every mesh of the train."}
         excitation: {$ref: "#/$defs/excitation"}
         damping_ratio: {type: number, minimum: 0, maximum: 1, description: "Mesh damping ratio ζ_m (default damping.mesh_ratio), 1."}
 

@@ -459,6 +459,15 @@ def check_case(cfg: Mapping, base_dir: str | Path = ".", case: str | None = None
         _check_gear(name, gear, case)
     for name, mesh in cfg["meshes"].items():
         _check_mesh(cfg, name, mesh, Path(base_dir), case)
+    flanks = {name: mesh.get("flank", "drive") for name, mesh in cfg["meshes"].items()}
+    first = next(iter(flanks))
+    for name, flank in flanks.items():
+        if flank != flanks[first]:
+            raise ConfigError(f"meshes.{name}.flank", flank,
+                              f"differs from meshes.{first}.flank ({flanks[first]!r}): the flank "
+                              "follows the sense of the torque, which reverses on every mesh of "
+                              "the train at once (coast: the input torque opposes the rotation)",
+                              case)
     torques = shaft_torques(cfg, 1.0, case=case)
     output = cfg["operating"]["output"]["shaft"]
     if output not in torques:

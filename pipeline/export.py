@@ -55,7 +55,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from pipeline import __version__
+from pipeline import __version__, registry
 from pipeline.canonical import number_label
 from pipeline.io import write_dataset
 from pipeline.spectra import COMPONENTS, compute_spectra
@@ -158,6 +158,7 @@ def _meta(spectra: xr.Dataset, s: int, case: str, torque: float | None) -> dict[
         "source_config_hash": str(spectra.attrs.get("source_config_hash", "")),
         "source_pipeline_version": str(spectra.attrs.get("source_pipeline_version", "")),
         "order_label_meshes": str(spectra.attrs.get("order_label_meshes", "")),
+        "load_kind": registry.BLOCKED_FORCES,
     }
 
 
@@ -380,6 +381,7 @@ def nastran_bulk(
     meta = _meta(spectra, s, case, torque)
     out = ["$ gearbox-noise bearing load lines, frequency response load input",
            "$ load of the shaft on the housing, housing frame = basic system",
+           "$ blocked forces: rigid housing (bearing outer rings fixed), K_B q + C_B dq/dt",
            f"$ case {case}  torque {meta['torque_N*m']} N*m  speed {meta['speed_rpm']} rpm",
            f"$ pipeline {__version__}, source config hash:",
            f"$ {meta['source_config_hash']}"[:80],

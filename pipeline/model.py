@@ -58,9 +58,10 @@ class BuiltModel:
     mesh_geometry : dict mesh name → :class:`pipeline.fem.mesh_vector.MeshGeometry`
     drive_sense : dict shaft name → ±1, sense of rotation about the shaft's axis vector
     input_node, output_node : int
-    input_torque_vector : float, N·m
-        Signed input torque about the input shaft's axis vector (positive in the drive
-        sense).
+    load_sense : +1 when the input torque acts in the drive sense (``flank: drive``, power
+        from input to output), −1 on the coast flanks (the input torque opposes the rotation,
+        power flows back from the output); the torque applied at the input node about its
+        axis vector is ``drive_sense[input shaft] × load_sense × T``
     """
 
     model: assembly.DriveTrain
@@ -68,6 +69,13 @@ class BuiltModel:
     drive_sense: dict = field(default_factory=dict)
     input_node: int = 0
     output_node: int = 0
+    load_sense: int = 1
+
+    def input_torque(self, torque: float) -> float:
+        """Signed input torque about the input shaft's axis vector [N·m] for the
+        configured torque magnitude ``torque`` [N·m] (drive sense × load sense)."""
+        return self.drive_sense[self.model.nodes[self.input_node].shaft] * self.load_sense \
+            * float(torque)
 
 
 def material(entry: dict) -> assembly.Material:
@@ -216,9 +224,12 @@ def build_drive_train(config: dict, mean_stiffness: dict[str, float],
             sense[driven_shaft] = sense[driver_shaft] * int(np.sign(geo.ratio))
     model = builder.build()
     op = config["operating"]
+    # one flank for the whole train (config.check_case): coast reverses the input torque
+    coast = any(m.get("flank", "drive") == "coast" for m in config["meshes"].values())
     return BuiltModel(model, geometries, sense,
                       model.node_index(op["input"]["shaft"], op["input"]["station"]),
-                      model.node_index(op["output"]["shaft"], op["output"]["station"]))
+                      model.node_index(op["output"]["shaft"], op["output"]["station"]),
+                      -1 if coast else 1)
 
 
 def _add_mesh(builder, config, name, mesh, sense, stiffness, damping_ratio, shaft_angle):
@@ -258,6 +269,11 @@ def _add_mesh(builder, config, name, mesh, sense, stiffness, damping_ratio, shaf
     )
 
 
+class MeshLoadError(ValueError):
+    """A mesh whose static mean force is not a compression (the linear mesh model assumes
+    contact on the configured flank)."""
+
+
 @dataclass(frozen=True)
 class StaticSolution:
     """Static solution of one torque (SI).
@@ -286,13 +302,20 @@ def solve_static(built: BuiltModel, matrices: assembly.SystemMatrices,
     """
     model = built.model
     basis = static.rigid_modes(matrices.stiffness, expected=None, dofs=matrices.dofs, model=model)
-    sense = built.drive_sense[model.nodes[built.input_node].shaft]
     load, output_torque = static.balanced_torque_load(model, basis, built.input_node,
-                                                      sense * input_torque, built.output_node)
+                                                      built.input_torque(input_torque),
+                                                      built.output_node)
     q = static.solve_static(matrices.stiffness, load, basis=basis)
     ratios = static.shaft_speed_ratios(model, basis, built.input_node)
-    return StaticSolution(q, static.mesh_forces(model, q), static.bearing_loads(model, q),
-                          output_torque, ratios, basis[:, 0])
+    forces = static.mesh_forces(model, q)
+    for mesh, force in zip(model.meshes, forces, strict=True):
+        if not force > 0:
+            raise MeshLoadError(
+                f"mesh {mesh.name!r}: the static mean mesh force k̄ D q is {force:.6g} N at "
+                f"{input_torque:g} N·m: the loaded flank is in tension (check "
+                f"meshes.{mesh.name}.flank, operating.rotation and the driver/driven order)")
+    return StaticSolution(q, forces, static.bearing_loads(model, q), output_torque, ratios,
+                          basis[:, 0])
 
 
 def check_supports(config: dict, case: str | None = None) -> None:

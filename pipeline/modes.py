@@ -92,7 +92,9 @@ def compute_modes(piece: dict, model_ds: xr.Dataset, figure: str | None = None) 
     result = modal_analysis(matrices, built.model, built.input_node, frequency_limit=limit,
                             count=count, speeds_rpm=campbell_speeds(piece), driver_teeth=teeth,
                             harmonics=range(1, modal["harmonics"] + 1),
-                            campbell_limit=needed)
+                            campbell_limit=needed,
+                            input_sense=built.drive_sense[
+                                built.model.nodes[built.input_node].shaft])
     basis, indicators, diagram = result.basis, result.indicators, result.campbell
     LOG.info("%d modes up to %.6g Hz (%s), rigid: %s", basis.n_modes, basis.frequencies.max(),
              basis.method, basis.rigid_report)

@@ -80,8 +80,23 @@ RESULTS: dict[str, ResultName] = {
     "dynamic_transmission_error": ResultName(
         "m", "dynamic transmission error (line amplitude)", True
     ),
-    "mesh_force": ResultName("N", "dynamic mesh force (line amplitude)", True),
+    "mesh_force": ResultName("N", "dynamic mesh force, elastic and viscous (line amplitude)",
+                             True),
+    "minimum_mesh_force": ResultName(
+        "N", "smallest total mesh force over the steady-state period"),
+    "contact_margin": ResultName(
+        "1", "smallest mesh force over the period divided by the static mesh force "
+        "(0: contact loss)"),
+    "contact_loss": ResultName(
+        "1", "1: the mesh force reaches zero within the period (tooth separation, linear "
+        "model not valid); 0: contact kept"),
 }
+
+#: what every bearing load of the pipeline is (written in the response files, the export and
+#: the report)
+BLOCKED_FORCES = ("blocked forces: loads of the shafts on a rigid housing (bearing outer rings "
+                  "fixed), elastic and viscous bearing forces K_B q + C_B dq/dt; a flexible "
+                  "housing changes them where its modes couple with the train")
 
 
 def lookup(name: str) -> ResultName:

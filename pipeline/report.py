@@ -181,6 +181,7 @@ def case_section(case: dict, results: Path) -> str:
     if unstable:
         out.append(f'<p class="warn">Parametrically unstable speeds (no steady state shown): '
                    f'{", ".join(f"{s:g}" for s in unstable)} rpm</p>')
+    out.append(validity_section(name, torques, blocks, results))
     bearings = list(cfg["bearings"]) if cfg["report"]["bearings"] == "all" else \
         list(cfg["report"]["bearings"])
     components = cfg["report"]["components"]
@@ -214,6 +215,51 @@ def case_section(case: dict, results: Path) -> str:
             by_torque, focus, focus_comp)), f"Bearing {focus} {focus_comp}: RMS load over "
             "torque and speed")))
     out.append("</div>")
+    return "\n".join(out)
+
+
+def validity_section(name: str, torques: list[str], blocks: list[dict], results: Path) -> str:
+    """Where the linear steady state holds: per torque and mesh, the parametric stability
+    decision and margin, and the contact-loss margin min F(t)/W over the sweep."""
+    rows, losses = [], []
+    for torque in torques:
+        sets = [read_dataset(results / PATTERNS["spectra"].format(case=name, torque=torque,
+                                                                  block=b["name"]))
+                for b in blocks]
+        speeds = np.concatenate([ds["speed"].values for ds in sets])
+        stable = np.concatenate([ds["stable"].values for ds in sets]).astype(bool)
+        margin = (np.concatenate([ds["stability_margin"].values for ds in sets])
+                  if all("stability_margin" in ds for ds in sets) else None)
+        meshes = [str(m) for m in sets[0]["mesh"].values]
+        for m, mesh in enumerate(meshes):
+            row = [torque, mesh, f"{int(stable.sum())} of {stable.size}",
+                   f"{np.nanmax(margin):.4g}" if margin is not None else "—"]
+            if all("contact_margin" in ds for ds in sets):
+                cm = np.concatenate([ds["contact_margin"].values[:, m] for ds in sets])
+                ok = stable & np.isfinite(cm)
+                if ok.any():
+                    worst = int(np.flatnonzero(ok)[np.argmin(cm[ok])])
+                    row += [f"{cm[worst]:.3f}", f"{speeds[worst]:g}"]
+                    lost = speeds[ok & (cm <= 0)]
+                    if lost.size:
+                        losses.append(f"{mesh} at {torque} N·m: {', '.join(f'{v:g}' for v in lost)}"
+                                      " rpm")
+                else:
+                    row += ["—", "—"]
+            else:
+                row += ["—", "—"]
+            rows.append(row)
+    out = ["<h3>Validity of the linear steady state</h3>",
+           "<p>Stable speeds: parametric stability decided at every speed; margin: the largest "
+           "Floquet growth measure of the sweep (below the threshold is stable). Contact "
+           "margin: the smallest min F(t)/W of the dynamic mesh force over a period within the "
+           "sweep (1 = no fluctuation, 0 = the teeth separate and the linear model no longer "
+           "holds). Bearing loads are blocked forces on a rigid housing.</p>",
+           _table(["torque [N·m]", "mesh", "stable speeds", "stability margin",
+                   "contact margin", "at [rpm]"], rows, left=2)]
+    if losses:
+        out.append('<p class="warn">Contact loss (linear mesh model not valid): '
+                   + html.escape("; ".join(losses)) + "</p>")
     return "\n".join(out)
 
 

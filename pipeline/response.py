@@ -46,6 +46,7 @@ import xarray as xr
 from pipeline import registry
 from pipeline.cli import run_stage, stage_parser
 from pipeline.config import speed_block
+from pipeline.dynamics.contact import minimum_over_period
 from pipeline.fem import assembly, static
 from pipeline.io import read_dataset
 from pipeline.model import COMPONENTS, build_drive_train
@@ -135,7 +136,8 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
         k_lines[0] = k_lines[0].real
         s_lines[0] = s_lines[0].real
         meshes.append(MeshExcitation(matrices.mesh_vectors[i].toarray().ravel(), k_lines,
-                                     s_lines, float(model_ds["normal_load"].values[i]), name))
+                                     s_lines, float(model_ds["normal_load"].values[i]), name,
+                                     damping=model.meshes[i].damping))
     block = speed_block(piece["block"])
     speeds = np.asarray(block.speeds_rpm)
     ratio = dict(zip(model_ds["shaft"].values.tolist(),
@@ -143,15 +145,18 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
     teeth = model_ds["pinion_teeth"].values
     fe = np.stack([teeth[i] * abs(ratio[model.nodes[m.nodes[0]].shaft]) * speeds / 60.0
                    for i, m in enumerate(model.meshes)], axis=1)
-    omega_in = 2.0 * np.pi * speeds / 60.0
+    # signed spin of every shaft about its axis: the ratios are per unit spin of the input
+    # shaft about its axis, which turns in the drive sense (operating.rotation)
+    sense = built.drive_sense[model.nodes[built.input_node].shaft]
+    omega_in = sense * 2.0 * np.pi * speeds / 60.0
     with_gyro = piece["solver"].get("gyroscopic", True)
     shaft_speeds = {s: ratio[s] * omega_in * (1.0 if with_gyro else 0.0) for s in ratio}
     bk, bc = static.bearing_load_operators(model)
     outputs = [OutputOperator("bearings", bk, bc if bc.nnz else None, unit="N or N*m")]
     basis_matrix = static.rigid_modes(matrices.stiffness, expected=None, model=model)
-    sense = built.drive_sense[model.nodes[built.input_node].shaft]
     load, _ = static.balanced_torque_load(model, basis_matrix, built.input_node,
-                                          sense * piece["input_torque"], built.output_node)
+                                          built.input_torque(piece["input_torque"]),
+                                          built.output_node)
     solver = piece["solver"]
     harmonics = solver["harmonics"]
     max_frequency = piece["modal"].get("max_frequency")
@@ -207,11 +212,33 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
         if np.ndim(value) == 1 and np.asarray(value).dtype == bool and np.any(value):
             LOG.info("block %s: %s at %d of %d speeds", block.name, key,
                      int(np.count_nonzero(value)), speeds.size)
-    return response_dataset(resp, speeds, model, names)
+    contact = contact_check(resp, names, block.name)
+    return response_dataset(resp, speeds, model, names, contact)
 
 
-def response_dataset(resp, speeds, model, names) -> xr.Dataset:
-    """The stage result in the layout of design.md §4."""
+def contact_check(resp, names, block: str):
+    """Smallest dynamic mesh force over the period at every speed
+    (:func:`pipeline.dynamics.contact.minimum_over_period`), contact loss logged per mesh."""
+    force = np.nan_to_num(resp.mesh_force)             # unstable speeds carry NaN lines
+    check = minimum_over_period(resp.frequencies, resp.mesh_frequencies[:, 0], force)
+    stable = np.asarray(resp.stable, bool)
+    for m, name in enumerate(names):
+        margin = np.where(stable, check.margin[:, m], np.inf)
+        lost = np.flatnonzero(stable & check.loss[:, m])
+        if lost.size:
+            LOG.warning("block %s, mesh %s: contact loss (the dynamic mesh force reaches zero; "
+                        "the linear mesh model does not hold there) at %d of %d speeds, first "
+                        "at %.6g Hz mesh frequency", block, name, lost.size, margin.size,
+                        resp.mesh_frequencies[lost[0], m])
+        if np.any(stable):
+            LOG.info("block %s, mesh %s: smallest min F(t)/W over the block %.4g", block, name,
+                     float(margin.min()))
+    return check
+
+
+def response_dataset(resp, speeds, model, names, contact) -> xr.Dataset:
+    """The stage result in the layout of design.md §4 (``contact``: the
+    :class:`pipeline.dynamics.contact.ContactCheck` of the mesh forces)."""
     n_speed, n_line = resp.frequencies.shape
     n_bearing = len(model.bearings)
     loads = resp.outputs["bearings"].reshape(n_speed, n_bearing, 6, n_line)
@@ -236,6 +263,12 @@ def response_dataset(resp, speeds, model, names) -> xr.Dataset:
                     "unstable (amplitudes not valid)"}),
         "stability_reason": ("speed", np.array(resp.stability_reason, dtype=str),
                              {**one, "long_name": "why a speed was flagged"}),
+        "minimum_mesh_force": (("speed", "mesh"), _valid(contact.minimum, resp.stable),
+                               registry.attrs("minimum_mesh_force")),
+        "contact_margin": (("speed", "mesh"), _valid(contact.margin, resp.stable),
+                           registry.attrs("contact_margin")),
+        "contact_loss": (("speed", "mesh"), (contact.loss & np.asarray(resp.stable, bool)[:, None])
+                         .astype(np.int8), registry.attrs("contact_loss")),
     }
     coords = {
         "speed": ("speed", speeds, registry.attrs("speed")),
@@ -250,10 +283,17 @@ def response_dataset(resp, speeds, model, names) -> xr.Dataset:
     attrs = {"solver": resp.method, "harmonics": int(resp.harmonics),
              "bearing_load_units": "Fx Fy Fz in N, Mx My Mz in N*m; load of the shaft on the "
              "housing; the 0 Hz line is the mean load",
+             "bearing_load_kind": registry.BLOCKED_FORCES,
+             "contact_period_exact": int(contact.exact_period),
              **{f"diagnostic_{k}": (v.item() if isinstance(v, np.generic) else v)
                 for k, v in diagnostics.items()}}
     attrs = {k: (int(v) if isinstance(v, bool) else v) for k, v in attrs.items()}
     return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _valid(values: np.ndarray, stable) -> np.ndarray:
+    """Per-speed values with NaN at parametrically unstable speeds."""
+    return np.where(np.asarray(stable, bool)[:, None], values, np.nan)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -307,6 +307,11 @@ def synthesize(amplitude: np.ndarray, frequency: np.ndarray, time: np.ndarray) -
     return np.real(X @ phase)
 
 
+#: per-speed checks of the response stage carried unchanged into the spectra file (the
+#: report reads them there): contact-loss margin and flags, parametric stability margin
+CARRIED = ("minimum_mesh_force", "contact_margin", "contact_loss", "stability_margin")
+
+
 def _masked(values: np.ndarray, stable: np.ndarray, fill=np.nan) -> np.ndarray:
     """Set the entries of unstable speeds (first axis) to ``fill``."""
     out = np.array(values, copy=True)
@@ -434,6 +439,11 @@ def compute_spectra(
                                     _a("m", "bearing centre in the housing frame"))
         coords["xyz"] = ("xyz", np.array(["x", "y", "z"], dtype=object),
                          _a("1", "housing frame axis"))
+
+    for name in CARRIED:                       # per-speed checks of the response, as written
+        if name in response:
+            var = response[name]
+            data[name] = (var.dims, var.values, dict(var.attrs))
 
     for name, (units, ref, what) in SIGNALS.items():
         if name not in response:

@@ -41,7 +41,14 @@ from .lattice import (
     group_lines,
     mesh_frequency_ratios,
 )
-from .model import MeshExcitation, ModalBasis, OutputOperator, modal_basis, static_pinv
+from .model import (
+    MeshExcitation,
+    ModalBasis,
+    OutputOperator,
+    mesh_damping_force,
+    modal_basis,
+    static_pinv,
+)
 
 __all__ = [
     "DEFAULT_HARMONICS", "ReducedProblem", "Response", "SolverTrouble", "apply_coupling",
@@ -70,8 +77,9 @@ class Response:
     mesh_frequencies : fe_m (n_speed, n_mesh) [Hz]
     dte : dynamic transmission error D_m q (n_speed, n_mesh, n_line) [m]
     mesh_force : total dynamic mesh force along the STE direction
-        F_m(t) = W_m + k_m(t)(D_m q − δ_s,m(t)) (n_speed, n_mesh, n_line) [N]; its mean is W_m
-        in the quasi-static limit (positive = compression)
+        F_m(t) = W_m + k_m(t)(D_m q − δ_s,m(t)) + c_m D_m q̇ (n_speed, n_mesh, n_line) [N]
+        (elastic and viscous parts of the tooth force); its mean is W_m in the quasi-static
+        limit (positive = compression)
     outputs : name → (n_speed, n_row, n_line) complex line amplitudes of each output operator
     stable : (n_speed,) bool, False where the system is parametrically unstable (amplitudes
         there are NaN unless the caller asked to keep them); all True when not checked
@@ -355,9 +363,11 @@ def _lines(groups: LineGroups, x: np.ndarray) -> np.ndarray:
 def assemble_response(prob: ReducedProblem, y: np.ndarray, y_out: np.ndarray,
                       mesh_frequencies: np.ndarray, outputs: Sequence[OutputOperator],
                       method: str, offset: np.ndarray | None = None,
-                      diagnostics: dict | None = None) -> Response:
+                      diagnostics: dict | None = None,
+                      meshes: Sequence[MeshExcitation] = ()) -> Response:
     """Lines from the DTE lattice coefficients y (n_s, P·M) [m] and the output coefficients
-    y_out (n_s, P, R) at every lattice point; ``offset`` (R,) adds a constant to the 0 Hz line.
+    y_out (n_s, P, R) at every lattice point; ``offset`` (R,) adds a constant to the 0 Hz line;
+    ``meshes`` give the mesh damping of the viscous mesh-force part (none when empty).
     """
     lat, groups = prob.lattice, prob.groups
     ns = y.shape[0]
@@ -381,6 +391,7 @@ def assemble_response(prob: ReducedProblem, y: np.ndarray, y_out: np.ndarray,
         r0 += o.n_rows
     fe = np.atleast_2d(mesh_frequencies)
     freqs = fe[:, :1] * groups.relative_frequency[None]
+    mf = mf + mesh_damping_force(meshes, freqs, dte)
     return Response(freqs, groups.orders, tuple(lat.points[m] for m in groups.members), fe,
                     dte, mf, res, np.ones(ns, bool), ("",) * ns, method, lat.harmonics,
                     diagnostics or {})
@@ -691,7 +702,7 @@ def finish_response(system, meshes: Sequence[MeshExcitation], prob: ReducedProbl
     "screen" or "floquet", see :func:`solve_harmonic_balance`)."""
     rigid = basis.rigid if basis is not None else None
     offset = _static_offset(system, meshes, static_load, outputs, rigid)
-    resp = assemble_response(prob, y, y_out, fe, outputs, label, offset, diagnostics)
+    resp = assemble_response(prob, y, y_out, fe, outputs, label, offset, diagnostics, meshes)
     if stability == "none":
         return resp
     from .stability import mark_unstable

@@ -30,7 +30,8 @@ import scipy.sparse.linalg as spla
 
 __all__ = [
     "LinearSystem", "MeshExcitation", "ModalBasis", "OutputOperator", "bearing_output",
-    "displacement_output", "linear_system", "mesh_excitations", "mesh_frequencies",
+    "displacement_output", "linear_system", "mesh_damping_force", "mesh_excitations",
+    "mesh_frequencies",
     "modal_basis", "rigid_basis",
     "static_pinv",
 ]
@@ -93,6 +94,8 @@ class MeshExcitation:
     name : label
     frequency_per_rpm : mesh frequency per input-shaft speed, fe_m / n_in [Hz/rpm]
         (= z_m × speed ratio of the mesh's shaft / 60); optional, see :func:`mesh_frequencies`
+    damping : mesh damping c_m [N·s/m] (the c_m DᵀD term of the system's C); used for the
+        viscous part c_m D q̇ of the reported mesh force (:func:`mesh_damping_force`)
     """
 
     vector: np.ndarray
@@ -101,6 +104,7 @@ class MeshExcitation:
     mean_load: float | None = None
     name: str = ""
     frequency_per_rpm: float | None = None
+    damping: float = 0.0
 
     def __post_init__(self):
         v = self.vector.toarray().ravel() if sp.issparse(self.vector) else self.vector
@@ -128,6 +132,16 @@ class MeshExcitation:
         k, s = self.stiffness_lines, self.ste_lines
         n = min(k.size, s.size)
         return float((k[0] * s[0]).real + 0.5 * np.sum(k[1:n] * np.conj(s[1:n])).real)
+
+
+def mesh_damping_force(meshes: Sequence[MeshExcitation], frequencies: np.ndarray,
+                       dte: np.ndarray) -> np.ndarray:
+    """Lines of the viscous mesh force c_m D_m q̇ = c_m iω_l Y_{m,l} [N] from the DTE lines
+    ``dte`` (n_speed, n_mesh, n_line) [m] at line frequencies ``frequencies`` (n_speed, n_line)
+    [Hz] (exact for line spectra: the time derivative of Re Y e^{iωt} is Re iωY e^{iωt})."""
+    c = np.array([float(me.damping) for me in meshes])
+    omega = 2.0 * np.pi * np.asarray(frequencies, float)
+    return 1j * omega[:, None, :] * c[None, :, None] * dte
 
 
 def mesh_frequencies(meshes: Sequence[MeshExcitation], speeds_rpm) -> np.ndarray:

@@ -29,7 +29,14 @@ import scipy.sparse.linalg as spla
 
 from .harmonic_balance import Response, SolverTrouble, _static_offset, reduced_problem
 from .lattice import as_speed_mesh, mesh_frequency_ratios
-from .model import MeshExcitation, ModalBasis, OutputOperator, modal_basis, static_pinv
+from .model import (
+    MeshExcitation,
+    ModalBasis,
+    OutputOperator,
+    mesh_damping_force,
+    modal_basis,
+    static_pinv,
+)
 from .stability import common_period
 
 __all__ = ["DEFAULT_STEPS_PER_PERIOD", "solve_newmark", "transient_time"]
@@ -192,7 +199,7 @@ def solve_newmark(
         return np.einsum("skc,skl->scl", x, kern) * scale
 
     dte = dft(dte_t)
-    mf = dft(force_t)
+    mf = dft(force_t) + mesh_damping_force(meshes, freqs, dte)
     outs = dft(out_t)
     offset = _static_offset(system, meshes, static_load, outputs, basis.rigid)
     if offset is not None:

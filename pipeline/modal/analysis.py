@@ -58,6 +58,7 @@ def modal_analysis(
     harmonics: Sequence[int] = (1, 2, 3),
     method: str = "projected",
     rho_min: float = 0.0,
+    input_sense: int = 1,
 ) -> ModalResult:
     """Modes, indicators and (with speeds) the Campbell diagram and critical-speed table.
 
@@ -73,6 +74,9 @@ def modal_analysis(
     harmonics : mesh-frequency harmonics of the table
     method : Campbell solver, "projected" or "full"
     rho_min : leave crossings with ρ below this out of the table [1]
+    input_sense : +1 if the input shaft turns positively about its axis vector, −1 if not
+        (``operating.rotation``); the shaft speed ratios, and so the gyroscopic terms and
+        the whirl senses, are signed spins per unit input speed
     """
     basis = mean_modes(matrices, frequency_limit=frequency_limit, count=count, model=model)
     ind = mode_indicators(basis, matrices, model)
@@ -80,7 +84,10 @@ def modal_analysis(
     total = mesh_ratio_sum(matrices, rigid)
     kept = ind.mesh_ratio.sum(axis=0)
     coverage = kept / np.where(total > 0, total, 1.0)
-    ratios = speed_ratios(model, basis, input_node) if basis.rigid_shapes.shape[1] == 1 else {}
+    if input_sense not in (1, -1):
+        raise ValueError(f"input_sense must be +1 or -1, got {input_sense!r}")
+    ratios = ({name: input_sense * r for name, r in speed_ratios(model, basis, input_node).items()}
+              if basis.rigid_shapes.shape[1] == 1 else {})
     diagram, crit = None, ()
     if speeds_rpm is not None:
         if not ratios:
