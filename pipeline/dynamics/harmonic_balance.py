@@ -40,8 +40,10 @@ from .lattice import (
     build_lattice,
     group_lines,
     mesh_frequency_ratios,
+    reachable,
 )
 from .model import MeshExcitation, ModalBasis, OutputOperator, modal_basis, static_pinv
+from .placement import ShaftLayout, place_lines, shaft_layout, two_sided_shaft
 
 __all__ = [
     "DEFAULT_HARMONICS", "ReducedProblem", "Response", "SolverTrouble", "apply_coupling",
@@ -65,8 +67,10 @@ class Response:
     t = 0 at pinion angle 0.
 
     frequencies : f_l (n_speed, n_line) [Hz]
-    mesh_orders : representative orders (n_line, n_mesh) [1] (f_l = Σ_m orders_m fe_m)
-    line_members : per line, every lattice order summed into it (k_i, n_mesh) [1]
+    mesh_orders : representative mesh orders (n_line, n_mesh) [1]
+        (f_l = Σ_m mesh_orders_m fe_m + Σ_s shaft_orders_s f_s)
+    line_members : per line, every lattice point summed into it (k_i, n_mesh + n_shaft) [1]
+        (mesh orders, then shaft orders)
     mesh_frequencies : fe_m (n_speed, n_mesh) [Hz]
     dte : dynamic transmission error D_m q (n_speed, n_mesh, n_line) [m]
     mesh_force : total dynamic mesh force along the STE direction
@@ -78,6 +82,8 @@ class Response:
     stability_reason : per speed, why it was flagged ("" when stable)
     method : solver used; harmonics : N
     diagnostics : solver-specific figures (iterations, fallbacks, steps, ...)
+    shaft_orders : representative shaft orders j_s of each line (n_line, n_shaft) [1]
+    shafts : names of the shaft dimensions (n_shaft,); shaft_harmonics : J
     """
 
     frequencies: np.ndarray
@@ -92,14 +98,28 @@ class Response:
     method: str
     harmonics: int
     diagnostics: dict = field(default_factory=dict)
+    shaft_orders: np.ndarray | None = None
+    shafts: tuple[str, ...] = ()
+    shaft_harmonics: int = 0
+
+    def __post_init__(self):
+        if self.shaft_orders is None:
+            object.__setattr__(self, "shaft_orders",
+                               np.zeros((self.mesh_orders.shape[0], 0), int))
 
     @property
     def n_line(self) -> int:
         return self.mesh_orders.shape[0]
 
-    def line(self, orders) -> int:
-        """Index of the line holding lattice orders ``orders`` (an int for one mesh)."""
+    def line(self, orders, shaft_orders=None) -> int:
+        """Index of the line holding the lattice point of mesh orders ``orders`` (an int for one
+        mesh; or all D orders) and shaft orders ``shaft_orders`` (default 0)."""
         k = np.atleast_1d(np.asarray(orders, int))
+        d = self.mesh_orders.shape[1] + self.shaft_orders.shape[1]
+        if k.size < d:
+            j = np.zeros(d - k.size, int) if shaft_orders is None else np.atleast_1d(
+                np.asarray(shaft_orders, int))
+            k = np.concatenate([k, j])
         for i, mem in enumerate(self.line_members):
             if np.any(np.all(mem == k, axis=1)):
                 return i
@@ -127,9 +147,10 @@ class ReducedProblem:
 
     lattice, groups : the lattice and its physical lines
     coupling : T (P·M × P·M), sparse, unknown (p, m) at index p·M + m [N/m]
-    forcing : f (P·M,) lines of k_m δ_s,m at n e_m [N]
-    ste : s (P·M,) lines of δ_s,m at n e_m [m]
+    forcing : f (P·M,) lines of k_m δ_s,m placed on the lattice [N]
+    ste : s (P·M,) lines of δ_s,m placed on the lattice [m]
     mean_stiffness : k̄_m (M,) [N/m]; loads : W_m (M,) [N]
+    layout : the shaft dimensions (:class:`~pipeline.dynamics.placement.ShaftLayout`)
     """
 
     lattice: Lattice
@@ -139,40 +160,93 @@ class ReducedProblem:
     ste: np.ndarray
     mean_stiffness: np.ndarray
     loads: np.ndarray
+    layout: ShaftLayout | None = None
+
+    def base_frequencies(self, mesh_frequencies: np.ndarray) -> np.ndarray:
+        """Frequency of every lattice dimension (n_s, D) [Hz] (fe_m, then f_s)."""
+        fe = np.atleast_2d(np.asarray(mesh_frequencies, float))
+        return fe if self.layout is None else self.layout.base_frequencies(fe)
+
+
+def _mesh_terms(me: MeshExcitation, n: int, jmax: int):
+    """Placed two-sided δk offsets (n, j, g) within |n| ≤ 2N, |j| ≤ 2J (origin excluded) and
+    the forcing and STE lines (n, j, e), (n, j, s) within |n| ≤ N, |j| ≤ J of one mesh."""
+    p = me.mesh_periods
+    ig, g = two_sided_shaft(me.stiffness_lines)
+    isd, sd = two_sided_shaft(me.ste_lines)
+    ns, js, sv = place_lines(isd, sd, p, n, jmax)            # STE truncated to the lattice
+    kept = np.zeros_like(sd)
+    kept[np.isin(isd, ns * p + js)] = sd[np.isin(isd, ns * p + js)]
+    e = np.convolve(g, kept)                                 # k δ_s, shaft orders
+    ie = np.arange(-(ig.size // 2) - (isd.size // 2), ig.size // 2 + isd.size // 2 + 1)
+    forcing = place_lines(ie, e, p, n, jmax)
+    gn, gj, gv = place_lines(ig, g, p, 2 * n, 2 * jmax)
+    ok = ~((gn == 0) & (gj == 0)) & (gv != 0)
+    return (gn[ok], gj[ok], gv[ok]), forcing, (ns, js, sv)
 
 
 def reduced_problem(meshes: Sequence[MeshExcitation], ratios: np.ndarray,
-                    harmonics: int) -> ReducedProblem:
+                    harmonics: int, shaft_harmonics: int | None = None,
+                    prune: bool = True) -> ReducedProblem:
     """Build T, f and s of the reduced balance (notes §2.4) for mesh frequency ratios
-    ``ratios`` = fe_m/fe_0 [1] and N = ``harmonics``."""
+    ``ratios`` = fe_m/fe_0 [1], N = ``harmonics`` and J = ``shaft_harmonics`` (shaft orders
+    kept; None: all the excitation carries within |n| ≤ N, 0: none).
+
+    The lattice has one dimension per mesh and one per shaft whose orders appear in some
+    excitation (:func:`~pipeline.dynamics.placement.shaft_layout`); lines are placed by
+    :mod:`pipeline.dynamics.placement`. With shaft dimensions and ``prune``, the lattice keeps
+    only the points reachable from the excitation (:func:`~.lattice.reachable`); without
+    shaft dimensions it is the full box |k_m| ≤ N of the plain mesh lattice.
+    """
     nm = len(meshes)
-    lat = build_lattice(nm, harmonics)
-    groups = group_lines(lat, ratios)
-    p, n = lat.size, harmonics
+    n = harmonics
+    layout = shaft_layout(meshes, ratios, harmonics, shaft_harmonics)
+    jmax = layout.shaft_harmonics
+    ns = layout.n_shaft
+    terms = []
+    for m, me in enumerate(meshes):
+        terms.append(_mesh_terms(me, n, jmax if layout.mesh_shaft[m] >= 0 else 0))
+    dim = nm + ns
+
+    def offsets(m, nn, jj):
+        o = np.zeros((nn.size, dim), np.int64)
+        o[:, m] = nn
+        if layout.mesh_shaft[m] >= 0:
+            o[:, nm + layout.mesh_shaft[m]] = jj
+        return o
+
+    keep = None
+    if ns and prune:
+        src = [np.zeros((1, dim), np.int64)]
+        for m, (_, fo, so) in enumerate(terms):
+            src += [offsets(m, fo[0], fo[1]), offsets(m, so[0], so[1])]
+        keep = reachable(nm, n, ns, jmax, np.concatenate(src),
+                         [offsets(m, *t[0][:2]) for m, t in enumerate(terms)])
+    lat = build_lattice(nm, n, ns, jmax, layout.weights, layout.shafts, keep)
+    if layout.weights is not None:
+        groups = group_lines(lat)
+    else:
+        ext = np.concatenate([np.asarray(ratios, float),
+                              [ratios[layout.mesh_shaft.index(s)]
+                               / meshes[layout.mesh_shaft.index(s)].mesh_periods
+                               for s in range(ns)]])
+        groups = group_lines(lat, ext)
+    p = lat.size
     tr, tc, tv = [], [], []
     f = np.zeros(p * nm, complex)
     s = np.zeros(p * nm, complex)
     rows = np.arange(p)
-    for m, me in enumerate(meshes):
-        g = two_sided(me.stiffness_lines, 2 * n)          # orders −2N…2N
-        sd = two_sided(me.ste_lines, n)
-        e = np.convolve(g, sd)                            # orders −3N…3N
-        dg = g.copy()
-        dg[2 * n] = 0.0
-        for j in range(-2 * n, 2 * n + 1):
-            if dg[j + 2 * n] == 0:
-                continue
-            src = lat.shift(m, j)
+    for m, ((gn, gj, gv), fo, so) in enumerate(terms):
+        for o, val in zip(offsets(m, gn, gj), gv, strict=True):
+            src = lat.shift_by(o)
             ok = src >= 0
             tr.append(rows[ok] * nm + m)
             tc.append(src[ok] * nm + m)
-            tv.append(np.full(int(ok.sum()), dg[j + 2 * n]))
-        for order in range(-n, n + 1):
-            k = np.zeros(nm, int)
-            k[m] = order
-            idx = lat.index(k)
-            f[idx * nm + m] = e[order + 3 * n]
-            s[idx * nm + m] = sd[order + n]
+            tv.append(np.full(int(ok.sum()), val))
+        for vec, (nn, jj, val) in ((f, fo), (s, so)):
+            idx = lat.lookup(offsets(m, nn, jj))
+            ok = idx >= 0
+            np.add.at(vec, idx[ok] * nm + m, val[ok])
     kbar = np.array([me.mean_stiffness for me in meshes])
     loads = np.array([me.load() for me in meshes])
     if tr:
@@ -180,7 +254,7 @@ def reduced_problem(meshes: Sequence[MeshExcitation], ratios: np.ndarray,
                           shape=(p * nm, p * nm))
     else:
         t = sp.csr_matrix((p * nm, p * nm), dtype=complex)
-    return ReducedProblem(lat, groups, t, f, s, kbar, loads)
+    return ReducedProblem(lat, groups, t, f, s, kbar, loads, layout)
 
 
 def apply_coupling(prob: ReducedProblem, y: np.ndarray) -> np.ndarray:
@@ -381,9 +455,19 @@ def assemble_response(prob: ReducedProblem, y: np.ndarray, y_out: np.ndarray,
         r0 += o.n_rows
     fe = np.atleast_2d(mesh_frequencies)
     freqs = fe[:, :1] * groups.relative_frequency[None]
-    return Response(freqs, groups.orders, tuple(lat.points[m] for m in groups.members), fe,
-                    dte, mf, res, np.ones(ns, bool), ("",) * ns, method, lat.harmonics,
-                    diagnostics or {})
+    return line_response(prob, freqs, fe, dte, mf, res, method, diagnostics)
+
+
+def line_response(prob: ReducedProblem, freqs, fe, dte, mf, outputs, method,
+                  diagnostics) -> Response:
+    """:class:`Response` of the lines of ``prob`` (orders and members from its groups)."""
+    lat, groups = prob.lattice, prob.groups
+    ns = freqs.shape[0]
+    nm = lat.n_mesh
+    return Response(freqs, groups.orders[:, :nm], tuple(lat.points[m] for m in groups.members),
+                    fe, dte, mf, outputs, np.ones(ns, bool), ("",) * ns, method,
+                    lat.harmonics, diagnostics or {}, groups.orders[:, nm:], lat.shafts,
+                    lat.shaft_harmonics)
 
 
 def _static_offset(system, meshes, static_load, outputs, rigid):
@@ -404,8 +488,7 @@ def _speed_chunks(n_speed: int, size_per_speed: int, budget_bytes: float = 2e8):
 
 def lattice_omegas(prob: ReducedProblem, mesh_frequencies: np.ndarray) -> np.ndarray:
     """Angular frequency of every lattice point at every speed (n_s, P) [rad/s]."""
-    fe = np.atleast_2d(np.asarray(mesh_frequencies, float))
-    return 2.0 * np.pi * fe @ prob.lattice.points.T.astype(float)
+    return 2.0 * np.pi * prob.lattice.frequencies(prob.base_frequencies(mesh_frequencies))
 
 
 def _mirror(half: np.ndarray) -> np.ndarray:
@@ -594,7 +677,7 @@ def solve_reduced(prob: ReducedProblem, h: np.ndarray, dense_limit: int = 160) -
 
 
 def prepare(system, meshes: Sequence[MeshExcitation], mesh_frequencies, harmonics: int,
-            basis: ModalBasis | None, method: str):
+            basis: ModalBasis | None, method: str, shaft_harmonics: int | None = None):
     """Checks and speed-independent set-up shared by the lattice solvers: returns
     (fe (n_speed, n_mesh) [Hz], ReducedProblem, basis, K̄⁺Dᵀ or None)."""
     fe = as_speed_mesh(mesh_frequencies, len(meshes))
@@ -602,7 +685,7 @@ def prepare(system, meshes: Sequence[MeshExcitation], mesh_frequencies, harmonic
         raise ValueError(f"method must be 'modal' or 'direct', got {method!r}")
     _check_meshes(system, meshes)
     ratios = mesh_frequency_ratios(fe)
-    prob = reduced_problem(meshes, ratios, harmonics)
+    prob = reduced_problem(meshes, ratios, harmonics, shaft_harmonics)
     if method == "modal" and basis is None:
         basis = modal_basis(system)
     static = None
@@ -641,6 +724,7 @@ def solve_harmonic_balance(
     static_load: np.ndarray | None = None,
     stability: str = "screen",
     on_unstable: str = "nan",
+    shaft_harmonics: int | None = None,
 ) -> Response:
     """Steady-state periodic response by the reduced harmonic balance (notes §2.4).
 
@@ -660,13 +744,17 @@ def solve_harmonic_balance(
     stability : "screen" (ε_h ρ_j > 4ζ_j screen, Floquet at flagged speeds), "floquet" (Floquet
         at every speed) or "none"
     on_unstable : "nan" (amplitudes at unstable speeds set to NaN), "raise" or "keep"
+    shaft_harmonics : J, shaft orders |j_s| ≤ J kept around every mesh line for excitations
+        with ``mesh_periods`` > 1 (pitch errors, runout: sidebands n·fe_m + j·f_s); None
+        (default): every shaft order the excitation carries within |n| ≤ N; 0: none (the
+        plain mesh lattice; lines at fractional mesh orders are then left out)
 
     Returns
     -------
     :class:`Response`; unstable speeds have ``stable`` False and a reason.
     """
     fe, prob, basis, static = prepare(system, meshes, mesh_frequencies, harmonics, basis,
-                                      method)
+                                      method, shaft_harmonics)
     y, yo = [], []
     for _sl, h, out_fn in receptance_chunks(system, prob, fe, outputs, method, basis,
                                             shaft_speeds, static):
@@ -677,7 +765,8 @@ def solve_harmonic_balance(
     g = np.concatenate(yo)
     return finish_response(system, meshes, prob, y, g, fe, outputs, f"harmonic_balance/{method}",
                            {"lattice_points": prob.lattice.size,
-                            "collisions": len(prob.groups.collisions())},
+                            "collisions": len(prob.groups.collisions()),
+                            "shaft_dimensions": prob.lattice.n_shaft},
                            basis, static_load, stability, on_unstable, shaft_speeds)
 
 

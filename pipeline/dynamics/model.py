@@ -29,7 +29,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 __all__ = [
-    "LinearSystem", "MeshExcitation", "ModalBasis", "OutputOperator", "bearing_output",
+    "LinearSystem", "MeshExcitation", "ModalBasis", "OutputOperator", "bearing_output", "clocked",
     "displacement_output", "linear_system", "mesh_excitations", "mesh_frequencies",
     "modal_basis", "rigid_basis",
     "static_pinv",
@@ -93,6 +93,12 @@ class MeshExcitation:
     name : label
     frequency_per_rpm : mesh frequency per input-shaft speed, fe_m / n_in [Hz/rpm]
         (= z_m × speed ratio of the mesh's shaft / 60); optional, see :func:`mesh_frequencies`
+    mesh_periods : P, mesh periods spanned by the lines [1]: line i sits at the mesh order i/P,
+        i.e. at the shaft order i of the shaft ``shaft`` turning once in P mesh periods
+        (P = z₁ for a stiffness-stage signal over one pinion revolution: pitch errors, runout;
+        default 1: lines by whole mesh order)
+    shaft : name of that shaft (meshes naming the same shaft share its lattice dimension);
+        None: a dimension of its own when P > 1
     """
 
     vector: np.ndarray
@@ -101,6 +107,8 @@ class MeshExcitation:
     mean_load: float | None = None
     name: str = ""
     frequency_per_rpm: float | None = None
+    mesh_periods: int = 1
+    shaft: str | None = None
 
     def __post_init__(self):
         v = self.vector.toarray().ravel() if sp.issparse(self.vector) else self.vector
@@ -115,6 +123,20 @@ class MeshExcitation:
             raise ValueError(f"mean STE S_0 must be real, got {s[0]}")
         object.__setattr__(self, "stiffness_lines", k)
         object.__setattr__(self, "ste_lines", s)
+        if int(self.mesh_periods) != self.mesh_periods or self.mesh_periods < 1:
+            raise ValueError(f"mesh_periods must be a positive integer, got {self.mesh_periods}")
+        object.__setattr__(self, "mesh_periods", int(self.mesh_periods))
+
+    @property
+    def orders(self) -> np.ndarray:
+        """Mesh order of each stiffness line, i / P [1]."""
+        return np.arange(self.stiffness_lines.size) / self.mesh_periods
+
+    def whole_order_lines(self, lines: np.ndarray | None = None) -> np.ndarray:
+        """The lines at whole mesh orders n = 0, 1, … (index n·P) of ``lines`` (default the
+        stiffness lines)."""
+        x = self.stiffness_lines if lines is None else np.asarray(lines, complex)
+        return x[::self.mesh_periods]
 
     @property
     def mean_stiffness(self) -> float:
@@ -128,6 +150,22 @@ class MeshExcitation:
         k, s = self.stiffness_lines, self.ste_lines
         n = min(k.size, s.size)
         return float((k[0] * s[0]).real + 0.5 * np.sum(k[1:n] * np.conj(s[1:n])).real)
+
+
+def clocked(mesh: MeshExcitation, angle: float, teeth: int) -> MeshExcitation:
+    """``mesh`` with its pinion clocked by ``angle`` [rad of pinion rotation]: the pinion angle
+    at t = 0 is θ₁(0) = ``angle`` instead of 0 (``teeth`` = z₁ of the pinion).
+
+    The lines are functions of the pinion angle, x(θ₁) = Re Σ_i X_i e^{i (i/P) z₁ θ₁}; with
+    θ₁(t) = angle + Ω₁t the time lines become X_i e^{+i (i/P) z₁ angle}: e^{i n z₁ angle} on
+    mesh order n and e^{i j angle} on pinion shaft order j (P = z₁). Stiffness and STE turn
+    together, so the mean load W and the mean stiffness are unchanged.
+    """
+    i = np.arange(max(mesh.stiffness_lines.size, mesh.ste_lines.size))
+    phase = np.exp(1j * i * teeth * float(angle) / mesh.mesh_periods)
+    return MeshExcitation(mesh.vector, mesh.stiffness_lines * phase[:mesh.stiffness_lines.size],
+                          mesh.ste_lines * phase[:mesh.ste_lines.size], mesh.mean_load,
+                          mesh.name, mesh.frequency_per_rpm, mesh.mesh_periods, mesh.shaft)
 
 
 def mesh_frequencies(meshes: Sequence[MeshExcitation], speeds_rpm) -> np.ndarray:

@@ -27,7 +27,13 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .harmonic_balance import Response, SolverTrouble, _static_offset, reduced_problem
+from .harmonic_balance import (
+    Response,
+    SolverTrouble,
+    _static_offset,
+    line_response,
+    reduced_problem,
+)
 from .lattice import as_speed_mesh, mesh_frequency_ratios
 from .model import MeshExcitation, ModalBasis, OutputOperator, modal_basis, static_pinv
 from .stability import common_period
@@ -54,9 +60,10 @@ def transient_time(basis: ModalBasis, time_constants: float = 5.0,
     return float(time_constants / (zeta[j] * basis.omega[j]))
 
 
-def _series(lines: np.ndarray, omega: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """Re Σ_n X_n e^{i n ω t} for ω (S,), t (S, K) → (S, K)."""
-    n = np.arange(lines.size)
+def _series(lines: np.ndarray, omega: np.ndarray, t: np.ndarray, periods: int = 1) -> np.ndarray:
+    """Re Σ_i X_i e^{i (i/P) ω t} for ω (S,), t (S, K) → (S, K) (P = ``periods``: the lines
+    span P mesh periods, see ``MeshExcitation.mesh_periods``)."""
+    n = np.arange(lines.size) / periods
     return np.real(np.exp(1j * (omega[:, None, None] * t[..., None]) * n) @ lines)
 
 
@@ -76,6 +83,7 @@ def solve_newmark(
     stability: str = "screen",
     static_load: np.ndarray | None = None,
     shaft_speeds: dict | None = None,
+    shaft_harmonics: int | None = None,
 ) -> Response:
     """Periodic steady state by Newmark time integration, as line spectra (same
     :class:`~pipeline.dynamics.harmonic_balance.Response` as the harmonic balance).
@@ -85,6 +93,8 @@ def solve_newmark(
     system, meshes, mesh_frequencies, outputs : as :func:`solve_harmonic_balance`
         (fe_m [Hz], (n_speed, n_mesh))
     harmonics : N of the reported lattice lines (|k_m| ≤ N)
+    shaft_harmonics : J of the reported shaft orders (|j_s| ≤ J; None: all the excitation
+        carries); the integration itself uses every excitation line
     basis : modal basis (``space="modal"``; None: all modes of the mean system); also sets the
         transient length
     space : "modal" (modal coordinates, speeds integrated together) or "full" (sparse LU of the
@@ -110,7 +120,8 @@ def solve_newmark(
         kw = dict(outputs=outputs, harmonics=harmonics, basis=basis, space=space,
                   transient=transient, transient_time_constants=transient_time_constants,
                   record_periods=record_periods, stability=stability,
-                  static_load=static_load, shaft_speeds=shaft_speeds)
+                  static_load=static_load, shaft_speeds=shaft_speeds,
+                  shaft_harmonics=shaft_harmonics)
         r1 = solve_newmark(system, meshes, mesh_frequencies, steps_per_period=steps_per_period,
                            **kw)
         r2 = solve_newmark(system, meshes, mesh_frequencies,
@@ -130,7 +141,7 @@ def solve_newmark(
             diagnostics=diag, method=r2.method + "+richardson")
     fe = as_speed_mesh(mesh_frequencies, len(meshes))
     ratios = mesh_frequency_ratios(fe)
-    prob = reduced_problem(meshes, ratios, harmonics)
+    prob = reduced_problem(meshes, ratios, harmonics, shaft_harmonics)
     if basis is None:
         basis = modal_basis(system)
     if steps_per_period < 8:
@@ -145,7 +156,7 @@ def solve_newmark(
             raise ParametricInstability(f"no steady state at speed index(es) "
                                         f"{np.flatnonzero(bad).tolist()}: {why[i]}")
     t_tr = transient_time(basis, transient_time_constants) if transient is None else transient
-    periods = np.array([common_period(f) for f in fe])           # (S,)
+    periods = np.array([common_period(f) for f in _base_frequencies(meshes, fe)])  # (S,)
     rmax = float(np.max(ratios))
     per_common = np.rint(periods * fe[:, 0] * rmax).astype(int)   # fastest-mesh periods
     n_c = steps_per_period * per_common                          # steps per common period
@@ -180,8 +191,8 @@ def solve_newmark(
     # mesh force time series W + k (Dq − δ_s)
     force_t = np.empty_like(dte_t)
     for m, me in enumerate(meshes):
-        k = _series(me.stiffness_lines, omega_m[:, m], t_rec)
-        s = _series(me.ste_lines, omega_m[:, m], t_rec)
+        k = _series(me.stiffness_lines, omega_m[:, m], t_rec, me.mesh_periods)
+        s = _series(me.ste_lines, omega_m[:, m], t_rec, me.mesh_periods)
         force_t[..., m] = prob.loads[m] + k * (dte_t[..., m] - s)
     groups = prob.groups
     freqs = fe[:, :1] * groups.relative_frequency[None]          # (S, L)
@@ -205,10 +216,15 @@ def solve_newmark(
     diag = {"dt": dt, "steps": n_periods * n_c, "steps_per_common_period": n_c,
             "transient": n_tr * periods, "simulated_time": n_periods * periods,
             "space": space}
-    ns = fe.shape[0]
-    return Response(freqs, groups.orders, tuple(prob.lattice.points[m] for m in groups.members),
-                    fe, dte, mf, res, np.ones(ns, bool), ("",) * ns, f"newmark/{space}",
-                    harmonics, diag)
+    return line_response(prob, freqs, fe, dte, mf, res, f"newmark/{space}", diag)
+
+
+def _base_frequencies(meshes, fe: np.ndarray) -> np.ndarray:
+    """fe_m and, for meshes whose lines span P > 1 mesh periods, fe_m / P (n_s, ·) [Hz]: the
+    excitation repeats after the common period of these."""
+    extra = [fe[:, m:m + 1] / me.mesh_periods for m, me in enumerate(meshes)
+             if me.mesh_periods > 1]
+    return np.concatenate([fe] + extra, axis=1)
 
 
 def _tables(meshes, omega_m, dt, n_c):
@@ -219,9 +235,9 @@ def _tables(meshes, omega_m, dt, n_c):
     dk = np.zeros((s_count, nmax, len(meshes)))
     e = np.zeros_like(dk)
     for m, me in enumerate(meshes):
-        k = _series(me.stiffness_lines, omega_m[:, m], t)
+        k = _series(me.stiffness_lines, omega_m[:, m], t, me.mesh_periods)
         dk[..., m] = k - me.mean_stiffness
-        e[..., m] = k * _series(me.ste_lines, omega_m[:, m], t)
+        e[..., m] = k * _series(me.ste_lines, omega_m[:, m], t, me.mesh_periods)
     return dk, e
 
 

@@ -80,6 +80,7 @@ def solve_spectral(
     max_iter: int = 200,
     stability: str = "screen",
     on_unstable: str = "nan",
+    shaft_harmonics: int | None = None,
 ) -> Response:
     """Response by the spectral iteration, with the direct reduced solve as fallback.
 
@@ -89,7 +90,7 @@ def solve_spectral(
     ``radius_estimate`` (ratio of successive increments ≈ spectral radius of H T).
     """
     fe, prob, basis, static = prepare(system, meshes, mesh_frequencies, harmonics, basis,
-                                      method)
+                                      method, shaft_harmonics)
     ys, gs, conv, its, rad, back = [], [], [], [], [], []
     for _sl, h, out_fn in receptance_chunks(system, prob, fe, outputs, method, basis,
                                             shaft_speeds, static):

@@ -79,7 +79,10 @@ def floquet_multipliers(basis: ModalBasis, meshes: Sequence[MeshExcitation],
     c = _damping(basis, modes, shaft_speeds)
     b = basis.mesh_modal[modes]                                     # (m, M)
     outer = np.einsum("im,jm->mij", b, b)                           # (M, m, m)
-    lines = [np.asarray(me.stiffness_lines[1:], complex) for me in meshes]
+    # whole mesh orders only: shaft-order (sideband) lines of excitations over P > 1 mesh
+    # periods are left out of the monodromy (their common period is up to P mesh periods;
+    # the screen below checks their tongues)
+    lines = [np.asarray(me.whole_order_lines()[1:], complex) for me in meshes]
     period = common_period(fe)
 
     def dk(t):
@@ -125,8 +128,12 @@ def stability_screen(basis: ModalBasis, meshes: Sequence[MeshExcitation],
         eps = np.abs(me.stiffness_lines[1:]) / me.mean_stiffness
         rho = basis.energy_ratio[:, mi]
         sig = np.flatnonzero(rho > 1e-6 * max(rho.max(initial=0.0), 1e-300))
-        for h, e in enumerate(eps, start=1):
-            if e == 0:
+        floor = 4.0 * float(np.min(zeta[sig], initial=np.inf)) / max(float(rho.max(initial=0.0)),
+                                                                      1e-300)
+        for li, e in enumerate(eps, start=1):
+            # mesh order of the line (fractional: a shaft-order line, P > 1)
+            h = li // me.mesh_periods if li % me.mesh_periods == 0 else li / me.mesh_periods
+            if e == 0 or e <= floor:                # ε ρ/4 ≤ ζ for every mode pair
                 continue
             for a, i in enumerate(sig):
                 for j in sig[a:]:
