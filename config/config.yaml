@@ -181,8 +181,10 @@ cases:
       spur:
         excitation:
           method: analytic
-          modifications:    # long linear tip relief on both gears, sized for the design load
-            driver: {tip_relief: 5.0e-5, tip_relief_length: 6.0e-3}
+          modifications:    # long linear tip relief on both gears, sized for the design load;
+            # pinion runout 5 µm along the line of action (F_r = 10 µm, about ISO 1328-2 grade 4
+            # at d = 108 mm, m = 3.5 mm): once-per-revolution sidebands fe1 ± k·f_input
+            driver: {tip_relief: 5.0e-5, tip_relief_length: 6.0e-3, runout: 5.0e-6}
             driven: {tip_relief: 5.0e-5, tip_relief_length: 6.0e-3}
       bevel:
         excitation:

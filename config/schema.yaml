@@ -295,6 +295,7 @@ properties:
         flank: {type: string, enum: [drive, coast], default: drive, description: "Loaded flank."}
         excitation: {$ref: "#/$defs/excitation"}
         damping_ratio: {type: number, minimum: 0, maximum: 1, description: "Mesh damping ratio ζ_m (default damping.mesh_ratio), 1."}
+        clocking_deg: {type: number, minimum: -360, maximum: 360, default: 0.0, description: "Mesh phasing: pinion (driver) rotation angle at t = 0 from the pinion position of angle 0 of its STE (tooth 1 as in the ste stage), in the drive sense, deg; multiplies the line at mesh order n by exp(i n z₁ φ) and the pinion shaft order j by exp(i j φ). Relevant where lines of several meshes coincide (idlers, split paths, planetary stages); see config/README.md, Mesh phasing."}
 
   bearings:
     type: object
@@ -428,6 +429,7 @@ properties:
     properties:
       method: {type: string, enum: [harmonic_balance, newmark, spectral_iteration], default: harmonic_balance, description: "Solver of the periodic response."}
       harmonics: {type: integer, minimum: 1, maximum: 64, default: 6, description: "Harmonics per mesh kept in the balance, 1."}
+      shaft_harmonics: {type: integer, minimum: 0, maximum: 32, default: 3, description: "Shaft orders |j| ≤ J kept around every mesh line (sidebands n·fe ± j·f_shaft) for excitations over one pinion revolution (pitch errors, runout, tables with angle_span revolution); 0 leaves the fractional mesh orders out (the plain mesh lattice), 1."}
       gyroscopic: {type: boolean, default: true, description: "Include the gyroscopic terms of each shaft at its own speed."}
       reduction: {type: string, enum: [modal, direct], default: modal, description: "modal: modes of the mean system with a static residual correction, modal damping added to the projected physical damping; direct: sparse solves of the full dynamic stiffness with the physical damping only (no damping.modal_ratio), exact for any gyroscopic effect."}
       tolerance: {type: number, exclusiveMinimum: 0, default: 1.0e-10, description: "Relative tolerance of iterative solvers, 1."}

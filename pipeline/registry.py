@@ -74,6 +74,9 @@ RESULTS: dict[str, ResultName] = {
     "mesh_energy_ratio": ResultName("1", "mesh strain-energy ratio of the mode"),
     "frequency": ResultName("Hz", "frequency of the spectral line"),
     "mesh_order": ResultName("1", "mesh order of the spectral line for each mesh"),
+    "shaft_order": ResultName("1", "shaft rotation order of the spectral line for each shaft "
+                              "(frequency = sum mesh_order*fe + sum shaft_order*f_shaft)"),
+    "shaft": ResultName("1", "shaft name"),
     "bearing_load": ResultName(
         "N or N*m", "load of the shaft on the housing at the bearing (line amplitude)", True
     ),

@@ -63,7 +63,8 @@ def concatenate_responses(parts: list):
         return parts[0]
     first = parts[0]
     for part in parts[1:]:
-        if not np.array_equal(part.mesh_orders, first.mesh_orders):
+        if not (np.array_equal(part.mesh_orders, first.mesh_orders)
+                and np.array_equal(part.shaft_orders, first.shaft_orders)):
             raise RuntimeError("speed chunks gave different line lattices")
     return dataclasses.replace(
         first,
@@ -79,18 +80,66 @@ def concatenate_responses(parts: list):
     )
 
 
-def integer_order_lines(orders: np.ndarray, lines: np.ndarray, mesh: str) -> np.ndarray:
-    """Lines at whole mesh orders 0, 1, 2, … of one mesh (fractional shaft-order lines, from
-    pitch errors or runout, are left out with a warning: the lattice holds mesh orders)."""
-    whole = np.isclose(orders, np.round(orders), atol=1e-9)
-    fractional = np.abs(lines[~whole])
-    if fractional.size and fractional.max() > 1e-6 * max(np.abs(lines).max(), 1e-300):
-        LOG.warning("mesh %s: lines at fractional mesh orders (shaft orders, up to %.3g of the "
-                    "largest line) are not included in the response", mesh,
-                    fractional.max() / np.abs(lines).max())
-    picked = np.round(orders[whole]).astype(int)
-    out = np.zeros(picked.max() + 1, dtype=complex)
-    out[picked] = lines[whole]
+def revolution_lines(orders: np.ndarray, lines: np.ndarray, teeth: int,
+                     mesh: str) -> tuple[np.ndarray, int]:
+    """Lines of one mesh by shaft order and their span P in mesh periods.
+
+    ``orders`` are the model file's mesh orders. When every nonzero line sits at a whole mesh
+    order, P = 1 and line n is mesh order n. Otherwise (an STE over one pinion revolution:
+    pitch errors, runout, revolution tables) P = z₁ = ``teeth`` and line i is the pinion shaft
+    order i, mesh order i/z₁ (frequency i·f_pinion-shaft); a nonzero line at an order that is
+    not a multiple of 1/z₁ is an error naming the mesh.
+    """
+    lines = np.asarray(lines, complex)
+    nonzero = np.abs(lines) > 0
+    whole = np.isclose(orders, np.round(orders), rtol=0.0, atol=1e-9)
+    periods = 1 if np.all(whole | ~nonzero) else int(teeth)
+    scaled = np.asarray(orders, float) * periods
+    index = np.round(scaled)
+    bad = nonzero & ~np.isclose(scaled, index, rtol=0.0, atol=1e-6)
+    if np.any(bad):
+        raise ValueError(f"mesh {mesh}: line at mesh order {orders[bad][0]:.6g} is neither a "
+                         f"whole mesh order nor a multiple of 1/z1 = 1/{teeth} (one pinion "
+                         "revolution); check the stiffness stage's angle span")
+    idx = index[nonzero].astype(int)
+    out = np.zeros(int(idx.max(initial=0)) + 1, dtype=complex)
+    out[idx] = lines[nonzero]
+    return out, periods
+
+
+def mesh_lines(model_ds: xr.Dataset, model, matrices, mesh_config: dict) -> list:
+    """:class:`~pipeline.dynamics.model.MeshExcitation` of every mesh from the model file's
+    lines (:func:`revolution_lines`; shaft orders of the pinion's shaft), clocked by
+    ``meshes.<name>.clocking_deg`` (:func:`pipeline.dynamics.model.clocked`)."""
+    from pipeline.dynamics.model import MeshExcitation, clocked
+
+    orders = model_ds["order"].values
+    teeth = model_ds["pinion_teeth"].values
+    meshes = []
+    for i, name in enumerate(model_ds["mesh"].values.tolist()):
+        k_lines, p_k = revolution_lines(orders, model_ds["mesh_stiffness_harmonic"].values[i],
+                                        int(teeth[i]), name)
+        s_lines, p_s = revolution_lines(orders, model_ds["ste_harmonic"].values[i],
+                                        int(teeth[i]), name)
+        periods = max(p_k, p_s)
+        if p_k != p_s:   # one signal at whole orders only: re-index it by shaft order
+            k_lines, s_lines = (_spread(x, periods) if p == 1 else x
+                                for x, p in ((k_lines, p_k), (s_lines, p_s)))
+        k_lines[0] = k_lines[0].real
+        s_lines[0] = s_lines[0].real
+        shaft = model.nodes[model.meshes[i].nodes[0]].shaft
+        me = MeshExcitation(matrices.mesh_vectors[i].toarray().ravel(), k_lines, s_lines,
+                            float(model_ds["normal_load"].values[i]), name,
+                            mesh_periods=periods, shaft=shaft)
+        angle = float(mesh_config.get(name, {}).get("clocking_deg", 0.0))
+        meshes.append(clocked(me, np.radians(angle), int(teeth[i])) if angle else me)
+    return meshes
+
+
+def _spread(lines: np.ndarray, periods: int) -> np.ndarray:
+    """Lines by whole mesh order n placed at shaft order n·P."""
+    out = np.zeros((lines.size - 1) * periods + 1, complex)
+    out[::periods] = lines
     return out
 
 
@@ -112,7 +161,7 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
     """The ``response`` stage for one config slice (see :func:`pipeline.config.response_slice`)
     and its model-stage result."""
     from pipeline.dynamics.harmonic_balance import solve_harmonic_balance
-    from pipeline.dynamics.model import MeshExcitation, OutputOperator
+    from pipeline.dynamics.model import OutputOperator
     from pipeline.dynamics.newmark import solve_newmark
     from pipeline.dynamics.spectral import solve_spectral
     from pipeline.dynamics.stability import mark_unstable
@@ -127,20 +176,13 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
                                  damping.get("rayleigh_stiffness", 0.0))
     if [m.name for m in model.meshes] != names:
         raise RuntimeError("mesh order of the rebuilt model differs from the model file")
-    orders = model_ds["order"].values
-    meshes = []
-    for i, name in enumerate(names):
-        k_lines = integer_order_lines(orders, model_ds["mesh_stiffness_harmonic"].values[i], name)
-        s_lines = integer_order_lines(orders, model_ds["ste_harmonic"].values[i], name)
-        k_lines[0] = k_lines[0].real
-        s_lines[0] = s_lines[0].real
-        meshes.append(MeshExcitation(matrices.mesh_vectors[i].toarray().ravel(), k_lines,
-                                     s_lines, float(model_ds["normal_load"].values[i]), name))
+    meshes = mesh_lines(model_ds, model, matrices, piece["case_config"].get("meshes", {}))
     block = speed_block(piece["block"])
     speeds = np.asarray(block.speeds_rpm)
     ratio = dict(zip(model_ds["shaft"].values.tolist(),
                      model_ds["shaft_speed_ratio"].values.tolist(), strict=True))
     teeth = model_ds["pinion_teeth"].values
+    shaft_harmonics = piece["solver"].get("shaft_harmonics", 3)
     fe = np.stack([teeth[i] * abs(ratio[model.nodes[m.nodes[0]].shaft]) * speeds / 60.0
                    for i, m in enumerate(model.meshes)], axis=1)
     omega_in = 2.0 * np.pi * speeds / 60.0
@@ -175,15 +217,17 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
         # the stability check runs once over the whole block, below
         if method == "harmonic_balance":
             return solve_harmonic_balance(matrices, meshes, fe_c, outputs, harmonics, basis,
-                                          reduction, gyro, load, stability="none")
+                                          reduction, gyro, load, stability="none",
+                                          shaft_harmonics=shaft_harmonics)
         if method == "spectral_iteration":
             return solve_spectral(matrices, meshes, fe_c, outputs, harmonics, basis, reduction,
                                   gyro, load, tol=solver.get("tolerance", 1e-10),
-                                  stability="none")
+                                  stability="none", shaft_harmonics=shaft_harmonics)
         return solve_newmark(matrices, meshes, fe_c, outputs, harmonics, basis,
                              steps_per_period=solver.get("steps_per_period", 200),
                              richardson=solver.get("richardson", False), stability="none",
-                             static_load=load, shaft_speeds=gyro)
+                             static_load=load, shaft_speeds=gyro,
+                             shaft_harmonics=shaft_harmonics)
 
     chunks = [np.arange(i, min(i + SPEEDS_PER_CHUNK, speeds.size))
               for i in range(0, speeds.size, SPEEDS_PER_CHUNK)]
@@ -216,11 +260,17 @@ def response_dataset(resp, speeds, model, names) -> xr.Dataset:
     n_bearing = len(model.bearings)
     loads = resp.outputs["bearings"].reshape(n_speed, n_bearing, 6, n_line)
     positions = np.array([model.nodes[b.node].position for b in model.bearings]).reshape(-1, 3)
+    shafts = [s.name for s in model.shafts]
+    # every shaft of the model; zero for shafts whose orders are no lattice dimension
+    shaft_orders = np.zeros((n_line, len(shafts)))
+    for c, name in enumerate(resp.shafts):
+        shaft_orders[:, shafts.index(name)] = resp.shaft_orders[:, c]
     one = {"units": "1"}
     data = {
         "frequency": (("speed", "line"), resp.frequencies, registry.attrs("frequency")),
         "mesh_order": (("line", "mesh"), resp.mesh_orders.astype(float),
                        registry.attrs("mesh_order")),
+        "shaft_order": (("line", "shaft"), shaft_orders, registry.attrs("shaft_order")),
         "mesh_frequency": (("speed", "mesh"), resp.mesh_frequencies,
                            {"units": "Hz", "long_name": "mesh frequency fe"}),
         "bearing_load": (("speed", "bearing", "component", "line"), loads,
@@ -241,6 +291,7 @@ def response_dataset(resp, speeds, model, names) -> xr.Dataset:
         "speed": ("speed", speeds, registry.attrs("speed")),
         "line": ("line", np.arange(n_line, dtype=np.int32), registry.attrs("line")),
         "mesh": ("mesh", names, registry.attrs("mesh")),
+        "shaft": ("shaft", shafts, registry.attrs("shaft")),
         "bearing": ("bearing", [b.name for b in model.bearings], registry.attrs("bearing")),
         "component": ("component", list(COMPONENTS), registry.attrs("component")),
         "xyz": ("xyz", ["X", "Y", "Z"], {**one, "long_name": "housing-frame axis"}),
@@ -248,6 +299,7 @@ def response_dataset(resp, speeds, model, names) -> xr.Dataset:
     diagnostics = {k: v for k, v in resp.diagnostics.items()
                    if isinstance(v, int | float | str | bool | np.integer | np.floating)}
     attrs = {"solver": resp.method, "harmonics": int(resp.harmonics),
+             "shaft_harmonics": int(resp.shaft_harmonics),
              "bearing_load_units": "Fx Fy Fz in N, Mx My Mz in N*m; load of the shaft on the "
              "housing; the 0 Hz line is the mean load",
              **{f"diagnostic_{k}": (v.item() if isinstance(v, np.generic) else v)

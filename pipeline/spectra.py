@@ -23,10 +23,13 @@ Conventions (stated once, used everywhere here and in :mod:`pipeline.export`):
 - **Level** L = 20 log10(X_rms / X_ref) [dB] with X_rms = |X|/√2 for f > 0 and |X| for the
   mean line (the RMS of a constant); X_ref = 1 N (F*), 1 N*m (M*), 1 N (mesh force). A zero
   amplitude gives −inf dB.
-- **Order labels** from the representative lattice orders k of each line (fewest Σ|k_m|, then
-  lexicographically largest): positive terms first in mesh order, then negative ones, e.g.
-  ``2·fe1``, ``fe2−fe1``, ``fe1+2·fe2``, ``mean``; fe1 is the first entry of the ``mesh``
-  coordinate (the mapping is kept in the attribute ``order_label_meshes``).
+- **Order labels** from the representative lattice orders of each line, mesh orders k and
+  shaft orders j of the response's ``shaft_order`` (fewest Σ|k| + Σ|j|, then
+  lexicographically largest): positive terms first (meshes, then shafts), then negative
+  ones, e.g. ``2·fe1``, ``fe2−fe1``, ``fe1+2·fe2``, sidebands ``fe1+2·f_input``,
+  ``fe1−f_input``, ``mean``; fe1 is the first entry of the ``mesh`` coordinate, f_<shaft> the
+  rotation frequency of that shaft (the mapping is kept in the attribute
+  ``order_label_meshes``; :func:`order_label` is the one label function).
 - **Common period.** The line frequencies are reduced to rationals of fe1 (continued
   fractions, denominator ≤ ``max_denominator``, relative error ≤ rtol); the base frequency
   f0 is their greatest common divisor and the window is one period 1/f0, sampled at
@@ -129,30 +132,42 @@ def level_db(amplitude: np.ndarray, frequency: np.ndarray, reference: float = 1.
         return 20.0 * np.log10(rms / reference)
 
 
-def order_label(orders: Sequence[int]) -> str:
-    """Label of lattice orders k (e.g. (2, 0) → ``2·fe1``, (−1, 1) → ``fe2−fe1``).
+def order_label(orders: Sequence[int], shaft_orders: Sequence[int] = (),
+                shafts: Sequence[str] = ()) -> str:
+    """Label of lattice orders: mesh orders k (e.g. (2, 0) → ``2·fe1``, (−1, 1) → ``fe2−fe1``)
+    and shaft orders j of the shafts ``shafts`` (sidebands, e.g. k = (1, 0), j = (−2,) on
+    shaft ``input`` → ``fe1−2·f_input``). The one label function of every format (ASCII forms
+    by :func:`pipeline.export.ascii_label`: · → *, − → -).
 
-    Positive terms first (mesh order), then the negative ones; all zero → ``mean``.
+    Positive terms first (meshes, then shafts), then the negative ones; all zero → ``mean``.
     """
-    k = [int(v) for v in orders]
-    pos = [(m, c) for m, c in enumerate(k) if c > 0]
-    neg = [(m, c) for m, c in enumerate(k) if c < 0]
+    names = [f"fe{m + 1}" for m in range(len(orders))] + [f"f_{s}" for s in shafts]
+    k = [int(v) for v in orders] + [int(v) for v in shaft_orders]
+    if len(k) != len(names):
+        raise ValueError(f"{len(shaft_orders)} shaft orders for {len(shafts)} shaft names")
+    pos = [(names[m], c) for m, c in enumerate(k) if c > 0]
+    neg = [(names[m], c) for m, c in enumerate(k) if c < 0]
     if not pos and not neg:
         return "mean"
 
-    def term(m: int, c: int) -> str:
+    def term(name: str, c: int) -> str:
         c = abs(c)
-        return f"fe{m + 1}" if c == 1 else f"{c}{DOT}fe{m + 1}"
+        return name if c == 1 else f"{c}{DOT}{name}"
 
-    text = "+".join(term(m, c) for m, c in pos)
-    for m, c in neg:
-        text += MINUS + term(m, c)
+    text = "+".join(term(n, c) for n, c in pos)
+    for n, c in neg:
+        text += MINUS + term(n, c)
     return text if pos else MINUS + text[1:]
 
 
-def order_labels(orders: np.ndarray) -> list[str]:
-    """:func:`order_label` of each row of ``orders`` (n_line, n_mesh)."""
-    return [order_label(row) for row in np.atleast_2d(np.asarray(orders, int))]
+def order_labels(orders: np.ndarray, shaft_orders: np.ndarray | None = None,
+                 shafts: Sequence[str] = ()) -> list[str]:
+    """:func:`order_label` of each row of ``orders`` (n_line, n_mesh) and ``shaft_orders``
+    (n_line, n_shaft)."""
+    o = np.atleast_2d(np.asarray(orders, int))
+    j = (np.zeros((o.shape[0], 0), int) if shaft_orders is None
+         else np.asarray(shaft_orders, int).reshape(o.shape[0], -1))
+    return [order_label(a, b, shafts) for a, b in zip(o, j, strict=True)]
 
 
 def _representative(orders: np.ndarray) -> np.ndarray:
@@ -361,16 +376,29 @@ def compute_spectra(
     n_line = len(groups)
     orders_in = np.asarray(response["mesh_order"].transpose("line", "mesh").values)
     orders_in = np.rint(orders_in).astype(int)
-    rep = np.array([_representative(orders_in[mem]) for mem in groups]).reshape(n_line, -1)
+    nm = orders_in.shape[1]
+    shafts: list[str] = []
+    if "shaft_order" in response:
+        so = np.rint(response["shaft_order"].transpose("line", "shaft").values).astype(int)
+        used = np.any(so != 0, axis=0)        # shafts carrying sideband orders
+        shafts = [str(v) for v in np.asarray(response["shaft"].values)[used]]
+        orders_in = np.concatenate([orders_in, so[:, used]], axis=1)
+    rep_all = np.array([_representative(orders_in[mem])
+                        for mem in groups]).reshape(n_line, -1)
+    rep = rep_all[:, :nm]
+
+    def label_of(o):                          # mesh + shaft orders → label
+        return order_label(o[:nm], o[nm:], shafts)
+
     mf = np.stack([freq[:, mem].mean(axis=1) for mem in groups], axis=1)
     fmax = freq[valid].max(axis=1, keepdims=True)
     is_mean = np.all(mf[valid] <= rtol * fmax, axis=0)
     mf[:, is_mean] = 0.0
-    labels = ["mean" if is_mean[i] else order_label(rep[i]) for i in range(n_line)]
+    labels = ["mean" if is_mean[i] else label_of(rep_all[i]) for i in range(n_line)]
     aliases = []
     for i, mem in enumerate(groups):
-        first = "mean" if is_mean[i] else order_label(rep[i])
-        names = list(dict.fromkeys([first] + [order_label(o) for o in orders_in[mem]]))
+        first = "mean" if is_mean[i] else label_of(rep_all[i])
+        names = list(dict.fromkeys([first] + [label_of(o) for o in orders_in[mem]]))
         aliases.append(" = ".join(names))
     if len(set(labels)) != len(labels):
         raise ValueError("two merged lines have the same order label; check mesh_order")
@@ -397,6 +425,10 @@ def compute_spectra(
                            _a("1", "fraction of the reconstruction window (time/period)")),
         "rank": ("rank", np.arange(n_dominant), _a("1", "rank of the line by magnitude")),
     }
+    if shafts:      # sidebands: shaft orders of the representative lattice point
+        coords["sideband_shaft"] = ("sideband_shaft", np.array(shafts, dtype=object),
+                                    _a("1", "shafts whose rotation orders label sidebands "
+                                       "(f_<shaft> in the labels)"))
     for name in ("bearing", "component"):
         if name in response.coords:
             coords[name] = (name, np.array([str(v) for v in response[name].values],
@@ -409,6 +441,10 @@ def compute_spectra(
                        _a("1", "mesh order of the spectral line for each mesh "
                           "(representative lattice point)")),
         "mesh_frequency": (("speed", "mesh"), fe, _a("Hz", "mesh frequency")),
+        **({"shaft_order": (("line", "sideband_shaft"), rep_all[:, nm:],
+                            _a("1", "shaft rotation order of the spectral line for each "
+                               "sideband shaft (representative lattice point)"))}
+           if shafts else {}),
         "line_multiplicity": (("line",), np.array([m.size for m in groups]),
                               _a("1", "number of lattice lines summed into the line")),
         "order_aliases": (("line",), np.array(aliases, dtype=object),
@@ -490,7 +526,8 @@ def compute_spectra(
     out = xr.Dataset({k: (v[0], v[1], v[2]) for k, v in data.items()},
                      coords={k: (v[0], v[1], v[2]) for k, v in coords.items()})
     out.attrs.update({
-        "order_label_meshes": "; ".join(f"fe{i + 1} = {m}" for i, m in enumerate(meshes)),
+        "order_label_meshes": "; ".join([f"fe{i + 1} = {m}" for i, m in enumerate(meshes)]
+                                        + [f"f_{s} = speed of shaft {s}" for s in shafts]),
         "merge_rtol": rtol,
         "amplitude_convention": "x(t) = Re sum_l X_l exp(i 2 pi f_l t), one-sided complex peak "
                                 "amplitudes, phase at t = 0; 0 Hz line = mean (real)",

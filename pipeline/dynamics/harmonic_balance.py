@@ -440,7 +440,7 @@ def assemble_response(prob: ReducedProblem, y: np.ndarray, y_out: np.ndarray,
     rel = y - prob.ste[None]
     force = (prob.mean_stiffness[None, None] * rel.reshape(ns, lat.size, nm)
              + apply_coupling(prob, rel).reshape(ns, lat.size, nm))
-    origin = lat.index(np.zeros(nm, int))
+    origin = lat.origin
     force[:, origin, :] += prob.loads[None]
     dte = _lines(groups, np.moveaxis(yy, 1, 2))
     mf = _lines(groups, np.moveaxis(force, 1, 2))
