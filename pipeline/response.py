@@ -54,6 +54,8 @@ LOG = logging.getLogger("pipeline.response")
 
 #: speeds solved together between two progress lines of the log
 SPEEDS_PER_CHUNK = 16
+#: lines below this fraction of the largest line of a stiffness/STE signal are round-off [1]
+LINE_FLOOR = 1e-10
 
 
 def concatenate_responses(parts: list):
@@ -91,7 +93,10 @@ def revolution_lines(orders: np.ndarray, lines: np.ndarray, teeth: int,
     not a multiple of 1/z₁ is an error naming the mesh.
     """
     lines = np.asarray(lines, complex)
-    nonzero = np.abs(lines) > 0
+    # the stiffness stage's FFT leaves round-off (~1e-13 of the largest line) at every order
+    # of a revolution signal; below LINE_FLOOR they are no excitation, and keeping them would
+    # couple every shaft order to every other one in the balance
+    nonzero = np.abs(lines) > LINE_FLOOR * np.abs(lines).max(initial=0.0)
     whole = np.isclose(orders, np.round(orders), rtol=0.0, atol=1e-9)
     periods = 1 if np.all(whole | ~nonzero) else int(teeth)
     scaled = np.asarray(orders, float) * periods
