@@ -61,7 +61,9 @@ def test_pitch_error_gives_shaft_order_harmonics(study):
     piece["ste_settings"]["points_per_period"] = 32
     errors = [0.0] * 31
     errors[0] = 5e-6
-    piece["mesh_config"]["excitation"]["modifications"]["driver"]["pitch_errors"] = errors
+    driver = piece["mesh_config"]["excitation"]["modifications"]["driver"]
+    driver["pitch_errors"] = errors
+    driver["runout"] = 0.0       # the case's own runout would also span a revolution
     ste = compute_ste(piece)
     assert ste.attrs["mesh_periods"] == 31
     assert float(ste["angle_span"]) == pytest.approx(2 * np.pi)

@@ -33,10 +33,13 @@ def _response(case, label, speeds, model):
     return compute_response(piece, model)
 
 
-def _line(ds, orders):
-    """Index of the line with the given (p, q) mesh orders."""
-    hits = np.flatnonzero(np.all(np.isclose(ds["mesh_order"].values, orders), axis=1))
-    assert hits.size == 1, orders
+def _line(ds, orders, shaft_orders=None):
+    """Index of the line with the given (p, q) mesh orders and shaft orders (default 0)."""
+    so = ds["shaft_order"].values
+    want = np.zeros(so.shape[1]) if shaft_orders is None else shaft_orders
+    hits = np.flatnonzero(np.all(np.isclose(ds["mesh_order"].values, orders), axis=1)
+                          & np.all(np.isclose(so, want), axis=1))
+    assert hits.size == 1, (orders, shaft_orders)
     return int(hits[0])
 
 
@@ -56,6 +59,45 @@ def test_quasi_static_limit(study):
     mean = ds["bearing_load"].values[0, :, :, _line(ds, [0, 0])].real
     static = model["mean_bearing_load"].values
     np.testing.assert_allclose(mean, static, atol=1e-6 * np.abs(static).max())
+    # the spur pinion's runout: the once-per-revolution STE line (mesh order 1/31) and the
+    # sidebands of the mesh lines (orders n ± 1/31) are reproduced at their shaft orders
+    ste = stiffness["spur"]["ste_harmonic"]
+    shafts = ds["shaft"].values.tolist()
+    for n, j in ((0, 1), (1, 1), (1, -1), (2, 1)):
+        j_s = np.zeros(len(shafts))
+        j_s[shafts.index("input")] = j
+        got = complex(ds["dynamic_transmission_error"].values[0, 0, _line(ds, [n, 0], j_s)])
+        want = complex(ste.values[np.argmin(np.abs(ste["order"].values - (n + j / 31)))])
+        assert abs(got - want) <= 1e-6 * abs(complex(ste.sel(order=0.0))), (n, j)
+    assert abs(complex(ste.sel(order=1 / 31, method="nearest"))) > 4e-6    # 5 µm runout
+
+
+def test_designed_case_shows_sidebands_in_the_spectra(study):
+    """Reference: modulation kinematics (the stiffness line at fe1 times the runout line at
+    f_input). The default case `designed` (5 µm spur-pinion runout) has lines at
+    fe1 ± k·f_input with their mesh and shaft orders; the spectra (the report's and the
+    exports' labels) name them fe1+f_input, fe1−f_input, ASCII fe1-f_input; their
+    frequencies are fe1 ± fe1/31; at B1 the first sidebands are within 20 dB of fe1."""
+    from pipeline.export import ascii_label
+    from pipeline.spectra import compute_spectra
+
+    case = study.case("designed")
+    _, model = _model(case, "955")
+    ds = _response(case, "955", [6000.0], model)
+    assert ds.attrs["shaft_harmonics"] == 3
+    assert ds["shaft_order"].attrs["units"] == "1" and "long_name" in ds["shaft_order"].attrs
+    sp = compute_spectra(ds)
+    labels = [str(v) for v in sp["order_label"].values]
+    fe1 = float(ds["mesh_frequency"].values[0, 0])
+    mag = sp["bearing_load_magnitude"].sel(bearing="B1").isel(speed=0).max("component").values
+    for label, f in (("fe1+f_input", fe1 * 32 / 31), ("fe1\u2212f_input", fe1 * 30 / 31),
+                     ("f_input", fe1 / 31), ("2\u00b7fe1+f_input", fe1 * 63 / 31)):
+        i = labels.index(label)
+        np.testing.assert_allclose(float(sp["frequency"].values[0, i]), f, rtol=1e-12)
+    i1, i_plus = labels.index("fe1"), labels.index("fe1+f_input")
+    assert mag[i_plus] > 0.1 * mag[i1]
+    assert ascii_label("fe1\u2212f_input") == "fe1-f_input"
+    assert "f_input = speed of shaft input" in sp.attrs["order_label_meshes"]
 
 
 @pytest.fixture(scope="module")

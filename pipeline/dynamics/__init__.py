@@ -3,7 +3,8 @@
 Modules
 -------
 model             linear system, mesh excitations, output operators, modal basis (+ residual)
-lattice           multi-mesh frequency lattice and physical-line grouping
+lattice           frequency lattice (mesh and shaft orders) and exact physical-line grouping
+placement         excitation lines on the lattice (mesh and shaft orders, sidebands)
 harmonic_balance  default solver: harmonic balance reduced to the mesh deflections
 newmark           reference solver: Newmark average acceleration with Woodbury updates
 spectral          spectral iterative method (Perret-Liaudet 1996) with direct fallback

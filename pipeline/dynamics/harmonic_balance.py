@@ -1,12 +1,16 @@
 """Harmonic balance reduced to the mesh deflections (default solver, notes §2.4).
 
-With two-sided lattice coefficients q(t) = Σ_k X_k e^{i ω_k t}, ω_k = 2π Σ_m k_m fe_m, the
-balance of design.md §5.2 reads
+With two-sided lattice coefficients q(t) = Σ_k X_k e^{i ω_k t},
+ω_k = 2π (Σ_m k_m fe_m + Σ_s j_s f_s) (mesh orders k_m, shaft orders j_s of the shafts whose
+rotation orders appear in an excitation, :mod:`pipeline.dynamics.lattice`), the balance of
+design.md §5.2 reads
 
-    Z(ω_k) X_k + Σ_m D_mᵀ Σ_j g_{m,j} y_m(k − j e_m) = Σ_m e_m(k) D_mᵀ ,  y_m(k) = D_m X_k,
+    Z(ω_k) X_k + Σ_m D_mᵀ Σ_o g_{m,o} y_m(k − o) = Σ_m e_m(k) D_mᵀ ,  y_m(k) = D_m X_k,
 
-Z(ω) = K̄ − ω²M + iωC(Ω), g_{m,j} the two-sided lines of δk_m, e_m the lines of k_m δ_s,m
-(nonzero only at k = n e_m). Each parametric term is rank one, so with the mesh receptances
+Z(ω) = K̄ − ω²M + iωC(Ω), g_{m,o} the two-sided lines of δk_m at the lattice offsets
+o = n e_m + j e_s(m) (line i of a signal over P mesh periods at i = nP + j,
+:mod:`pipeline.dynamics.placement`; j = 0 without shaft orders), e_m the lines of k_m δ_s,m
+placed the same way. Each parametric term is rank one, so with the mesh receptances
 H(ω) = D Z(ω)⁻¹ Dᵀ (n_mesh × n_mesh) the balance collapses to (I + H T) y = H f on the lattice
 (T the Toeplitz coupling of the δk lines, f the excitation lines), and the outputs follow from
 Y_k = (A + iω_k B) Z(ω_k)⁻¹ Dᵀ (f_k − (T y)_k).
