@@ -231,7 +231,8 @@ def read_csv(path: str | Path) -> tuple[dict[str, str], dict[str, np.ndarray]]:
 
 # --- NetCDF -----------------------------------------------------------------------------
 
-_NC_VARS = ("frequency", "mesh_order", "mesh_frequency", "line_multiplicity", "order_aliases",
+_NC_VARS = ("frequency", "mesh_order", "shaft_order", "mesh_frequency", "line_multiplicity",
+            "order_aliases",
             "stable", "bearing_position", "bearing_load", "bearing_load_magnitude",
             "bearing_load_phase", "bearing_load_level", "bearing_load_rms",
             "bearing_load_peak_to_peak")

@@ -129,7 +129,8 @@ def case_section(case: dict, results: Path) -> str:
         ["input torques [N·m]", ", ".join(torques)],
         ["speed blocks [rpm]", "; ".join(_block_text(b) for b in blocks)],
         ["solver", f"{cfg['solver']['method']} ({cfg['solver'].get('reduction', 'modal')}), "
-                   f"{cfg['solver']['harmonics']} harmonics per mesh"],
+                   f"{cfg['solver']['harmonics']} harmonics per mesh, shaft orders (sidebands) "
+                   f"up to {cfg['solver'].get('shaft_harmonics', 3)}"],
         ["damping", ", ".join(f"{k} = {v}" for k, v in cfg["damping"].items())],
         ["config hash", case["hash"][:16]],
     ]
@@ -188,7 +189,8 @@ def case_section(case: dict, results: Path) -> str:
     for bearing in bearings:
         out.append(_safe(lambda b=bearing: _figure(_png(spectra_plots.spectrum_figure(
             last, ref, b, components=components)), f"Bearing {b}: magnitude and phase of the "
-            f"load lines at {ref:g} rpm, labelled in mesh orders")))
+            f"load lines at {ref:g} rpm, labelled in mesh orders (fe) and shaft orders "
+            "(f_shaft: sidebands)")))
     out.append("</div>")
     out.append(_safe(lambda: _figure(_png(spectra_plots.time_history_figure(
         last, ref, bearings=bearings[: min(4, len(bearings))], components=components)),

@@ -66,15 +66,19 @@ def check_convergence(system, meshes: Sequence[MeshExcitation], mesh_frequencies
                       basis: ModalBasis | None = None, factor: int = 2,
                       reference_basis: ModalBasis | str | None = "direct",
                       shaft_speeds: Mapping[str, np.ndarray] | None = None,
-                      tolerance: float = 1e-3) -> ConvergenceReport:
-    """Solve with N and ``factor``·N harmonics (and the basis against ``reference_basis``:
-    "direct" sparse solves, another :class:`ModalBasis`, or None to skip) at the speeds
+                      tolerance: float = 1e-3,
+                      shaft_harmonics: int | None = None) -> ConvergenceReport:
+    """Solve with N and ``factor``·N harmonics, and J and J + 2 shaft orders when
+    ``shaft_harmonics`` J is given (and the basis against ``reference_basis``: "direct"
+    sparse solves, another :class:`ModalBasis`, or None to skip) at the speeds
     ``mesh_frequencies`` [Hz]; relative tolerance ``tolerance`` [1]."""
     kw = dict(outputs=outputs, shaft_speeds=shaft_speeds, stability="none")
     base = solve_harmonic_balance(system, meshes, mesh_frequencies, harmonics=harmonics,
-                                  basis=basis, **kw)
-    fine = solve_harmonic_balance(system, meshes, mesh_frequencies,
-                                  harmonics=factor * harmonics, basis=basis, **kw)
+                                  basis=basis, shaft_harmonics=shaft_harmonics, **kw)
+    fine = solve_harmonic_balance(
+        system, meshes, mesh_frequencies, harmonics=factor * harmonics, basis=basis,
+        shaft_harmonics=None if shaft_harmonics is None else shaft_harmonics + 2, **kw)
+    kw["shaft_harmonics"] = shaft_harmonics
     dh = compare_responses(base, fine)
     db = {}
     if isinstance(reference_basis, str):

@@ -207,3 +207,19 @@ def test_two_meshes_with_a_shaft_dimension_against_base_frequency_hbm():
         assert keep.sum() > 20
         err = np.abs(r.dte[0, m, keep] - ref[m, n_line[keep]]) / big
         assert err.max() < 1e-5, err.max()
+
+
+def test_convergence_check_refines_the_shaft_orders():
+    """Convergence control: N → 2N and J → J + 2 on the pitch-error oscillator; J = 1 leaves
+    out the second-order sidebands (products of two 1/rev lines: 9e-5 of the largest line
+    moves), J = 3 against J = 5 moves 5e-9: tolerance 1e-6."""
+    from pipeline.dynamics import check_convergence
+
+    system, meshes = pitch_error_oscillator()
+    fe = np.array([0.9 / (2 * np.pi)])
+    out = [displacement_output("x", [0], 1)]
+    coarse = check_convergence(system, meshes, fe, out, harmonics=6, reference_basis=None,
+                               shaft_harmonics=1, tolerance=1e-6)
+    fine = check_convergence(system, meshes, fe, out, harmonics=6, reference_basis=None,
+                             shaft_harmonics=3, tolerance=1e-6)
+    assert not coarse.converged and fine.converged, (coarse.harmonics, fine.harmonics)
