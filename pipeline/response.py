@@ -11,7 +11,9 @@ is solved for its periodic steady state at every speed of the block by the solve
 - ``harmonic_balance`` (default): the harmonic balance reduced to the mesh deflections, on
   the modes of the mean system with a static residual correction (``solver.reduction:
   modal``) or with sparse solves of the full dynamic stiffness (``direct``, for strong
-  gyroscopic effects); a lattice p·fe₁ + q·fe₂ for two meshes, coincident lines summed;
+  gyroscopic effects); a lattice p·fe₁ + q·fe₂ for two meshes, coincident lines summed,
+  with shaft-order dimensions (sidebands n·fe ± j·f_shaft, |j| ≤ ``solver.shaft_harmonics``)
+  when the stiffness stage's lines cover a pinion revolution (:func:`revolution_lines`);
 - ``newmark``: the time-domain reference (average acceleration, rank-1 updates);
 - ``spectral_iteration``: the spectral iterative method with a fallback to the direct
   reduced solve where it diverges.
@@ -21,7 +23,8 @@ The drive train is rebuilt from the configuration with the model stage's mean st
 ``modal.max_frequency`` (default: 2 × ``solver.harmonics`` × the highest mesh frequency of
 the block, the rule of the research notes §2.3, with the static residual correction); the
 fluctuations k_m and the loaded STE δ_s,m are
-the stiffness stage's Fourier lines stored in the model file. Damping: the modal ratio
+the stiffness stage's Fourier lines stored in the model file, each pinion clocked by
+``meshes.<name>.clocking_deg`` (mesh phasing). Damping: the modal ratio
 ``damping.modal_ratio`` on the modes of the mean system added to the projected physical
 damping (Rayleigh, bearings, meshes). Gyroscopic terms act at each shaft's own speed. The
 static load F (input torque and output reaction) gives the mean (0 Hz) bearing loads.
