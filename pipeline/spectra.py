@@ -5,8 +5,9 @@ Input (one case, torque and speed block, design.md §4): coordinates ``speed`` [
 ``frequency`` (speed, line) [Hz], ``mesh_order`` (line, mesh) [1], optionally
 ``shaft_order`` (line, shaft) [1] (sidebands), ``mesh_frequency`` (speed, mesh) [Hz],
 the complex one-sided peak amplitudes ``bearing_load`` (speed, bearing, component, line)
-[N or N*m], ``dynamic_transmission_error`` (speed, mesh, line) [m], ``mesh_force`` (speed, mesh, line) [N], ``bearing_position`` (bearing, xyz) [m] and
-``stable`` (speed) int8.
+[N or N*m], ``dynamic_transmission_error`` (speed, mesh, line) [m], ``mesh_force``
+(speed, mesh, line) [N], ``bearing_position`` (bearing, xyz) [m] and ``stable`` (speed)
+int8.
 
 Conventions (stated once, used everywhere here and in :mod:`pipeline.export`):
 
