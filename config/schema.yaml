@@ -125,6 +125,11 @@ $defs:
         enum: [mesh_period, revolution]
         default: mesh_period
         description: "table: the pinion angles of the table cover one mesh period (360°/z₁) or one pinion revolution (360°)."
+      interpolation:
+        type: string
+        enum: [linear, spline]
+        default: linear
+        description: "table: interpolant in pinion angle, piecewise linear (never overshoots; a repeated angle is a jump) or a periodic cubic spline (smooth tables with few angles; rings at jumps)."
   micro_geometry:
     type: object
     additionalProperties: false

@@ -660,9 +660,9 @@ def _check_bevel_placement(cfg, name, g1, g2, mesh, case) -> None:
 ANALYTIC_KEYS = {"method", "modifications", "misalignment", "slices", "contact_model",
                  "coupling_length"}
 SYNTHETIC_KEYS = {"method", "mean_stiffness", "harmonics", "waveform"}
-TABLE_KEYS = {"method", "file", "angle_span"}
+TABLE_KEYS = {"method", "file", "angle_span", "interpolation"}
 #: keys the schema fills in with defaults whatever the method
-_DEFAULTED_KEYS = {"harmonics", "waveform", "angle_span"}
+_DEFAULTED_KEYS = {"harmonics", "waveform", "angle_span", "interpolation"}
 
 
 def _check_excitation(cfg, name: str, mesh: Mapping, base_dir: Path, case: str | None) -> None:
@@ -728,7 +728,8 @@ def _check_ste_settings(cfg: Mapping, base_dir: Path, case: str | None) -> None:
             driver = cfg["gears"][mesh["driver"]]
             try:
                 table = ste_table.read_ste_table(file_path, driver["teeth"],
-                                                 excitation.get("angle_span", "mesh_period"))
+                                                 excitation.get("angle_span", "mesh_period"),
+                                                 excitation.get("interpolation", "linear"))
             except ste_table.TableError as exc:
                 raise ConfigError(key, excitation["file"], str(exc), case) from exc
             for torque in cfg["operating"]["torques"]:

@@ -22,10 +22,12 @@ _WRITE = ("cli.py", "io.py", "canonical.py", "registry.py")
 #: stage depends on its excitation method's modules only: an edit to the analytic tooth
 #: contact model does not rerun synthetic or tabulated meshes.
 STAGE_MODULES: dict[str, tuple[str, ...]] = {
-    "ste:synthetic": ("ste.py", *_WRITE, "gears/geometry.py", "excitation/synthetic.py"),
-    "ste:table": ("ste.py", *_WRITE, "gears/geometry.py", "excitation/table.py"),
+    "ste:synthetic": ("ste.py", *_WRITE, "gears/geometry.py", "excitation/synthetic.py",
+                      "excitation/lines.py", "fourier.py"),
+    "ste:table": ("ste.py", *_WRITE, "gears/geometry.py", "excitation/table.py",
+                  "excitation/lines.py", "fourier.py"),
     "ste:analytic": ("ste.py", *_WRITE, "gears"),
-    "stiffness": ("stiffness.py", "fourier.py", *_WRITE),
+    "stiffness": ("stiffness.py", "fourier.py", "excitation/lines.py", *_WRITE),
     "model": ("model.py", "fem", "gears/geometry.py", "config.py", *_WRITE),
     "model_figure": ("plots/drivetrain.py", *_WRITE),
     "response": ("response.py", "model.py", "dynamics", "fem", "gears/geometry.py", "config.py",

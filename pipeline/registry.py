@@ -54,6 +54,13 @@ RESULTS: dict[str, ResultName] = {
         "N/m", "mesh stiffness line amplitude by mesh order (one-sided, peak)", True
     ),
     "mean_mesh_stiffness": ResultName("N/m", "mean mesh stiffness over the angle span"),
+    "fourier_convergence": ResultName(
+        "1", "convergence of the Fourier lines: largest change of a stored line between the "
+        "last two refinements, relative to the largest fluctuating line"
+    ),
+    "fourier_nodes_per_period": ResultName(
+        "1", "points per mesh period behind the Fourier lines (quadrature nodes or samples)"
+    ),
     "mesh_stiffness_peak_to_peak": ResultName("N/m", "peak-to-peak mesh stiffness"),
     "normal_load": ResultName("N", "transmitted load along the STE measuring direction"),
     "measuring_radius": ResultName(

@@ -16,6 +16,15 @@ period, for the excitation method of the mesh:
   and errors; helical slices; spiral bevel through the virtual cylindrical pair). With pitch
   errors or runout the signal covers one pinion revolution (z₁ mesh periods).
 
+For the ``table`` and ``synthetic`` methods, whose STE is a function of the angle (the
+table's interpolant, the closed-form signals), the stage also computes the Fourier lines of
+the stiffness of eq. 5 and of the loaded STE at T₁ from that function
+(:func:`pipeline.excitation.lines.mesh_lines`: quadrature between the interpolant's
+breakpoints, refined until converged), for mesh orders up to max(``points_per_period``/2, 64):
+the stored curves keep ``points_per_period`` angles, the lines do not depend on it. The
+stiffness stage uses these lines. The ``analytic`` model is too costly to resample: its lines
+are those of its samples (stiffness stage).
+
 Command line (what the Snakemake rule runs)::
 
     python -m pipeline.ste --slice JSON --code FINGERPRINT --output results/.../T955.nc
@@ -34,6 +43,7 @@ import xarray as xr
 
 from pipeline import registry
 from pipeline.cli import run_stage, stage_parser
+from pipeline.excitation import lines as excitation_lines
 from pipeline.excitation import synthetic
 from pipeline.excitation import table as ste_table
 from pipeline.gears import geometry
@@ -222,23 +232,38 @@ def compute_ste(piece: dict, table_path: str | None = None) -> xr.Dataset:
     method = excitation["method"]
     periods = 1
     extra, info = {}, {}
+    ste_at, kinks = None, ()
     if method == "analytic":
         angles, ste, periods, extra, info = analytic_ste(piece, geom, torques)
     elif method == "table":
         if table_path is None:
             raise ValueError("method table needs the table file path")
         span = excitation.get("angle_span", "mesh_period")
-        table = ste_table.read_ste_table(table_path, geom.driver_teeth, span)
+        table = ste_table.read_ste_table(table_path, geom.driver_teeth, span,
+                                         excitation.get("interpolation", "linear"))
         periods = geom.driver_teeth if span == "revolution" else 1
         angles = angle_grid(geom.driver_teeth, settings["points_per_period"], periods)
         ste = ste_table.interpolate_ste(table, torques, angles)
+
+        def ste_at(theta):
+            return ste_table.interpolate_ste(table, torques, theta)
+
+        kinks = ste_table.breakpoints(table)
     elif method == "synthetic":
         angles = angle_grid(geom.driver_teeth, settings["points_per_period"])
         ste = synthetic_ste(excitation, geom, torques, angles)
+
+        def ste_at(theta):
+            return synthetic_ste(excitation, geom, torques, theta)
     else:
         raise ValueError(f"excitation method {method!r} is not available in the ste stage")
     LOG.info("mesh %s: method %s, driver torque %.6g N*m, %d angles over %d mesh period(s)",
              piece["mesh"], method, piece["driver_torque"], angles.size, periods)
+    attrs = {}
+    if ste_at is not None:
+        line_vars, attrs = definition_lines(piece["mesh"], ste_at, torques, geom, kinks,
+                                            settings["points_per_period"], periods)
+        extra.update(line_vars)
     ds = xr.Dataset(
         {
             "ste": (("driver_torque", "pinion_angle"), ste, registry.attrs("ste")),
@@ -256,9 +281,48 @@ def compute_ste(piece: dict, table_path: str | None = None) -> xr.Dataset:
             "pinion_angle": ("pinion_angle", angles, registry.attrs("pinion_angle")),
         },
         attrs={"mesh": piece["mesh"], "excitation_method": method, "gear_kind": geom.kind,
-               "mesh_periods": periods, **info},
+               "mesh_periods": periods, **attrs, **info},
     )
     return ds
+
+
+def definition_lines(mesh: str, ste_at, torques, geom: MeshGeometry, kinks,
+                     points_per_period: int, periods: int):
+    """Lines of k (eq. 5) and of the STE at T₁ from the excitation's own STE function, as
+    dataset variables on an ``order`` coordinate, and the file attributes saying how.
+
+    Logs the convergence figure; warns when the quadrature stopped at its node limit.
+    """
+    span = 2.0 * np.pi * periods / geom.driver_teeth
+    count = excitation_lines.line_count(points_per_period, periods)
+    result = excitation_lines.mesh_lines(ste_at, torques, geom.measuring_radius, kinks, span,
+                                         count)
+    per_period = result.nodes / periods
+    if result.converged:
+        LOG.info("mesh %s: Fourier lines of the interpolant up to mesh order %g converged to "
+                 "%.2g of the largest fluctuating line (%d quadrature nodes per mesh period)",
+                 mesh, (count - 1) / periods, result.convergence, per_period)
+    else:
+        LOG.warning("mesh %s: Fourier lines of the interpolant changed by %.2g of the largest "
+                    "fluctuating line at the quadrature's node limit (%d nodes per mesh "
+                    "period); tolerance %.1g", mesh, result.convergence, per_period,
+                    excitation_lines.LINE_TOLERANCE)
+    orders = np.arange(count) / periods
+    variables = {
+        "mesh_stiffness_harmonic": ("order", result.amplitudes[0],
+                                    registry.attrs("mesh_stiffness_harmonic")),
+        "ste_harmonic": ("order", result.amplitudes[1], registry.attrs("ste_harmonic")),
+        "fourier_convergence": ((), result.convergence, registry.attrs("fourier_convergence")),
+        "fourier_nodes_per_period": ((), float(per_period),
+                                     registry.attrs("fourier_nodes_per_period")),
+        "order": ("order", orders, registry.attrs("order")),
+    }
+    return variables, {"fourier_method": FOURIER_FROM_DEFINITION}
+
+
+#: ``fourier_method`` attribute of lines computed from the excitation's STE function.
+FOURIER_FROM_DEFINITION = ("quadrature of the excitation's STE function between its "
+                           "breakpoints, refined until converged")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -10,6 +10,15 @@ for bevel pairs). The stage also keeps the loaded STE at T₁, and expresses bot
 series in mesh order (:mod:`pipeline.fourier`) so that speed enters only at the response
 stage: at input speed N the mesh frequency is fe = z₁ N₁ / 60 with N₁ the driver's speed.
 
+The lines are those the ste stage computed from the excitation's own STE function when it
+wrote them (tables and synthetic signals: the lines of the interpolant, independent of
+``ste.points_per_period``), else the DFT of the samples (analytic model). The file says how
+converged they are: ``fourier_convergence`` (largest change of a stored line between two
+refinements of the quadrature, or between the DFT of all samples and of every second one,
+relative to the largest fluctuating line), ``fourier_nodes_per_period`` and the attribute
+``fourier_method``. The mean stiffness and STE are the lines of order 0, so that the mean
+system of the model stage and the lines of the response agree.
+
 Command line::
 
     python -m pipeline.stiffness --ste results/.../ste/spur/T955.nc --slice JSON
@@ -26,32 +35,43 @@ import xarray as xr
 
 from pipeline import registry
 from pipeline.cli import run_stage, stage_parser
-from pipeline.fourier import line_amplitudes
+from pipeline.excitation.lines import central_difference_stiffness
+from pipeline.fourier import line_amplitudes, sampled_line_convergence
 from pipeline.io import read_dataset
 
 LOG = logging.getLogger("pipeline.stiffness")
+
+__all__ = ["StiffnessError", "central_difference_stiffness", "compute_stiffness",
+           "fourier_lines"]
+
+#: ``fourier_method`` attribute of lines from the DFT of the stored samples.
+FOURIER_FROM_SAMPLES = "DFT of the samples; convergence from the DFT of every second sample"
+#: A sampled-line convergence figure above this is warned about.
+SAMPLED_WARNING = 1e-3
 
 
 class StiffnessError(ValueError):
     """The STE does not give a positive mesh stiffness (numerical or physical trouble)."""
 
 
-def central_difference_stiffness(torques, ste, radius):
-    """Mesh stiffness [N/m] by the central difference of eq. 5.
-
-    Parameters
-    ----------
-    torques : array (3,), N·m
-        Driver torques T − ΔT, T, T + ΔT.
-    ste : array (3, n), m
-        Loaded STE at those torques.
-    radius : float, m
-        r_b1 (cylindrical) or rm₁ (bevel).
-    """
-    torques = np.asarray(torques, dtype=float)
-    ste = np.asarray(ste, dtype=float)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return (torques[2] - torques[0]) / (radius * (ste[2] - ste[0]))
+def fourier_lines(ste_ds: xr.Dataset, stiffness, loaded):
+    """Orders, stiffness and STE lines, convergence figure, points per mesh period and method
+    of a ste-stage result (module docstring)."""
+    periods = int(ste_ds.attrs.get("mesh_periods", 1))
+    if "mesh_stiffness_harmonic" in ste_ds:
+        return (ste_ds["order"].values, ste_ds["mesh_stiffness_harmonic"].values,
+                ste_ds["ste_harmonic"].values, float(ste_ds["fourier_convergence"]),
+                float(ste_ds["fourier_nodes_per_period"]), ste_ds.attrs["fourier_method"])
+    orders, k_lines = line_amplitudes(stiffness, periods)
+    _, ste_lines = line_amplitudes(loaded, periods)
+    figure = sampled_line_convergence(np.stack([stiffness, loaded]))
+    if not figure <= SAMPLED_WARNING:
+        LOG.warning("mesh %s: the DFT lines of %d samples per mesh period differ from those of "
+                    "every second sample by %.2g of the largest fluctuating line: raise "
+                    "ste.points_per_period", ste_ds.attrs.get("mesh"),
+                    stiffness.size // periods, figure)
+    return (orders, k_lines, ste_lines, figure, float(stiffness.size / periods),
+            FOURIER_FROM_SAMPLES)
 
 
 def compute_stiffness(ste_ds: xr.Dataset) -> xr.Dataset:
@@ -75,16 +95,18 @@ def compute_stiffness(ste_ds: xr.Dataset) -> xr.Dataset:
             f"data or ste.relative_torque_step"
         )
     loaded = ste[1]
-    periods = int(ste_ds.attrs.get("mesh_periods", 1))
-    orders, k_lines = line_amplitudes(stiffness, periods)
-    _, ste_lines = line_amplitudes(loaded, periods)
-    LOG.info("mesh %s: mean stiffness %.6g N/m, peak-to-peak %.4g N/m, mean STE %.6g m",
-             ste_ds.attrs.get("mesh"), stiffness.mean(), np.ptp(stiffness), loaded.mean())
+    orders, k_lines, ste_lines, figure, nodes, method = fourier_lines(ste_ds, stiffness, loaded)
+    LOG.info("mesh %s: mean stiffness %.6g N/m, peak-to-peak %.4g N/m, mean STE %.6g m; "
+             "Fourier lines to mesh order %g, convergence %.2g (%s, %g points per mesh period)",
+             ste_ds.attrs.get("mesh"), k_lines[0].real, np.ptp(stiffness), ste_lines[0].real,
+             orders[-1], figure, method, nodes)
     scalar = {
-        "mean_mesh_stiffness": float(stiffness.mean()),
+        "mean_mesh_stiffness": float(k_lines[0].real),
         "mesh_stiffness_peak_to_peak": float(np.ptp(stiffness)),
-        "mean_ste": float(loaded.mean()),
+        "mean_ste": float(ste_lines[0].real),
         "ste_peak_to_peak": float(np.ptp(loaded)),
+        "fourier_convergence": figure,
+        "fourier_nodes_per_period": nodes,
     }
     data = {
         "mesh_stiffness": ("pinion_angle", stiffness, registry.attrs("mesh_stiffness")),
@@ -110,8 +132,9 @@ def compute_stiffness(ste_ds: xr.Dataset) -> xr.Dataset:
             "order": ("order", orders, registry.attrs("order")),
             "driver_torque": ((), float(torques[1]), registry.attrs("driver_torque")),
         },
-        attrs={key: ste_ds.attrs[key] for key in ("mesh", "excitation_method", "gear_kind",
-                                                   "mesh_periods") if key in ste_ds.attrs},
+        attrs={**{key: ste_ds.attrs[key] for key in ("mesh", "excitation_method", "gear_kind",
+                                                     "mesh_periods") if key in ste_ds.attrs},
+               "fourier_method": method},
     )
     return ds
 
