@@ -128,8 +128,8 @@ $defs:
       interpolation:
         type: string
         enum: [linear, spline]
-        default: linear
-        description: "table: interpolant in pinion angle, piecewise linear (never overshoots; a repeated angle is a jump) or a periodic cubic spline (smooth tables with few angles; rings at jumps)."
+        default: spline
+        description: "table: interpolant in pinion angle, cubic spline (periodic, cut at jumps; O(h⁴), rings next to a step between two rows) or piecewise linear (never overshoots; O(h²)). A jump is two rows at one angle, the value before it first."
   micro_geometry:
     type: object
     additionalProperties: false

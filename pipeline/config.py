@@ -729,7 +729,7 @@ def _check_ste_settings(cfg: Mapping, base_dir: Path, case: str | None) -> None:
             try:
                 table = ste_table.read_ste_table(file_path, driver["teeth"],
                                                  excitation.get("angle_span", "mesh_period"),
-                                                 excitation.get("interpolation", "linear"))
+                                                 excitation.get("interpolation", "spline"))
             except ste_table.TableError as exc:
                 raise ConfigError(key, excitation["file"], str(exc), case) from exc
             for torque in cfg["operating"]["torques"]:

@@ -240,7 +240,7 @@ def compute_ste(piece: dict, table_path: str | None = None) -> xr.Dataset:
             raise ValueError("method table needs the table file path")
         span = excitation.get("angle_span", "mesh_period")
         table = ste_table.read_ste_table(table_path, geom.driver_teeth, span,
-                                         excitation.get("interpolation", "linear"))
+                                         excitation.get("interpolation", "spline"))
         periods = geom.driver_teeth if span == "revolution" else 1
         angles = angle_grid(geom.driver_teeth, settings["points_per_period"], periods)
         ste = ste_table.interpolate_ste(table, torques, angles)

@@ -58,6 +58,30 @@ def test_synthetic_harmonics_match_configured_amplitudes(study):
         assert abs(complex(lines.sel(order=h["order"])) - expected) < 1e-9 * k_mean
     others = [o for o in lines["order"].values if o not in (0, 1, 2, 3)]
     assert np.abs(lines.sel(order=others).values).max() < 1e-9 * k_mean
+    assert float(result["fourier_convergence"]) < 1e-9
+    assert result.attrs["fourier_method"].startswith("quadrature")
+
+
+def test_synthetic_ste_lines_do_not_depend_on_the_grid(study):
+    """Closed form: with k = k̄ (1 + a sin(φ + φ₁)), 1/(1 + a cos ψ) = (1 + 2 Σ rⁿ cos nψ)/√(1 − a²),
+    r = (√(1 − a²) − 1)/a (Gradshteyn & Ryzhik 1.447), so the STE δ = W/k has the lines
+    X_n = (W/k̄) 2 rⁿ e^{in(φ₁ − π/2)} / √(1 − a²): mesh orders 0–40 to 1e-9 of the largest
+    line from 16 points per mesh period (their DFT would hold 8 orders, aliased by rⁿ⁻¹⁶)."""
+    c = study.case("optimal")
+    piece = cfg.ste_slice(c, "spur", c.torque_labels[0])
+    a, phi, k_mean = 0.6, math.radians(30.0), 5e8
+    piece["mesh_config"]["excitation"] = {
+        "method": "synthetic", "mean_stiffness": k_mean, "waveform": "sine",
+        "harmonics": [{"order": 1, "amplitude": a, "phase_deg": 30.0}]}
+    piece["ste_settings"]["points_per_period"] = 16
+    result = compute_stiffness(compute_ste(piece))
+    load = float(result["normal_load"])
+    n = np.arange(41)
+    r = (math.sqrt(1 - a * a) - 1) / a
+    expected = load / k_mean * np.where(n > 0, 2.0, 1.0) * r**n * np.exp(1j * n * (phi - np.pi / 2))
+    expected /= math.sqrt(1 - a * a)
+    lines = result["ste_harmonic"].values[:41]
+    assert np.abs(lines - expected).max() < 1e-9 * abs(expected[1])
 
 
 def test_fourier_series_reproduces_signal():

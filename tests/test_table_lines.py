@@ -73,14 +73,18 @@ def _square_lines(low, high, orders):
             * np.sin(np.pi * n * DUTY) / (np.pi * n))
 
 
+@pytest.mark.parametrize("interpolation", ["spline", "linear"])
 @pytest.mark.parametrize("points_per_period", [16, 128, 1000])
-def test_square_wave_table_lines_match_closed_form(tmp_path, piece, points_per_period):
+def test_square_wave_table_lines_match_closed_form(tmp_path, piece, points_per_period,
+                                                   interpolation):
     """Closed form (Fourier series of a rectangular pulse train, derivation in _square_lines):
     lines 1–40 of the stiffness and of the loaded STE of a square-wave stiffness table (1,000
     angles per mesh period and two jumps, linear-mesh STE) to 1e-6 relative each, and the
-    mean to 1e-9, whatever ste.points_per_period (16 samples would alias them by tens of %)."""
+    mean to 1e-9, whatever ste.points_per_period (16 samples would alias them by tens of %)
+    and with either interpolant (both hold marked jumps exactly)."""
     _square_table(tmp_path / "t.csv", piece)
-    result = compute_stiffness(compute_ste(_table_piece(piece, points_per_period),
+    result = compute_stiffness(compute_ste(_table_piece(piece, points_per_period,
+                                                        interpolation),
                                            str(tmp_path / "t.csv")))
     orders = result["order"].values
     assert orders[-1] >= 64 and result["pinion_angle"].size == points_per_period
@@ -148,7 +152,7 @@ def test_linear_interpolant_lines_match_closed_form_and_quadpack(tmp_path):
     Both references use the table's rows, not the package's interpolation."""
     teeth, radius = 23, 0.05
     _ramp_table(tmp_path / "r.csv", teeth)
-    table = read_ste_table(tmp_path / "r.csv", teeth)
+    table = read_ste_table(tmp_path / "r.csv", teeth, interpolation="linear")
     span = table.span
     torques = np.array([800.0, 1000.0, 1200.0])
 

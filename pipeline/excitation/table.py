@@ -17,22 +17,26 @@ at every angle (a positive stiffness). Between torque levels the STE is interpol
 monotone piecewise-cubic Hermite interpolant (PCHIP; linear for two levels, exact for an STE
 linear in torque). There is no extrapolation.
 
-In angle, each level is interpolated periodically (``excitation.interpolation``):
+In angle, each level is interpolated periodically (``excitation.interpolation``). A **jump**
+(a tooth pair entering or leaving contact in a potential-energy stiffness model) is written
+as two rows at the same angle, the value before the jump first; a closing row at the period
+end whose value differs from the first row's is the value just before a jump at the period
+start. Both interpolants hold such jumps exactly:
 
-- ``linear`` (default): piecewise linear between the table angles. A **jump** (a tooth pair
-  entering or leaving contact in a potential-energy stiffness model) is written as two rows
-  at the same angle, the value before the jump first; a closing row at the period end
-  whose value differs from the first row's is the value just before a jump at the period
-  start. Linear interpolation never overshoots: since the STE of every level is piecewise
-  linear on the union of the table angles, STE growing with torque at those angles (checked,
-  both sides of every jump) means it grows everywhere, and with PCHIP (monotone) between
-  levels the stiffness of eq. 5 is positive at every angle. Its cost on a smooth table is the
-  O(h²) interpolation error: the line of order n of a smooth STE sampled at N angles per
-  mesh period is attenuated by about (π n / N)² / 3 (0.6 % for n = 1, N = 24).
-- ``spline``: a periodic cubic spline, O(h⁴) accurate on a smooth table with few angles, but it
-  rings next to a jump (overshoot of about 10 % of the jump, decaying by 2 − √3 per table
-  step), which invents stiffness peaks and can make the stiffness negative between table
-  angles; tables with jumps (repeated angles) are refused with it.
+- ``spline`` (default): a periodic cubic spline, or with jumps a not-a-knot cubic spline on
+  each arc between them. O(h⁴): on a smooth table of 24 angles per mesh period, lines 1–4 of
+  the stiffness within 0.003–0.2 % (``benchmarks/bench_table_lines.py``). Next to a step
+  between two rows (a jump the table does not mark) it rings: overshoot of the stiffness
+  curve by 4–9 % of the step, decaying by 2 − √3 per row, which the stored k(θ) and its
+  peak-to-peak value show; the lines are not hurt by it (within 0.03 % of the linear
+  interpolant's on lines 1–4 of a 1,000-row table, and closer to the continuous stiffness at
+  40–300 rows). The torque check below is made at the rows and midway between them.
+- ``linear``: piecewise linear. It never overshoots: the STE of every level is piecewise
+  linear on the union of the table angles, so STE growing with torque at those angles
+  (checked, both sides of every jump) means it grows everywhere, and with PCHIP (monotone)
+  between levels the stiffness of eq. 5 is positive at every angle. Its cost is the O(h²)
+  interpolation error: line n of a smooth STE sampled at N angles per mesh period is
+  attenuated by about (π n / N)² / 3 (lines 1–4 off by 0.6–9 % at N = 24, 0.2–2 % at 48).
 
 :func:`breakpoints` gives the angles where the interpolant may kink or jump, so that
 :func:`pipeline.fourier.piecewise_lines` integrates it exactly segment by segment.
@@ -83,7 +87,7 @@ class SteTable:
     ste: tuple
     span: float
     closing: tuple = ()
-    interpolation: str = "linear"
+    interpolation: str = "spline"
 
 
 def table_span(pinion_teeth: int, angle_span: str) -> float:
@@ -96,7 +100,7 @@ def table_span(pinion_teeth: int, angle_span: str) -> float:
 
 
 def read_ste_table(path: str | Path, pinion_teeth: int, angle_span: str = "mesh_period",
-                   interpolation: str = "linear"):
+                   interpolation: str = "spline"):
     """Read and check an STE table (format in the module docstring).
 
     Parameters
@@ -141,7 +145,7 @@ def read_ste_table(path: str | Path, pinion_teeth: int, angle_span: str = "mesh_
     for i, level in enumerate(levels):
         block = rows[bounds[i]:bounds[i + 1]]
         theta = np.radians(block[:, 1])
-        theta, ste, last = _check_level(theta, block[:, 2], span, level, interpolation)
+        theta, ste, last = _check_level(theta, block[:, 2], span, level)
         angles.append(theta)
         stes.append(ste)
         closing.append(last)
@@ -176,16 +180,12 @@ def _read_rows(path: Path) -> np.ndarray:
     return np.asarray(data)
 
 
-def _check_level(theta, ste, span, level, interpolation="linear"):
+def _check_level(theta, ste, span, level):
     """Checked angles, STE and the value just before the period end of one level."""
     steps = np.diff(theta)
     if np.any(steps < 0):
         raise TableError(f"torque level {level:g} N·m: pinion angles must increase")
     repeated = steps == 0
-    if np.any(repeated) and interpolation != "linear":
-        where = np.degrees(theta[1:][repeated][0])
-        raise TableError(f"torque level {level:g} N·m: repeated angle {where:.6g} deg (a jump) "
-                         f"needs excitation.interpolation: linear (a spline rings at a jump)")
     if np.any(repeated[1:] & repeated[:-1]):
         where = np.degrees(theta[2:][repeated[1:] & repeated[:-1]][0])
         raise TableError(f"torque level {level:g} N·m: angle {where:.6g} deg appears more than "
@@ -196,7 +196,7 @@ def _check_level(theta, ste, span, level, interpolation="linear"):
     last = float(ste[0])
     if theta.size >= 2 and abs(theta[-1] - (theta[0] + span)) < 1e-9 * span:
         # the closing point of the period: the value just before the period end
-        last = float(ste[-1]) if interpolation == "linear" else last
+        last = float(ste[-1])
         theta, ste = theta[:-1], ste[:-1]
     if np.unique(theta).size < 4:
         raise TableError(f"torque level {level:g} N·m: needs at least 4 angles per period")
@@ -210,12 +210,6 @@ def _check_level(theta, ste, span, level, interpolation="linear"):
             f"the angles must cover the whole period of {np.degrees(span):.6g} deg"
         )
     return theta, ste, last
-
-
-def _periodic_spline(theta, ste, span):
-    x = np.concatenate([theta, [theta[0] + span]])
-    y = np.concatenate([ste, [ste[0]]])
-    return CubicSpline(x, y, bc_type="periodic")
 
 
 def _periodic_linear(theta, ste, closing, span, angles, side="right"):
@@ -232,12 +226,52 @@ def _periodic_linear(theta, ste, closing, span, angles, side="right"):
     return y[index] + weight * (y[index + 1] - y[index])
 
 
+def _spline_arcs(theta, ste, closing, span):
+    """Cubic splines between the jumps of one level: (start angle of the period seen from the
+    first jump, start angles of the arcs, their not-a-knot splines); a single periodic
+    spline when the level has no jump."""
+    x = np.concatenate([theta, [theta[0] + span]])
+    y = np.concatenate([ste, [closing]])
+    jump = np.flatnonzero((np.diff(x) == 0) & (np.diff(y) != 0))
+    if jump.size == 0 and closing == ste[0]:
+        keep = np.append(np.diff(x) > 0, True)  # a repeated row of one value is no jump
+        return x[0], np.array([x[0]]), [CubicSpline(x[keep], y[keep], bc_type="periodic")]
+    # two periods unrolled, the closing value at θ₀ + S as the left limit of the second
+    length = x.size
+    x2 = np.concatenate([x, x[:-1] + span, [x[0] + 2 * span]])
+    y2 = np.concatenate([y, y[:-1], [closing]])
+    first = int(jump[0]) if jump.size else length - 1  # a jump at the period start
+    x_r, y_r = x2[first + 1:first + length + 1], y2[first + 1:first + length + 1]
+    cuts = np.flatnonzero(np.diff(x_r) == 0) + 1
+    starts, splines = [], []
+    for xs, ys in zip(np.split(x_r, cuts), np.split(y_r, cuts), strict=True):
+        keep = np.append(np.diff(xs) > 0, True)
+        if keep.sum() < 2:
+            continue
+        starts.append(xs[0])
+        splines.append(CubicSpline(xs[keep], ys[keep]))  # not-a-knot; 2 or 3 rows: line, parabola
+    return x_r[0], np.array(starts), splines
+
+
+def _spline_at(theta, ste, closing, span, angles, side="right"):
+    """The spline interpolant of one level (cut at its jumps) at ``angles`` [rad]."""
+    origin, starts, splines = _spline_arcs(theta, ste, closing, span)
+    reduced = origin + np.mod(np.asarray(angles, dtype=float) - origin, span)
+    if side == "left":  # the period start seen from the left is the period end
+        reduced = np.where(reduced == origin, origin + span, reduced)
+    arc = np.clip(np.searchsorted(starts, reduced, side=side) - 1, 0, len(splines) - 1)
+    out = np.empty(reduced.shape)
+    for j, spline in enumerate(splines):
+        out[arc == j] = spline(reduced[arc == j])
+    return out
+
+
 def _level_at(table: SteTable, i: int, angles, side="right") -> np.ndarray:
     theta0 = table.angles[i][0]
-    reduced = theta0 + np.mod(np.asarray(angles, dtype=float) - theta0, table.span)
-    if table.interpolation == "spline":
-        return _periodic_spline(table.angles[i], table.ste[i], table.span)(reduced)
     closing = table.closing[i] if table.closing else table.ste[i][0]
+    if table.interpolation == "spline":
+        return _spline_at(table.angles[i], table.ste[i], closing, table.span, angles, side)
+    reduced = theta0 + np.mod(np.asarray(angles, dtype=float) - theta0, table.span)
     if side == "left":  # the period start seen from the left is the period end
         reduced = np.where(reduced == theta0, theta0 + table.span, reduced)
     return _periodic_linear(table.angles[i], table.ste[i], closing, table.span, reduced, side)
@@ -260,6 +294,9 @@ def breakpoints(table: SteTable) -> np.ndarray:
 
 def _check_monotonic_in_torque(table: SteTable) -> None:
     grid = np.unique(np.concatenate(table.angles))
+    if table.interpolation == "spline":  # a spline may ring between the rows: midpoints too
+        ends = np.append(grid[1:], grid[0] + table.span)
+        grid = np.unique(np.concatenate([grid, 0.5 * (grid + ends)]))
     # both sides of every table angle: on a linear interpolant that proves it everywhere
     values = np.concatenate([_at_angles(table, grid, "right"), _at_angles(table, grid, "left")],
                             axis=1)
