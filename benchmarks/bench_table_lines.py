@@ -5,15 +5,15 @@ Run: ``python benchmarks/bench_table_lines.py``. A potential-energy-like mesh st
 (single and double tooth contact, contact ratio 1.6, parabolic variation within each zone,
 jumps where a pair enters or leaves) is tabulated at 1,000 angles per mesh period as a
 linear-mesh STE table (STE = T/(r k), three torque levels, no repeated angles: each jump
-falls between two rows). Prints, for mesh orders 1–4, the error of the stiffness lines
-relative to the exact lines of the continuous stiffness (quadrature with the true jump
-angles as breakpoints):
+falls between two rows). Prints, for mesh orders 1–4, the error of the stiffness lines:
 
 - ``spline/DFT N``: the former way, the periodic spline sampled at N points per period and
-  its DFT (N = ``ste.points_per_period``);
+  its DFT (N = ``ste.points_per_period``), against the spline's exact lines;
 - ``linear/exact`` and ``spline/exact``: the lines of each interpolant by
-  :func:`pipeline.fourier.piecewise_lines` (what the ste stage stores, for any N), with the
-  convergence figure and the nodes per period it used, and the seconds it took.
+  :func:`pipeline.fourier.piecewise_lines` (what the ste stage stores, for any N), against
+  the exact lines of the continuous stiffness (quadrature with the true jump angles as
+  breakpoints): the table's own resolution limit, with the convergence figure, the nodes
+  per period and the seconds.
 
 Then the price of each interpolant on a smooth table with few angles (k = k̄(1 + 0.1 sin φ +
 0.05 sin 2φ + 0.03 sin 3φ + 0.02 sin 4φ), 24 and 48 angles per period): the error of the
@@ -65,15 +65,21 @@ def main() -> None:
         write_table(path)
         tables = {kind: read_ste_table(path, TEETH, interpolation=kind)
                   for kind in ("linear", "spline")}
+    spline_lines = piecewise_lines(
+        lambda t: central_difference_stiffness(TORQUES, interpolate_ste(tables["spline"],
+                                                                        TORQUES, t),
+                                               RADIUS)[None],
+        breakpoints(tables["spline"]), SPAN, 5).amplitudes[0]
     print(f"potential-energy-like table, {POINTS} angles per mesh period; error of the "
-          "stiffness lines against the continuous stiffness, %")
+          "stiffness lines, %, against the spline interpolant's exact lines (former way) and "
+          "against the continuous stiffness (the table's own resolution)")
     print(f"{'method':>16} " + " ".join(f"{'order ' + str(n):>9}" for n in range(1, 5))
           + "   convergence  nodes/period  seconds")
     for n_points in (128, 256, 1024, 4096):
         angles = np.arange(n_points) * SPAN / n_points
         ste = interpolate_ste(tables["spline"], TORQUES, angles)
         _, lines = line_amplitudes(central_difference_stiffness(TORQUES, ste, RADIUS))
-        error = np.abs(lines[1:5] / exact[1:5] - 1) * 100
+        error = np.abs(lines[1:5] / spline_lines[1:5] - 1) * 100
         print(f"{'spline/DFT ' + str(n_points):>16} " + " ".join(f"{e:9.4f}" for e in error))
     for kind, table in tables.items():
         started = time.perf_counter()
@@ -84,7 +90,8 @@ def main() -> None:
         seconds = time.perf_counter() - started
         error = np.abs(result.amplitudes[0, 1:5] / exact[1:5] - 1) * 100
         print(f"{kind + '/exact':>16} " + " ".join(f"{e:9.4f}" for e in error)
-              + f"   {result.convergence:11.2e}  {result.nodes:12d}  {seconds:7.3f}")
+              + f"   {result.convergence:11.2e}  {result.nodes:12d}  {seconds:7.3f}"
+              + "  (against the continuous stiffness)")
     print("smooth table with few angles: error of the interpolant's stiffness lines, %")
     for points in (24, 48):
         angles = np.arange(points) * SPAN / points
