@@ -191,10 +191,11 @@ def _fluctuation_scale(lines) -> np.ndarray:
 
 def sampled_line_convergence(signals) -> float:
     """Convergence figure [1] of the DFT lines of samples: the largest difference between the
-    lines of all N samples and of every second one, over the lines n < N/4 that both
-    resolve, relative to the largest fluctuating line of each signal (an estimate of the
-    error of the N/2-sample lines, so an upper estimate for the N-sample ones). NaN for an
-    odd N or N < 8.
+    lines of all N samples and of every second one, over the lines n < N/8 (those the half
+    grid samples at least four times per cycle), relative to the largest fluctuating line of
+    each signal. It estimates the error of the N/2-sample lines, so it is an upper estimate
+    for the N-sample ones (aliasing falls like 1/N for jumps, 1/N² for kinks). NaN for an odd
+    N or N < 16.
 
     Parameters
     ----------
@@ -203,10 +204,10 @@ def sampled_line_convergence(signals) -> float:
     """
     signals = np.atleast_2d(np.asarray(signals, dtype=float))
     n = signals.shape[-1]
-    if n % 2 or n < 8:
+    if n % 2 or n < 16:
         return float("nan")
     _, full = line_amplitudes(signals)
     _, half = line_amplitudes(signals[:, ::2])
-    top = n // 4
+    top = n // 8
     change = np.abs(full[:, :top] - half[:, :top]).max(axis=1)
     return float(np.max(change / _fluctuation_scale(full)))

@@ -14,10 +14,11 @@ The lines are those the ste stage computed from the excitation's own STE functio
 wrote them (tables and synthetic signals: the lines of the interpolant, independent of
 ``ste.points_per_period``), else the DFT of the samples (analytic model). The file says how
 converged they are: ``fourier_convergence`` (largest change of a stored line between two
-refinements of the quadrature, or between the DFT of all samples and of every second one,
-relative to the largest fluctuating line), ``fourier_nodes_per_period`` and the attribute
-``fourier_method``. The mean stiffness and STE are the lines of order 0, so that the mean
-system of the model stage and the lines of the response agree.
+refinements of the quadrature, or between the DFT of all samples and of every second one
+over the orders below N/8, relative to the largest fluctuating line),
+``fourier_nodes_per_period`` and the attribute ``fourier_method``. The mean stiffness and
+STE are the lines of order 0, so that the mean system of the model stage and the lines of
+the response agree.
 
 Command line::
 
@@ -47,7 +48,7 @@ __all__ = ["StiffnessError", "central_difference_stiffness", "compute_stiffness"
 #: ``fourier_method`` attribute of lines from the DFT of the stored samples.
 FOURIER_FROM_SAMPLES = "DFT of the samples; convergence from the DFT of every second sample"
 #: A sampled-line convergence figure above this is warned about.
-SAMPLED_WARNING = 1e-3
+SAMPLED_WARNING = 1e-2
 
 
 class StiffnessError(ValueError):
