@@ -299,11 +299,11 @@ def definition_lines(mesh: str, ste_at, torques, geom: MeshGeometry, kinks,
                                          count)
     per_period = result.nodes / periods
     if result.converged:
-        LOG.info("mesh %s: Fourier lines of the interpolant up to mesh order %g converged to "
+        LOG.info("mesh %s: Fourier lines of the excitation up to mesh order %g converged to "
                  "%.2g of the largest fluctuating line (%d quadrature nodes per mesh period)",
                  mesh, (count - 1) / periods, result.convergence, per_period)
     else:
-        LOG.warning("mesh %s: Fourier lines of the interpolant changed by %.2g of the largest "
+        LOG.warning("mesh %s: Fourier lines of the excitation changed by %.2g of the largest "
                     "fluctuating line at the quadrature's node limit (%d nodes per mesh "
                     "period); tolerance %.1g", mesh, result.convergence, per_period,
                     excitation_lines.LINE_TOLERANCE)

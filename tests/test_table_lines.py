@@ -12,6 +12,7 @@ import xarray as xr
 from scipy.integrate import quad
 
 from pipeline import config as cfg
+from pipeline.excitation.lines import ExcitationLineError, mesh_lines
 from pipeline.excitation.table import breakpoints, interpolate_ste, read_ste_table
 from pipeline.fourier import piecewise_lines, sampled_line_convergence
 from pipeline.ste import compute_ste, mesh_geometry
@@ -221,3 +222,50 @@ def test_unconverged_quadrature_is_flagged():
 
     lines = piecewise_lines(evaluate, [], 2 * np.pi, 9, tolerance=1e-12, max_nodes=200)
     assert not lines.converged and lines.convergence > 1e-12
+
+
+def test_revolution_table_gives_the_mesh_period_lines(tmp_path, piece):
+    """Second computation: a square-wave table over one pinion revolution (the mesh-period
+    pattern repeated z₁ times, 40 rows per period) has the closed-form lines at whole mesh
+    orders and nothing (1e-9 of the largest line) at the shaft orders between them."""
+    geom = mesh_geometry(piece)
+    z1 = geom.driver_teeth
+    span = 2 * np.pi / z1
+    radius = geom.measuring_radius
+    rows = ["torque_Nm,pinion_angle_deg,ste_m"]
+    for torque in piece["driver_torque"] * np.array([0.9, 1.0, 1.1]):
+        entries = []
+        for p in range(z1):
+            base = p * span
+            entries += [(base + a, torque / (radius * _square(a, span)))
+                        for a in np.arange(40) * span / 40]
+            for frac, before, after in ((START, K1, K2), (START + DUTY, K2, K1)):
+                entries += [(base + frac * span, torque / (radius * before)),
+                            (base + frac * span, torque / (radius * after))]
+        entries.sort(key=lambda e: e[0])
+        rows += [f"{torque:.17g},{math.degrees(a):.17g},{s:.17g}" for a, s in entries]
+    (tmp_path / "t.csv").write_text("\n".join(rows) + "\n", encoding="utf-8")
+    table_piece = _table_piece(piece, 16)
+    table_piece["mesh_config"]["excitation"]["angle_span"] = "revolution"
+    result = compute_stiffness(compute_ste(table_piece, str(tmp_path / "t.csv")))
+    lines = result["mesh_stiffness_harmonic"]
+    orders = lines["order"].values
+    assert result.attrs["mesh_periods"] == z1 and orders[1] == pytest.approx(1 / z1)
+    n = np.arange(1, 41)
+    np.testing.assert_allclose(lines.sel(order=n.astype(float)).values,
+                               _square_lines(K1, K2, n), rtol=1e-6)
+    shaft = ~np.isclose(orders, np.round(orders))
+    assert np.abs(lines.values[shaft]).max() < 1e-9 * abs(_square_lines(K1, K2, [1])[0])
+
+
+def test_stiffness_not_positive_between_rows_is_reported():
+    """An STE function that stops growing with torque at some angle is refused with the
+    angle, not integrated into the lines."""
+    torques = np.array([980.0, 1000.0, 1020.0])
+
+    def ste_at(theta):
+        rise = np.where(np.abs(theta - 0.1) < 0.01, -1.0, 1.0)
+        return 1e-9 * torques[:, None] * (1.0 + 0.01 * rise[None, :] * torques[:, None])
+
+    with pytest.raises(ExcitationLineError, match="does not grow with torque at pinion angle"):
+        mesh_lines(ste_at, torques, 0.05, [], 0.27, 33)

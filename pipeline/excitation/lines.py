@@ -99,9 +99,10 @@ def mesh_lines(ste_at: Callable[[np.ndarray], np.ndarray], torques, radius: floa
         if np.any(bad):
             where = int(np.flatnonzero(bad)[0])
             raise ExcitationLineError(
-                f"the interpolated STE does not grow with torque at pinion angle "
-                f"{np.degrees(theta[where]):.6g} deg, between the stored angles (k = "
-                f"{k[where]:.4g} N/m)")
+                f"the STE does not grow with torque at pinion angle "
+                f"{np.degrees(theta[where]):.6g} deg (k = {k[where]:.4g} N/m): for a table, a "
+                f"spline ringing next to a step between two rows? mark the jump by a repeated "
+                f"angle or set excitation.interpolation: linear")
         return np.stack([k, ste[1]])
 
     return piecewise_lines(evaluate, breakpoints, span, n_lines, tolerance)
