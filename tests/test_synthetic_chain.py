@@ -63,8 +63,9 @@ def test_synthetic_harmonics_match_configured_amplitudes(study):
 
 
 def test_synthetic_ste_lines_do_not_depend_on_the_grid(study):
-    """Closed form: with k = k̄ (1 + a sin(φ + φ₁)), 1/(1 + a cos ψ) = (1 + 2 Σ rⁿ cos nψ)/√(1 − a²),
-    r = (√(1 − a²) − 1)/a (Gradshteyn & Ryzhik 1.447), so the STE δ = W/k has the lines
+    """Closed form: with k = k̄ (1 + a sin(φ + φ₁)), the Poisson kernel
+    1 + 2 Σ rⁿ cos nψ = (1 − r²)/(1 − 2r cos ψ + r²) with r = (√(1 − a²) − 1)/a gives
+    1/(1 + a cos ψ) = (1 + 2 Σ rⁿ cos nψ)/√(1 − a²), so the STE δ = W/k has the lines
     X_n = (W/k̄) 2 rⁿ e^{in(φ₁ − π/2)} / √(1 − a²): mesh orders 0–40 to 1e-9 of the largest
     line from 16 points per mesh period (their DFT would hold 8 orders, aliased by rⁿ⁻¹⁶)."""
     c = study.case("optimal")
