@@ -125,6 +125,11 @@ $defs:
         enum: [mesh_period, revolution]
         default: mesh_period
         description: "table: the pinion angles of the table cover one mesh period (360°/z₁) or one pinion revolution (360°)."
+      interpolation:
+        type: string
+        enum: [linear, spline]
+        default: spline
+        description: "table: interpolant in pinion angle, cubic spline (periodic, cut at jumps; O(h⁴), rings next to a step between two rows) or piecewise linear (never overshoots; O(h²)). A jump is two rows at one angle, the value before it first."
   micro_geometry:
     type: object
     additionalProperties: false

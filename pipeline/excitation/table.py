@@ -15,7 +15,31 @@ Rows are grouped by torque level, levels in increasing order, each with increasi
 at least two torque levels are needed for the stiffness of eq. 5. STE must grow with torque
 at every angle (a positive stiffness). Between torque levels the STE is interpolated with a
 monotone piecewise-cubic Hermite interpolant (PCHIP; linear for two levels, exact for an STE
-linear in torque), in angle with a periodic cubic spline. There is no extrapolation.
+linear in torque). There is no extrapolation.
+
+In angle, each level is interpolated periodically (``excitation.interpolation``). A **jump**
+(a tooth pair entering or leaving contact in a potential-energy stiffness model) is written
+as two rows at the same angle, the value before the jump first; a closing row at the period
+end whose value differs from the first row's is the value just before a jump at the period
+start. Both interpolants hold such jumps exactly:
+
+- ``spline`` (default): a periodic cubic spline, or with jumps a not-a-knot cubic spline on
+  each arc between them. O(h⁴): on a smooth table of 24 angles per mesh period, lines 1–4 of
+  the stiffness within 0.003–0.2 % (``benchmarks/bench_table_lines.py``). Next to a step
+  between two rows (a jump the table does not mark) it rings: overshoot of the stiffness
+  curve by 4–9 % of the step, decaying by 2 − √3 per row, which the stored k(θ) and its
+  peak-to-peak value show; the lines are not hurt by it (within 0.03 % of the linear
+  interpolant's on lines 1–4 of a 1,000-row table, and closer to the continuous stiffness at
+  40–300 rows). The torque check below is made at the rows and midway between them.
+- ``linear``: piecewise linear. It never overshoots: the STE of every level is piecewise
+  linear on the union of the table angles, so STE growing with torque at those angles
+  (checked, both sides of every jump) means it grows everywhere, and with PCHIP (monotone)
+  between levels the stiffness of eq. 5 is positive at every angle. Its cost is the O(h²)
+  interpolation error: line n of a smooth STE sampled at N angles per mesh period is
+  attenuated by about (π n / N)² / 3 (lines 1–4 off by 0.6–9 % at N = 24, 0.2–2 % at 48).
+
+:func:`breakpoints` gives the angles where the interpolant may kink or jump, so that
+:func:`pipeline.fourier.piecewise_lines` integrates it exactly segment by segment.
 """
 
 from __future__ import annotations
@@ -28,6 +52,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline, PchipInterpolator
 
 COLUMNS = ("torque_Nm", "pinion_angle_deg", "ste_m")
+INTERPOLATIONS = ("linear", "spline")
 
 
 class TableError(ValueError):
@@ -48,12 +73,21 @@ class SteTable:
         STE at each level and angle.
     span : float, rad
         Angle period covered by the table (one mesh period or one revolution).
+    closing : tuple of float, m
+        STE of each level just before the period end θ₀ + span (the first row's value, or a
+        closing row's: a jump at the period start).
+    interpolation : {"linear", "spline"}
+        Interpolant in angle (module docstring).
+
+    Repeated angles (jumps, ``linear`` only) hold the value before the jump first.
     """
 
     torques: np.ndarray
     angles: tuple
     ste: tuple
     span: float
+    closing: tuple = ()
+    interpolation: str = "spline"
 
 
 def table_span(pinion_teeth: int, angle_span: str) -> float:
@@ -65,7 +99,8 @@ def table_span(pinion_teeth: int, angle_span: str) -> float:
     raise TableError(f"angle_span must be 'mesh_period' or 'revolution', got {angle_span!r}")
 
 
-def read_ste_table(path: str | Path, pinion_teeth: int, angle_span: str = "mesh_period"):
+def read_ste_table(path: str | Path, pinion_teeth: int, angle_span: str = "mesh_period",
+                   interpolation: str = "spline"):
     """Read and check an STE table (format in the module docstring).
 
     Parameters
@@ -74,14 +109,19 @@ def read_ste_table(path: str | Path, pinion_teeth: int, angle_span: str = "mesh_
     pinion_teeth : int
         z₁ of the driving gear (sets the mesh period).
     angle_span : {"mesh_period", "revolution"}
+    interpolation : {"linear", "spline"}
+        Interpolant in angle (module docstring).
 
     Raises
     ------
     TableError
         Missing file or columns, non-numbers or NaN, fewer than two torque levels, torque
         levels out of order, angles not increasing, gaps or an incomplete period, STE not
-        increasing with torque.
+        increasing with torque, a jump (repeated angle) with ``spline``.
     """
+    if interpolation not in INTERPOLATIONS:
+        raise TableError(f"excitation.interpolation must be one of {list(INTERPOLATIONS)}, got "
+                         f"{interpolation!r}")
     path = Path(path)
     if not path.is_file():
         raise TableError(f"no such file: {path}")
@@ -101,14 +141,16 @@ def read_ste_table(path: str | Path, pinion_teeth: int, angle_span: str = "mesh_
     if levels[0] <= 0:
         raise TableError(f"torque levels must be positive, found {levels[0]:g} N·m")
     bounds = list(starts) + [len(rows)]
-    angles, stes = [], []
+    angles, stes, closing = [], [], []
     for i, level in enumerate(levels):
         block = rows[bounds[i]:bounds[i + 1]]
         theta = np.radians(block[:, 1])
-        theta, ste = _check_level(theta, block[:, 2], span, level)
+        theta, ste, last = _check_level(theta, block[:, 2], span, level)
         angles.append(theta)
         stes.append(ste)
-    table = SteTable(torques=levels, angles=tuple(angles), ste=tuple(stes), span=span)
+        closing.append(last)
+    table = SteTable(torques=levels, angles=tuple(angles), ste=tuple(stes), span=span,
+                     closing=tuple(closing), interpolation=interpolation)
     _check_monotonic_in_torque(table)
     return table
 
@@ -139,17 +181,27 @@ def _read_rows(path: Path) -> np.ndarray:
 
 
 def _check_level(theta, ste, span, level):
-    if np.any(np.diff(theta) <= 0):
-        raise TableError(f"torque level {level:g} N·m: pinion angles must increase strictly")
+    """Checked angles, STE and the value just before the period end of one level."""
+    steps = np.diff(theta)
+    if np.any(steps < 0):
+        raise TableError(f"torque level {level:g} N·m: pinion angles must increase")
+    repeated = steps == 0
+    if np.any(repeated[1:] & repeated[:-1]):
+        where = np.degrees(theta[2:][repeated[1:] & repeated[:-1]][0])
+        raise TableError(f"torque level {level:g} N·m: angle {where:.6g} deg appears more than "
+                         f"twice (a jump is two rows: the value before, then after)")
     if theta[0] < -1e-9 or theta[-1] > span * (1 + 1e-9):
         raise TableError(f"torque level {level:g} N·m: angles must lie in [0, "
                          f"{np.degrees(span):.6g}] deg")
+    last = float(ste[0])
     if theta.size >= 2 and abs(theta[-1] - (theta[0] + span)) < 1e-9 * span:
-        theta, ste = theta[:-1], ste[:-1]  # the closing point of the period repeats the first
-    if theta.size < 4:
+        # the closing point of the period: the value just before the period end
+        last = float(ste[-1])
+        theta, ste = theta[:-1], ste[:-1]
+    if np.unique(theta).size < 4:
         raise TableError(f"torque level {level:g} N·m: needs at least 4 angles per period")
     steps = np.diff(np.concatenate([theta, [theta[0] + span]]))
-    typical = np.median(steps)
+    typical = np.median(steps[steps > 0])
     if steps.max() > 1.5 * typical:
         where = int(np.argmax(steps))
         raise TableError(
@@ -157,28 +209,98 @@ def _check_level(theta, ste, span, level):
             f"{np.degrees(theta[where]):.6g} deg (typical step {np.degrees(typical):.4g} deg); "
             f"the angles must cover the whole period of {np.degrees(span):.6g} deg"
         )
-    return theta, ste
+    return theta, ste, last
 
 
-def _periodic_spline(theta, ste, span):
+def _periodic_linear(theta, ste, closing, span, angles, side="right"):
+    """Piecewise-linear periodic interpolant at ``angles`` already reduced to
+    [θ₀, θ₀ + span); at a jump the value after it (``side="right"``) or before it."""
     x = np.concatenate([theta, [theta[0] + span]])
-    y = np.concatenate([ste, [ste[0]]])
-    return CubicSpline(x, y, bc_type="periodic")
+    y = np.concatenate([ste, [closing]])
+    # "right": the last node at or before the angle (the second row of a jump);
+    # "left": the last node strictly before it (the segment ending on the jump's first row)
+    index = np.clip(np.searchsorted(x, angles, side=side) - 1, 0, x.size - 2)
+    width = x[index + 1] - x[index]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        weight = np.where(width > 0, (angles - x[index]) / width, 1.0)
+    return y[index] + weight * (y[index + 1] - y[index])
 
 
-def _at_angles(table: SteTable, angles) -> np.ndarray:
-    """STE of every torque level at the given angles (n_T, n_angles)."""
+def _spline_arcs(theta, ste, closing, span):
+    """Cubic splines between the jumps of one level: (start angle of the period seen from the
+    first jump, start angles of the arcs, their not-a-knot splines); a single periodic
+    spline when the level has no jump."""
+    x = np.concatenate([theta, [theta[0] + span]])
+    y = np.concatenate([ste, [closing]])
+    jump = np.flatnonzero((np.diff(x) == 0) & (np.diff(y) != 0))
+    if jump.size == 0 and closing == ste[0]:
+        keep = np.append(np.diff(x) > 0, True)  # a repeated row of one value is no jump
+        return x[0], np.array([x[0]]), [CubicSpline(x[keep], y[keep], bc_type="periodic")]
+    # two periods unrolled, the closing value at θ₀ + S as the left limit of the second
+    length = x.size
+    x2 = np.concatenate([x, x[:-1] + span, [x[0] + 2 * span]])
+    y2 = np.concatenate([y, y[:-1], [closing]])
+    first = int(jump[0]) if jump.size else length - 1  # a jump at the period start
+    x_r, y_r = x2[first + 1:first + length + 1], y2[first + 1:first + length + 1]
+    cuts = np.flatnonzero(np.diff(x_r) == 0) + 1
+    starts, splines = [], []
+    for xs, ys in zip(np.split(x_r, cuts), np.split(y_r, cuts), strict=True):
+        keep = np.append(np.diff(xs) > 0, True)
+        if keep.sum() < 2:
+            continue
+        starts.append(xs[0])
+        splines.append(CubicSpline(xs[keep], ys[keep]))  # not-a-knot; 2 or 3 rows: line, parabola
+    return x_r[0], np.array(starts), splines
+
+
+def _spline_at(theta, ste, closing, span, angles, side="right"):
+    """The spline interpolant of one level (cut at its jumps) at ``angles`` [rad]."""
+    origin, starts, splines = _spline_arcs(theta, ste, closing, span)
+    reduced = origin + np.mod(np.asarray(angles, dtype=float) - origin, span)
+    if side == "left":  # the period start seen from the left is the period end
+        reduced = np.where(reduced == origin, origin + span, reduced)
+    arc = np.clip(np.searchsorted(starts, reduced, side=side) - 1, 0, len(splines) - 1)
+    out = np.empty(reduced.shape)
+    for j, spline in enumerate(splines):
+        out[arc == j] = spline(reduced[arc == j])
+    return out
+
+
+def _level_at(table: SteTable, i: int, angles, side="right") -> np.ndarray:
+    theta0 = table.angles[i][0]
+    closing = table.closing[i] if table.closing else table.ste[i][0]
+    if table.interpolation == "spline":
+        return _spline_at(table.angles[i], table.ste[i], closing, table.span, angles, side)
+    reduced = theta0 + np.mod(np.asarray(angles, dtype=float) - theta0, table.span)
+    if side == "left":  # the period start seen from the left is the period end
+        reduced = np.where(reduced == theta0, theta0 + table.span, reduced)
+    return _periodic_linear(table.angles[i], table.ste[i], closing, table.span, reduced, side)
+
+
+def _at_angles(table: SteTable, angles, side="right") -> np.ndarray:
+    """STE of every torque level at the given angles (n_T, n_angles); at a jump, the value
+    after it (``side="right"``) or before it (``"left"``)."""
     out = np.empty((table.torques.size, np.size(angles)))
     for i in range(table.torques.size):
-        spline = _periodic_spline(table.angles[i], table.ste[i], table.span)
-        theta0 = table.angles[i][0]
-        out[i] = spline(theta0 + np.mod(np.asarray(angles) - theta0, table.span))
+        out[i] = _level_at(table, i, angles, side)
     return out
+
+
+def breakpoints(table: SteTable) -> np.ndarray:
+    """Angles [rad] in [0, span) where the angle interpolant of some level may kink or jump:
+    the union of the table angles (the interpolant is smooth between them)."""
+    return np.unique(np.mod(np.concatenate(table.angles), table.span))
 
 
 def _check_monotonic_in_torque(table: SteTable) -> None:
     grid = np.unique(np.concatenate(table.angles))
-    values = _at_angles(table, grid)
+    if table.interpolation == "spline":  # a spline may ring between the rows: midpoints too
+        ends = np.append(grid[1:], grid[0] + table.span)
+        grid = np.unique(np.concatenate([grid, 0.5 * (grid + ends)]))
+    # both sides of every table angle: on a linear interpolant that proves it everywhere
+    values = np.concatenate([_at_angles(table, grid, "right"), _at_angles(table, grid, "left")],
+                            axis=1)
+    grid = np.concatenate([grid, grid])
     rising = np.diff(values, axis=0)
     if np.any(rising <= 0):
         i, j = np.unravel_index(int(np.argmin(rising)), rising.shape)
