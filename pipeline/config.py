@@ -408,6 +408,20 @@ def _check_station(cfg, shaft: str, station: float, path: str, case: str | None)
         )
 
 
+def check_damping(cfg: Mapping, case: str | None = None) -> None:
+    """Refuse damping that would act on the inertial ground (``damping.rayleigh_mass`` > 0):
+    α M is a force on the train that no bearing carries, so the bearing loads would not
+    balance the inertia of the train (see :mod:`pipeline.damping`)."""
+    alpha = cfg.get("damping", {}).get("rayleigh_mass", 0.0)
+    if alpha:
+        raise ConfigError(
+            "damping.rayleigh_mass", alpha,
+            "mass-proportional damping alpha*M acts on the inertial ground: a force on the "
+            "train that no bearing carries, so the bearing loads would not balance the inertia "
+            "of the train; leave it at 0 and use damping.modal_ratio (fitted as internal "
+            "damping), damping.rayleigh_stiffness, or bearing and mesh damping", case)
+
+
 def check_case(cfg: Mapping, base_dir: str | Path = ".", case: str | None = None) -> None:
     """Semantic checks of one merged case (what the schema cannot express).
 
@@ -451,6 +465,7 @@ def check_case(cfg: Mapping, base_dir: str | Path = ".", case: str | None = None
     for name, bearing in cfg["bearings"].items():
         for part in ("stiffness", "damping"):
             _check_six_by_six(bearing.get(part, {}), f"bearings.{name}.{part}", case)
+    check_damping(cfg, case)
     for key in ("input", "output"):
         ref = cfg["operating"][key]
         _check_ref(cfg, "shafts", ref["shaft"], f"operating.{key}.shaft", case)
@@ -877,8 +892,18 @@ MODEL_KEYS = ("materials", "shafts", "gears", "disks", "bearings", "couplings", 
               "damping")
 
 
+def damping_band(config: Mapping) -> dict:
+    """What the model stage's modal-ratio fit needs to place its band
+    (:func:`pipeline.damping.fit_band`): the top input speed of the sweep [rpm], the
+    response's mesh harmonics and ``modal.max_frequency`` (None when not given)."""
+    top = max(max(speed_block(b).speeds_rpm) for b in config["operating"]["speeds_rpm"])
+    return {"top_speed_rpm": float(top), "harmonics": int(config["solver"]["harmonics"]),
+            "max_frequency": config.get("modal", {}).get("max_frequency")}
+
+
 def model_slice(case: Case, torque_label: str) -> dict:
-    """Config slice of the ``model`` stage for one case at one input torque."""
+    """Config slice of the ``model`` stage for one case at one input torque (with the band
+    of the modal-ratio fit when ``damping.modal_ratio`` > 0)."""
     config = case.config
     piece = {key: copy.deepcopy(config.get(key, {})) for key in MODEL_KEYS}
     piece["meshes"] = {name: {k: v for k, v in mesh.items() if k != "excitation"}
@@ -886,7 +911,10 @@ def model_slice(case: Case, torque_label: str) -> dict:
     operating = config["operating"]
     piece["operating"] = {k: copy.deepcopy(operating[k]) for k in ("input", "output", "rotation")
                           if k in operating}
-    return {"case": case.name, "input_torque": case.torque(torque_label), "case_config": piece}
+    out = {"case": case.name, "input_torque": case.torque(torque_label), "case_config": piece}
+    if config.get("damping", {}).get("modal_ratio", 0.0) > 0:
+        out["damping_band"] = damping_band(config)
+    return out
 
 
 def modes_slice(case: Case, torque_label: str) -> dict:

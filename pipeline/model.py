@@ -5,9 +5,11 @@ shafts, gears, disks, bearings, couplings, inertias and meshes become a
 :class:`pipeline.fem.assembly.DriveTrain` in the housing frame (SI), with the mean mesh
 stiffnesses k̄ of the ``stiffness`` stage at this torque. The stage then
 
-- assembles the sparse M, K̄ (mean mesh stiffness k̄ DᵀD included), C (Rayleigh, bearing and
-  mesh damping c_m = 2ζ_m √(k̄ m_eq)) and the gyroscopic matrices G_s per unit speed of each
-  shaft (design.md §5);
+- assembles the sparse M, K̄ (mean mesh stiffness k̄ DᵀD included), the physical damping C
+  (bearing and mesh damping c_m = 2ζ_m √(k̄ m_eq), ``damping.rayleigh_stiffness`` and the
+  internal group damping fitted to ``damping.modal_ratio``: :mod:`pipeline.damping`; nothing
+  acts on an inertial ground) and the gyroscopic matrices G_s per unit speed of each shaft
+  (design.md §5);
 - finds the rigid kinematic mode (all shafts turning together through the meshes) as the
   null space of K̄ and reports any other zero-energy motion as a singular support;
 - solves the static problem K̄ q = F under the input torque balanced by the output reaction,
@@ -34,6 +36,7 @@ import scipy.sparse as sp
 import xarray as xr
 
 from pipeline import config as cfg
+from pipeline import damping as physical
 from pipeline import registry
 from pipeline.cli import run_stage, stage_parser
 from pipeline.fem import assembly, static
@@ -351,7 +354,8 @@ def model_dataset(built: BuiltModel, matrices: assembly.SystemMatrices,
     data.update(_triplets("stiffness", matrices.stiffness, "SI (N/m, N/rad, N*m/rad by DoF "
                           "pair)", "mean stiffness matrix K (mean mesh stiffness included)"))
     data.update(_triplets("damping", matrices.damping, "SI (N*s/m, N*s/rad, N*m*s/rad by DoF "
-                          "pair)", "damping matrix C (Rayleigh, bearings, meshes)"))
+                          "pair)", "damping matrix C (bearings, meshes, internal group "
+                          "damping)"))
     gyro = sp.vstack([sp.coo_matrix(matrices.gyroscopic[s]) for s in names_shaft]).tocoo() \
         if names_shaft else sp.coo_matrix((0, matrices.mass.shape[0]))
     n = matrices.mass.shape[0]
@@ -465,20 +469,50 @@ def model_dataset(built: BuiltModel, matrices: assembly.SystemMatrices,
 
 
 def compute_model(case_config: dict, stiffness: dict[str, xr.Dataset], input_torque: float,
-                  case: str | None = None) -> xr.Dataset:
-    """The ``model`` stage: build, assemble, solve the statics, collect the result."""
+                  case: str | None = None, band: dict | None = None) -> xr.Dataset:
+    """The ``model`` stage: build, assemble, solve the statics, fit the damping, collect the
+    result. ``band``: the modal-ratio fit's band (:func:`pipeline.config.damping_band`; taken
+    from ``case_config`` when it is a whole case configuration)."""
     mean = {name: float(ds["mean_mesh_stiffness"]) for name, ds in stiffness.items()}
     built = build_drive_train(case_config, mean, case)
     damping = case_config.get("damping", {})
-    matrices = assembly.assemble(built.model, damping.get("rayleigh_mass", 0.0),
-                                 damping.get("rayleigh_stiffness", 0.0))
+    physical.check_damping(case_config, case)
+    matrices = assembly.assemble(built.model)
     LOG.info("model: %d nodes, %d DoF, %d bearings, %d meshes; nnz(K) = %d",
              len(built.model.nodes), built.model.n_dof, len(built.model.bearings),
              len(built.model.meshes), matrices.stiffness.nnz)
     solution = solve_static(built, matrices, input_torque)
     LOG.info("static: output torque %.6g N*m, mesh forces %s N", solution.output_torque,
              np.array2string(solution.mesh_force, precision=6))
-    return model_dataset(built, matrices, solution, stiffness, input_torque)
+    top = None
+    if damping.get("modal_ratio", 0.0) > 0:
+        per_rpm = [int(stiffness[m.name]["pinion_teeth"])
+                   * abs(solution.speed_ratio[built.model.nodes[m.nodes[0]].shaft]) / 60.0
+                   for m in built.model.meshes]
+        top = physical.fit_band(band if band is not None else cfg.damping_band(case_config),
+                                per_rpm)
+    damped, beta, alpha, fit = physical.physical_damping(built.model, matrices, damping, top,
+                                                         case)
+    built = BuiltModel(damped, built.mesh_geometry, built.drive_sense, built.input_node,
+                       built.output_node)
+    matrices = assembly.assemble(damped)
+    leak = physical.check_internal(damped, matrices.damping)
+    if fit is not None:
+        LOG.info("damping: %s", fit.summary())
+    ds = model_dataset(built, matrices, solution, stiffness, input_torque)
+    data, coords, attrs = physical.damping_variables(damped, beta, alpha, fit, leak)
+    return ds.assign_coords(coords).assign(data).assign_attrs(attrs)
+
+
+def stored_drive_train(config: dict, model_ds: xr.Dataset, case: str | None = None
+                       ) -> BuiltModel:
+    """The drive train of a model-stage result, rebuilt from the configuration with the
+    file's mean mesh stiffnesses and group damping (:func:`pipeline.damping.apply_stored`)."""
+    mean = dict(zip(model_ds["mesh"].values.tolist(),
+                    model_ds["mean_mesh_stiffness"].values.tolist(), strict=True))
+    built = build_drive_train(config, mean, case)
+    return BuiltModel(physical.apply_stored(built.model, model_ds), built.mesh_geometry,
+                      built.drive_sense, built.input_node, built.output_node)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -492,7 +526,8 @@ def main(argv: list[str] | None = None) -> int:
         name, path = item.split("=", 1)
         stiffness[name] = read_dataset(path)
     run_stage("model", args, lambda piece: compute_model(
-        piece["case_config"], stiffness, piece["input_torque"], piece["case"]), LOG)
+        piece["case_config"], stiffness, piece["input_torque"], piece["case"],
+        piece.get("damping_band")), LOG)
     return 0
 
 

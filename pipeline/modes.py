@@ -1,8 +1,9 @@
 """Stage ``modes``: modes of the mean system, mode indicators, Campbell diagram, critical speeds.
 
 For one case at one torque, the drive train is rebuilt from the configuration with the mean
-mesh stiffnesses of the ``model`` stage (:func:`pipeline.model.build_drive_train`, the same
-function the model stage uses) and the modal core (:mod:`pipeline.modal`) gives
+mesh stiffnesses and group damping of the ``model`` stage
+(:func:`pipeline.model.stored_drive_train`, the model stage's own build function) and the
+modal core (:mod:`pipeline.modal`) gives
 
 - the modes of the mean system (K̄, M) up to ``modal.max_frequency`` (default: twice the
   highest mesh harmonic ``solver.harmonics`` · fe of the sweep, so that the response stage
@@ -32,7 +33,7 @@ from pipeline import registry
 from pipeline.cli import run_stage, stage_parser
 from pipeline.fem import assembly
 from pipeline.io import read_dataset
-from pipeline.model import build_drive_train
+from pipeline.model import stored_drive_train
 
 LOG = logging.getLogger("pipeline.modes")
 
@@ -67,12 +68,8 @@ def compute_modes(piece: dict, model_ds: xr.Dataset, figure: str | None = None) 
     (a PNG path), also draws the shapes of the (up to three) most critical modes."""
     from pipeline.modal.analysis import modal_analysis
 
-    mean = dict(zip(model_ds["mesh"].values.tolist(),
-                    model_ds["mean_mesh_stiffness"].values.tolist(), strict=True))
-    built = build_drive_train(piece["case_config"], mean, piece.get("case"))
-    damping = piece["case_config"].get("damping", {})
-    matrices = assembly.assemble(built.model, damping.get("rayleigh_mass", 0.0),
-                                 damping.get("rayleigh_stiffness", 0.0))
+    built = stored_drive_train(piece["case_config"], model_ds, piece.get("case"))
+    matrices = assembly.assemble(built.model)  # the model file's physical damping
     teeth = {name: int(z) for name, z in zip(model_ds["mesh"].values,
                                               model_ds["pinion_teeth"].values, strict=True)}
     ratios_file = dict(zip(model_ds["shaft"].values.tolist(),

@@ -75,7 +75,12 @@ RESULTS: dict[str, ResultName] = {
     "frequency": ResultName("Hz", "frequency of the spectral line"),
     "mesh_order": ResultName("1", "mesh order of the spectral line for each mesh"),
     "bearing_load": ResultName(
-        "N or N*m", "load of the shaft on the housing at the bearing (line amplitude)", True
+        "N or N*m", "load of the shaft on the housing at the bearing, K_B q + C_B dq/dt "
+        "(line amplitude)", True
+    ),
+    "bearing_load_elastic": ResultName(
+        "N or N*m", "elastic part K_B q of the load of the shaft on the housing at the bearing "
+        "(line amplitude)", True
     ),
     "dynamic_transmission_error": ResultName(
         "m", "dynamic transmission error (line amplitude)", True

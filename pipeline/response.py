@@ -16,14 +16,18 @@ is solved for its periodic steady state at every speed of the block by the solve
 - ``spectral_iteration``: the spectral iterative method with a fallback to the direct
   reduced solve where it diverges.
 
-The drive train is rebuilt from the configuration with the model stage's mean stiffnesses
-(:func:`pipeline.model.build_drive_train`) and its modes are computed here up to
+The drive train is rebuilt from the configuration with the model stage's mean stiffnesses and
+group damping (:func:`pipeline.model.stored_drive_train`) and its modes are computed here up to
 ``modal.max_frequency`` (default: 2 × ``solver.harmonics`` × the highest mesh frequency of
 the block, the rule of the research notes §2.3, with the static residual correction); the
 fluctuations k_m and the loaded STE δ_s,m are
-the stiffness stage's Fourier lines stored in the model file. Damping: the modal ratio
-``damping.modal_ratio`` on the modes of the mean system added to the projected physical
-damping (Rayleigh, bearings, meshes). Gyroscopic terms act at each shaft's own speed. The
+the stiffness stage's Fourier lines stored in the model file. Damping: the physical damping
+matrix of the model stage (bearings, meshes, and the internal group damping that stands for
+``damping.rayleigh_stiffness`` and ``damping.modal_ratio``, :mod:`pipeline.damping`), the same
+for both reductions (the modal one projects it); nothing acts on an inertial ground, so the
+bearing loads balance the inertia of the train. Bearing loads are written in both forms of
+design.md §5: ``bearing_load`` = K_B q + C_B q̇ (the total load on the housing) and
+``bearing_load_elastic`` = K_B q. Gyroscopic terms act at each shaft's own speed. The
 static load F (input torque and output reaction) gives the mean (0 Hz) bearing loads.
 Parametrically unstable speeds are flagged (``stable`` = 0, amplitudes NaN), never
 presented as a steady state.
@@ -48,7 +52,7 @@ from pipeline.cli import run_stage, stage_parser
 from pipeline.config import speed_block
 from pipeline.fem import assembly, static
 from pipeline.io import read_dataset
-from pipeline.model import COMPONENTS, build_drive_train
+from pipeline.model import COMPONENTS, stored_drive_train
 
 LOG = logging.getLogger("pipeline.response")
 
@@ -94,18 +98,11 @@ def integer_order_lines(orders: np.ndarray, lines: np.ndarray, mesh: str) -> np.
     return out
 
 
-def _basis(matrices, modal_ratio: float, max_frequency: float | None):
-    """Modal basis of the mean system, projected physical damping plus the modal ratio."""
+def _basis(matrices, max_frequency: float | None):
+    """Modal basis of the mean system with the projected physical damping Φᵀ C Φ."""
     from pipeline.dynamics.model import modal_basis
 
-    basis = modal_basis(matrices, max_frequency=max_frequency, damping_ratio=None)
-    if modal_ratio <= 0:
-        return basis
-    omega = basis.omega
-    if basis.damping_matrix is None:
-        return dataclasses.replace(basis, damping_ratios=basis.damping_ratios + modal_ratio)
-    return dataclasses.replace(basis, damping_matrix=basis.damping_matrix
-                               + np.diag(2.0 * modal_ratio * omega))
+    return modal_basis(matrices, max_frequency=max_frequency, damping_ratio=None)
 
 
 def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
@@ -119,12 +116,9 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
 
     started = time.perf_counter()
     names = model_ds["mesh"].values.tolist()
-    mean = dict(zip(names, model_ds["mean_mesh_stiffness"].values.tolist(), strict=True))
-    built = build_drive_train(piece["case_config"], mean, piece.get("case"))
+    built = stored_drive_train(piece["case_config"], model_ds, piece.get("case"))
     model = built.model
-    damping = piece["case_config"].get("damping", {})
-    matrices = assembly.assemble(model, damping.get("rayleigh_mass", 0.0),
-                                 damping.get("rayleigh_stiffness", 0.0))
+    matrices = assembly.assemble(model)  # the model file's physical damping
     if [m.name for m in model.meshes] != names:
         raise RuntimeError("mesh order of the rebuilt model differs from the model file")
     orders = model_ds["order"].values
@@ -147,7 +141,8 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
     with_gyro = piece["solver"].get("gyroscopic", True)
     shaft_speeds = {s: ratio[s] * omega_in * (1.0 if with_gyro else 0.0) for s in ratio}
     bk, bc = static.bearing_load_operators(model)
-    outputs = [OutputOperator("bearings", bk, bc if bc.nnz else None, unit="N or N*m")]
+    outputs = [OutputOperator("bearings", bk, bc if bc.nnz else None, unit="N or N*m"),
+               OutputOperator("bearings_elastic", bk, None, unit="N or N*m")]
     basis_matrix = static.rigid_modes(matrices.stiffness, expected=None, model=model)
     sense = built.drive_sense[model.nodes[built.input_node].shaft]
     load, _ = static.balanced_torque_load(model, basis_matrix, built.input_node,
@@ -159,11 +154,7 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
         max_frequency = 2.0 * harmonics * fe.max()  # notes §2.3: 1.5–2 × the top line
     method = solver["method"]
     reduction = solver.get("reduction", "modal")
-    basis = _basis(matrices, damping.get("modal_ratio", 0.0), max_frequency)
-    if reduction == "direct" and damping.get("modal_ratio", 0.0) > 0:
-        LOG.warning("solver.reduction direct: the dynamic stiffness uses the physical damping "
-                    "(Rayleigh, bearings, meshes) only; damping.modal_ratio = %g is not applied",
-                    damping["modal_ratio"])
+    basis = _basis(matrices, max_frequency)
     LOG.info("block %s: %d speeds %.6g–%.6g rpm, fe = %s Hz at the top, %d modes up to %.6g Hz,"
              " %s (%s), %d harmonics", block.name, speeds.size, speeds.min(), speeds.max(),
              np.array2string(fe[-1], precision=6), basis.n_modes,
@@ -193,9 +184,8 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
         LOG.info("block %s: %d/%d speeds done (%.1f s)", block.name, chunk[-1] + 1, speeds.size,
                  time.perf_counter() - started)
     # parametric stability of every speed (ε_h ρ_j > 4ζ_j screen, Floquet where flagged), for
-    # every solver; with reduction direct, on the physical damping the solve used
-    stability_basis = basis if reduction != "direct" else _basis(matrices, 0.0, max_frequency)
-    resp = mark_unstable(concatenate_responses(parts), matrices, meshes, stability_basis,
+    # every solver, on the physical damping the solve used (the same for both reductions)
+    resp = mark_unstable(concatenate_responses(parts), matrices, meshes, basis,
                          mode="screen", on_unstable="nan", shaft_speeds=shaft_speeds)
     unstable = int(np.count_nonzero(~np.asarray(resp.stable)))
     if unstable:
@@ -215,6 +205,7 @@ def response_dataset(resp, speeds, model, names) -> xr.Dataset:
     n_speed, n_line = resp.frequencies.shape
     n_bearing = len(model.bearings)
     loads = resp.outputs["bearings"].reshape(n_speed, n_bearing, 6, n_line)
+    elastic = resp.outputs["bearings_elastic"].reshape(n_speed, n_bearing, 6, n_line)
     positions = np.array([model.nodes[b.node].position for b in model.bearings]).reshape(-1, 3)
     one = {"units": "1"}
     data = {
@@ -225,6 +216,8 @@ def response_dataset(resp, speeds, model, names) -> xr.Dataset:
                            {"units": "Hz", "long_name": "mesh frequency fe"}),
         "bearing_load": (("speed", "bearing", "component", "line"), loads,
                          registry.attrs("bearing_load")),
+        "bearing_load_elastic": (("speed", "bearing", "component", "line"), elastic,
+                                 registry.attrs("bearing_load_elastic")),
         "dynamic_transmission_error": (("speed", "mesh", "line"), resp.dte,
                                        registry.attrs("dynamic_transmission_error")),
         "mesh_force": (("speed", "mesh", "line"), resp.mesh_force, registry.attrs("mesh_force")),

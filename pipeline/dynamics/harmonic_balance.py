@@ -259,6 +259,21 @@ def _modal_dense_transfer(lam: np.ndarray, cm: np.ndarray, b: np.ndarray,
     return q
 
 
+def _damping_low_rank(system):
+    """(S, U, W) with C = S + U W Uᵀ from ``system.damping_low_rank`` when present and equal to
+    ``system.damping`` (to 1e-12 of its largest entry), else None (C used as it is)."""
+    factors = getattr(system, "damping_low_rank", None)
+    if factors is None:
+        return None
+    s, u, w = factors
+    c = sp.csr_matrix(system.damping)
+    gap = sp.csr_matrix(s + u @ sp.csr_matrix(w) @ u.T - c)
+    scale = abs(c).max() if c.nnz else 0.0
+    if gap.nnz and abs(gap).max() > 1e-12 * max(scale, 1e-300):
+        return None
+    return factors
+
+
 def receptances(system, omega: np.ndarray, outputs: Sequence[OutputOperator],
                 method: str = "modal", basis: ModalBasis | None = None,
                 shaft_speeds: Mapping[str, float] | None = None,
@@ -297,10 +312,14 @@ def receptances(system, omega: np.ndarray, outputs: Sequence[OutputOperator],
         raise ValueError(f"method must be 'modal' or 'direct', got {method!r}")
     k = sp.csc_matrix(system.stiffness)
     mm = sp.csc_matrix(system.mass)
-    c = sp.csc_matrix(system.damping)
+    low_rank = _damping_low_rank(system)
+    c = sp.csc_matrix(system.damping if low_rank is None else low_rank[0])
     for name, om in (shaft_speeds or {}).items():
         c = c + float(om) * sp.csc_matrix(system.gyroscopic[name])
     dt = d.toarray().T
+    if low_rank is not None:
+        lr_u = low_rank[1].toarray()
+        lr_winv = np.linalg.inv(low_rank[2])
     if static is None:
         static = static_pinv(system, dt)
     flat = omega.ravel()
@@ -315,9 +334,16 @@ def receptances(system, omega: np.ndarray, outputs: Sequence[OutputOperator],
             else:
                 z = sp.csc_matrix(k - key**2 * mm + 1j * key * c)
                 try:
-                    u = spla.splu(z).solve(dt.astype(complex))
+                    lu = spla.splu(z)
                 except RuntimeError as err:
                     raise SolverTrouble(f"Z(ω) singular at ω = {key:.6g} rad/s: {err}") from err
+                if low_rank is None:
+                    u = lu.solve(dt.astype(complex))
+                else:  # Woodbury: Z = A + iω U W Uᵀ, A sparse
+                    both = lu.solve(np.hstack([dt, lr_u]).astype(complex))
+                    au, ab = both[:, dt.shape[1]:], both[:, :dt.shape[1]]
+                    cap = lr_winv / (1j * key) + lr_u.T @ au
+                    u = ab - au @ np.linalg.solve(cap, lr_u.T @ ab)
             cache[key] = u
         u = cache[key] if om >= 0 else np.conj(cache[key])
         h[i] = d @ u

@@ -9,7 +9,10 @@ Matrices (design.md §5, §5.3)
 -----------------------------
 * M: shaft elements (consistent Timoshenko mass), disks, external polar inertias.
 * K: shaft elements, bearings and couplings, mean mesh stiffnesses k̄ DᵀD.
-* C: Rayleigh α M + β K (K the full mean stiffness), bearing damping, mesh damping c_m DᵀD.
+* C: stiffness-proportional damping β_s K_s of each shaft's elements, bearing damping, mesh
+  damping c_m DᵀD (all internal or through the bearings, :mod:`pipeline.fem.damping`), and the
+  library's optional Rayleigh α M + β K̄ (α M acts on the inertial ground: not for bearing
+  loads).
 * G_s: gyroscopic matrix per unit spin speed of shaft s (its beam elements and disks), about
   the shaft's axis vector; C(Ω) = C + Σ_s Ω_s G_s.
 * D: one row per mesh (n_mesh × n_dof, sparse), δ_m = D_m q.
@@ -88,6 +91,9 @@ class Shaft:
     """A shaft: spin axis (housing frame, unit vector), origin [m] and its beam elements.
 
     ``shear`` and ``rotary_inertia`` switch the Timoshenko terms (False/False: Euler–Bernoulli).
+    ``stiffness_damping`` β_s [s] and ``mass_damping`` α_s [1/s]: the shaft's internal viscous
+    damping C_s = β_s K_s + α_s M̃_s (:func:`shaft_damping`); neither transmits a force for a
+    rigid motion of the shaft, so neither acts on the inertial ground.
     """
 
     name: str
@@ -96,6 +102,8 @@ class Shaft:
     elements: tuple[BeamElement, ...]
     shear: bool = True
     rotary_inertia: bool = True
+    stiffness_damping: float = 0.0
+    mass_damping: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -190,6 +198,9 @@ class DriveTrain:
             check(i.node, f"inertia {i.name!r}")
             if i.polar_inertia < 0:
                 raise ValueError(f"inertia {i.name!r} is negative")
+        for s in self.shafts:
+            if not (s.stiffness_damping >= 0 and s.mass_damping >= 0):
+                raise ValueError(f"shaft {s.name!r} has a negative damping coefficient")
         for b in self.bearings:
             check(b.node, f"bearing {b.name!r}")
             if b.other is not None:
@@ -576,6 +587,91 @@ def _mesh_blocks(model: DriveTrain, attr: str):
             for m in model.meshes]
 
 
+def shaft_stiffness(model: DriveTrain, shaft: Shaft) -> sp.csr_matrix:
+    """Stiffness K_s [N/m …] of one shaft's beam elements alone (global DoF numbering)."""
+    t = _Triplets(model.n_dof)
+    dofs, k, _, _ = _shaft_blocks(shaft)
+    t.add(dofs, k)
+    return t.csr()
+
+
+def node_rigid_motions(positions) -> np.ndarray:
+    """E (6 n_node × 6) [m, rad]: unit translations along X, Y, Z and unit small rotations
+    about the X, Y, Z axes through the housing origin (u = e × p, θ = e at a node at p)."""
+    pos = np.asarray(positions, dtype=float).reshape(-1, 3)
+    e = np.zeros((pos.shape[0], 6, 6))
+    e[:, :3, :3] = np.eye(3)
+    e[:, 3:, 3:] = np.eye(3)
+    for k in range(3):
+        axis = np.zeros(3)
+        axis[k] = 1.0
+        e[:, :3, 3 + k] = np.cross(axis, pos)
+    return e.reshape(-1, 6)
+
+
+def shaft_damping_factors(model: DriveTrain, shaft: Shaft, mass: sp.spmatrix | None = None
+                          ) -> tuple[sp.csr_matrix, sp.csr_matrix, np.ndarray]:
+    """Sparse and low-rank parts of one shaft's internal damping, C_s = S + U W Uᵀ.
+
+    S = β_s K_s + α_s M_s (sparse), U = M_s R (n_dof × 6, sparse), W = −α_s (Rᵀ M_s R)⁻¹
+    (6 × 6) with R the shaft's rigid motions (see :func:`shaft_damping`); U, W empty when
+    α_s = 0. ``mass``: the assembled M (assembled when not given) [SI].
+    """
+    n = model.n_dof
+    c = sp.csr_matrix((n, n))
+    if shaft.stiffness_damping:
+        c = c + shaft.stiffness_damping * shaft_stiffness(model, shaft)
+    if not shaft.mass_damping:
+        return sp.csr_matrix(c), sp.csr_matrix((n, 0)), np.zeros((0, 0))
+    nodes = [i for i, nd in enumerate(model.nodes) if nd.shaft == shaft.name]
+    idx = (6 * np.asarray(nodes)[:, None] + np.arange(6)).ravel()
+    select = sp.csr_matrix((np.ones(idx.size), (idx, idx)), shape=(n, n))
+    m_s = select @ sp.csr_matrix(mass_matrix(model) if mass is None else mass) @ select
+    r = np.zeros((n, 6))
+    r[idx] = node_rigid_motions([model.nodes[i].position for i in nodes])
+    u = sp.csr_matrix(m_s @ r)
+    w = -shaft.mass_damping * np.linalg.inv(r.T @ (m_s @ r))
+    return sp.csr_matrix(c + shaft.mass_damping * m_s), u, 0.5 * (w + w.T)
+
+
+def shaft_damping(model: DriveTrain, shaft: Shaft, mass: sp.spmatrix | None = None
+                  ) -> sp.csr_matrix:
+    """Internal damping of one shaft, C_s = β_s K_s + α_s M̃_s [N·s/m …] (global numbering).
+
+    K_s is the stiffness of the shaft's beam elements; M̃_s = M_s − M_s R (Rᵀ M_s R)⁻¹ Rᵀ M_s
+    is the mass of the shaft (elements, disks, inertias on its nodes: M couples no two shafts)
+    with its six rigid motions R removed, so α_s M̃_s damps the velocity relative to the
+    shaft's own mean rigid motion (Rayleigh's α M made internal). Both vanish on rigid
+    motions of the shaft: C_s R = 0. ``mass``: the assembled M (assembled when not given).
+    M̃_s is dense over the shaft's DoFs; :func:`shaft_damping_factors` gives it as sparse plus
+    rank 6 for sparse solvers.
+    """
+    c, u, w = shaft_damping_factors(model, shaft, mass)
+    return sp.csr_matrix(c + u @ sp.csr_matrix(w) @ u.T) if w.size else c
+
+
+def damping_factors(model: DriveTrain, mass: sp.spmatrix | None = None
+                    ) -> tuple[sp.csr_matrix, sp.csr_matrix, np.ndarray] | None:
+    """The physical damping (:func:`damping_matrix` without Rayleigh terms) as C = S + U W Uᵀ,
+    S sparse, U (n_dof × 6 n_shaft) sparse, W block diagonal; None when no shaft has
+    relative-mass damping (then C is sparse as it is)."""
+    if not any(s.mass_damping for s in model.shafts):
+        return None
+    parts = [shaft_damping_factors(model, s, mass) for s in model.shafts
+             if s.stiffness_damping or s.mass_damping]
+    t = _Triplets(model.n_dof)
+    for dofs, mat in _bearing_blocks(model, "damping") + _mesh_blocks(model, "damping"):
+        t.add(dofs[None], mat[None])
+    sparse = t.csr() + sum((p[0] for p in parts), sp.csr_matrix((model.n_dof, model.n_dof)))
+    u = sp.hstack([p[1] for p in parts]).tocsr()
+    w = np.zeros((u.shape[1], u.shape[1]))
+    k = 0
+    for p in parts:
+        w[k:k + p[2].shape[0], k:k + p[2].shape[0]] = p[2]
+        k += p[2].shape[0]
+    return sp.csr_matrix(sparse), u, w
+
+
 def stiffness_matrix(model: DriveTrain, include_meshes: bool = True) -> sp.csr_matrix:
     """Global mean stiffness K̄ [N/m …]: shafts, bearings/couplings and k̄ DᵀD of each mesh."""
     t = _Triplets(model.n_dof)
@@ -597,7 +693,16 @@ def damping_matrix(
     mass: sp.spmatrix | None = None,
     stiffness: sp.spmatrix | None = None,
 ) -> sp.csr_matrix:
-    """Global viscous damping C = α M + β K̄ + bearing damping + Σ c_m DᵀD [N·s/m …].
+    """Global viscous damping C = Σ_s C_s + bearing damping + Σ c_m DᵀD (+ α M + β K̄)
+    [N·s/m …].
+
+    The first three terms are the physical damping of the drive train: each shaft's C_s
+    (:func:`shaft_damping`) and c_m DᵀD are internal (C r = 0 for every rigid motion r of the
+    unsupported train), the bearing damping acts through the bearings and is part of the
+    bearing loads (:func:`pipeline.fem.static.bearing_load_operators`). The optional Rayleigh
+    terms are for library use only: α M acts on the inertial ground, and the bearing share
+    β K_B of β K̄ is not in the bearing load operator (the stages express a Rayleigh β through
+    :func:`pipeline.fem.damping.with_group_damping` instead).
 
     Parameters
     ----------
@@ -609,6 +714,9 @@ def damping_matrix(
     for dofs, mat in _bearing_blocks(model, "damping") + _mesh_blocks(model, "damping"):
         t.add(dofs[None], mat[None])
     c = t.csr()
+    for s in model.shafts:
+        if s.stiffness_damping or s.mass_damping:
+            c = c + shaft_damping(model, s, mass)
     if rayleigh_mass:
         c = c + rayleigh_mass * (mass_matrix(model) if mass is None else mass)
     if rayleigh_stiffness:
@@ -668,7 +776,9 @@ def mesh_damping(stiffness, damping_ratio, inertia_1, inertia_2, lever_1, lever_
 class SystemMatrices:
     """Assembled model: M, K̄, C, G per shaft (keyed by shaft name), mesh vectors D (rows in
     ``mesh_names`` order), mean mesh stiffnesses [N/m], DoF table, and the names of the meshes
-    and bearings in model order."""
+    and bearings in model order. ``damping_low_rank``: C as (S, U, W) with C = S + U W Uᵀ
+    (:func:`damping_factors`) when relative-mass damping makes C dense over a shaft, for
+    sparse solvers (which check it against C before use); None otherwise."""
 
     mass: sp.csr_matrix
     stiffness: sp.csr_matrix
@@ -679,6 +789,7 @@ class SystemMatrices:
     dofs: DofTable
     mesh_names: tuple[str, ...] = ()
     bearing_names: tuple[str, ...] = ()
+    damping_low_rank: tuple | None = None
 
     def damping_at(self, speeds: dict[str, float]) -> sp.csr_matrix:
         """C(Ω) = C + Σ_s Ω_s G_s for shaft speeds ``speeds`` [rad/s] about the shaft axes."""
@@ -695,6 +806,7 @@ def assemble(
     m = mass_matrix(model)
     k = stiffness_matrix(model)
     c = damping_matrix(model, rayleigh_mass, rayleigh_stiffness, m, k)
+    low_rank = None if rayleigh_mass or rayleigh_stiffness else damping_factors(model, m)
     return SystemMatrices(
         mass=m,
         stiffness=k,
@@ -705,4 +817,5 @@ def assemble(
         dofs=dof_table(model),
         mesh_names=tuple(me.name for me in model.meshes),
         bearing_names=tuple(b.name for b in model.bearings),
+        damping_low_rank=low_rank,
     )

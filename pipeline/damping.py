@@ -1,0 +1,158 @@
+"""The study's ``damping`` keys turned into the physical damping of the drive train.
+
+Every damping force of the model acts between parts of the train or through the bearings,
+never on an inertial ground, so that the bearing loads balance the inertia of the whole train
+(:mod:`pipeline.fem.damping`, eq. 1). From the configuration:
+
+- bearing and coupling damping (``bearings.<name>.damping``): through the bearings, part of the
+  bearing loads C_B q̇;
+- mesh damping c_m = 2ζ_m √(k̄ m_eq) (``damping.mesh_ratio``, ``meshes.<name>.damping_ratio``):
+  internal;
+- ``damping.rayleigh_stiffness`` β: β K̄ written as β on every element group (each shaft's
+  elements, each mesh, each bearing or coupling), so that its bearing share β K_B is bearing
+  damping and appears in the bearing loads;
+- ``damping.modal_ratio`` ζ: fitted once per torque by the model stage as internal damping
+  per element group, stiffness-proportional β_g K_g and, for the shafts, relative-mass
+  α_s M̃_s (:func:`pipeline.modal.damping_fit.fit_modal_ratio`), so that the undamped modes of
+  the mean system up to the band's top get added ratios close to ζ (on top of the bearing and
+  mesh damping). The band's top is ``modal.max_frequency`` or, by default, 2 ×
+  ``solver.harmonics`` × the highest mesh frequency of the sweep (the modes stage's default);
+- ``damping.rayleigh_mass`` α: refused (α M acts on the inertial ground: a force that no
+  bearing carries, so the bearing loads would not balance the inertia of the train).
+
+The model stage stores the coefficients per group; the modes and response stages apply them
+to the drive train they rebuild (:func:`apply_stored`), so that every stage and both
+response reductions use the same damping matrix.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+import xarray as xr
+
+from pipeline import config as cfg
+from pipeline.fem import assembly
+from pipeline.fem.damping import damping_groups, ground_leak, with_group_damping
+from pipeline.modal.damping_fit import DampingFit, fit_modal_ratio
+
+check_damping = cfg.check_damping
+
+#: largest accepted ground leak of the assembled damping (relative, see ``ground_leak``)
+LEAK_TOLERANCE = 1e-10
+
+
+def fit_band(band: dict, mesh_frequency_per_rpm) -> float:
+    """Top of the band of the modal-ratio fit [Hz]: ``max_frequency`` if given, else 2 ×
+    ``harmonics`` × the highest mesh frequency at ``top_speed_rpm`` (``band`` as in
+    :func:`pipeline.config.model_slice`; mesh frequencies per input rpm [Hz/rpm])."""
+    if band.get("max_frequency") is not None:
+        return float(band["max_frequency"])
+    return float(2.0 * band["harmonics"] * np.max(mesh_frequency_per_rpm)
+                 * band["top_speed_rpm"])
+
+
+def physical_damping(model: assembly.DriveTrain, matrices: assembly.SystemMatrices,
+                     damping: dict, band_top: float | None, case: str | None = None
+                     ) -> tuple[assembly.DriveTrain, np.ndarray, np.ndarray, DampingFit | None]:
+    """The drive train with ``damping.rayleigh_stiffness`` and the fitted
+    ``damping.modal_ratio`` added per element group.
+
+    Parameters
+    ----------
+    model, matrices : the drive train (bearing and mesh damping included) and its assembly
+    damping : the case's ``damping`` section
+    band_top : top of the fit's band [Hz] (:func:`fit_band`); needed when modal_ratio > 0
+
+    Returns
+    -------
+    (damped drive train, β_g [s], α_g [1/s] per group of
+    :func:`pipeline.fem.damping.damping_groups`, the fit or None)
+    """
+    groups = damping_groups(model)
+    beta = np.full(len(groups), float(damping.get("rayleigh_stiffness", 0.0)))
+    alpha = np.zeros(len(groups))
+    fit = None
+    ratio = float(damping.get("modal_ratio", 0.0))
+    if ratio > 0:
+        if band_top is None:
+            raise ValueError("damping.modal_ratio > 0 needs the top of the fit's band")
+        try:
+            fit = fit_modal_ratio(model, matrices, ratio, band_top, groups)
+        except ValueError as err:
+            raise cfg.ConfigError("damping.modal_ratio", ratio, str(err), case) from None
+        beta = beta + fit.coefficients
+        alpha = alpha + fit.mass_coefficients
+    return with_group_damping(model, groups, beta, alpha), beta, alpha, fit
+
+
+def check_internal(model: assembly.DriveTrain, damping_matrix) -> float:
+    """Ground leak of an assembled damping matrix (``ground_leak``); RuntimeError above
+    :data:`LEAK_TOLERANCE`."""
+    leak = ground_leak(model, damping_matrix)
+    if leak > LEAK_TOLERANCE:
+        raise RuntimeError(f"the damping matrix acts on the inertial ground (relative leak "
+                           f"{leak:.2e}): the bearing loads would not balance the inertia")
+    return leak
+
+
+def damping_variables(model: assembly.DriveTrain, beta, alpha, fit: DampingFit | None,
+                      leak: float) -> tuple[dict, dict, dict]:
+    """(data variables, coordinates, attributes) of the damping for the model file."""
+    groups = damping_groups(model)
+    data = {
+        "damping_group_kind": ("damping_group", [g.kind for g in groups],
+                               {"units": "1", "long_name": "kind of element group (shaft "
+                                "elements, mesh, bearing or coupling)"}),
+        "damping_stiffness_coefficient": ("damping_group", np.asarray(beta, float),
+                                          {"units": "s", "long_name": "stiffness-proportional "
+                                           "damping beta_g of the group: C += beta_g K_g "
+                                           "(rayleigh_stiffness and the modal-ratio fit)"}),
+        "damping_mass_coefficient": ("damping_group", np.asarray(alpha, float),
+                                     {"units": "1/s", "long_name": "relative-mass damping "
+                                      "alpha_s of a shaft: C += alpha_s M~_s, the shaft's mass "
+                                      "without its rigid motions (modal-ratio fit)"}),
+    }
+    coords = {"damping_group": ("damping_group", [g.name for g in groups],
+                                {"units": "1", "long_name": "element group of the damping"})}
+    attrs = {"damping_ground_leak": float(leak)}
+    if fit is not None:
+        data["damping_fit_frequency"] = ("damping_fit_mode", fit.frequencies,
+                                         {"units": "Hz", "long_name": "natural frequency of a "
+                                          "mean-system mode of the modal-ratio fit"})
+        data["damping_fit_ratio"] = ("damping_fit_mode", fit.ratios,
+                                     {"units": "1", "long_name": "modal damping ratio the "
+                                      "fitted group damping adds to the mode"})
+        lo, hi, rms = fit.spread
+        attrs.update(damping_fit_target=fit.target, damping_fit_band=fit.band,
+                     damping_fit_spread_min=lo, damping_fit_spread_max=hi,
+                     damping_fit_spread_rms=rms)
+    return data, coords, attrs
+
+
+def apply_stored(model: assembly.DriveTrain, model_ds: xr.Dataset) -> assembly.DriveTrain:
+    """The rebuilt drive train with the group damping of the model file, checked against the
+    file's damping matrix (RuntimeError when the file does not belong to this model)."""
+    groups = damping_groups(model)
+    names = [g.name for g in groups]
+    if "damping_group" not in model_ds.coords or model_ds["damping_group"].values.tolist() \
+            != names:
+        raise RuntimeError(f"the model file's damping groups differ from the rebuilt model's "
+                           f"{names}: rerun the model stage")
+    damped = with_group_damping(model, groups, model_ds["damping_stiffness_coefficient"].values,
+                                model_ds["damping_mass_coefficient"].values)
+    stored = stored_matrix(model_ds, "damping")
+    rebuilt = assembly.damping_matrix(damped)
+    gap = abs(rebuilt - stored).max() if (rebuilt - stored).nnz else 0.0
+    if gap > 1e-9 * max(abs(stored).max() if stored.nnz else 0.0, 1e-300):
+        raise RuntimeError(f"the rebuilt damping matrix differs from the model file's by "
+                           f"{gap:.3e} (relative to its largest entry): rerun the model stage")
+    return damped
+
+
+def stored_matrix(model_ds: xr.Dataset, prefix: str):
+    """A sparse matrix of the model file from its COO triplets ``prefix_row/col/value``."""
+    n = model_ds.sizes["dof"]
+    return sp.csr_matrix((model_ds[f"{prefix}_value"].values,
+                          (model_ds[f"{prefix}_row"].values, model_ds[f"{prefix}_col"].values)),
+                         shape=(n, n))
