@@ -13,12 +13,17 @@ from pipeline.stiffness import compute_stiffness
 
 
 @pytest.fixture(scope="module")
-def modes():
+def optimal():
     study = cfg.prepare_study(cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH),
                               cfg.DEFAULT_CONFIG_PATH.parent)
     case = study.case("optimal")
-    stiffness = {m: compute_stiffness(compute_ste(cfg.ste_slice(case, m, "955")))
-                 for m in case.meshes}
+    return case, {m: compute_stiffness(compute_ste(cfg.ste_slice(case, m, "955")))
+                  for m in case.meshes}
+
+
+@pytest.fixture(scope="module")
+def modes(optimal):
+    case, stiffness = optimal
     model = compute_model(case.config, stiffness, 955.0, case.name)
     piece = cfg.modes_slice(case, "955")
     piece["modal"]["campbell_speeds_rpm"] = list(np.linspace(0.0, 7000.0, 15))
@@ -74,7 +79,7 @@ def test_mode_shapes_are_mass_normalised(modes):
     np.testing.assert_allclose(phi.T @ (mass @ phi), np.eye(phi.shape[1]), atol=1e-8)
 
 
-def test_campbell_tracks_have_their_own_dimension(modes):
+def test_campbell_tracks_have_their_own_dimension(modes, optimal):
     """The Campbell variables live on ``track`` (tracked complex modes, fewer than the mean
     modes: up to the top harmonic line of the table), and each crossing names both its
     track and the mean-system mode with the largest share of it; with strong stiffness-
@@ -89,8 +94,12 @@ def test_campbell_tracks_have_their_own_dimension(modes):
     for i in range(ds.sizes["critical"]):
         track = int(ds["critical_track"][i])
         assert int(ds["critical_mode"][i]) in modes_of[:, track]
-    damped = {**piece, "case_config": {**piece["case_config"], "damping": {
-        **piece["case_config"]["damping"], "rayleigh_stiffness": 2e-5}}}
-    again = compute_modes(damped, model)
+    # the damping comes from the model file: the model stage rebuilt with the strong damping
+    config = {**piece["case_config"], "damping": {**piece["case_config"]["damping"],
+                                                  "rayleigh_stiffness": 2e-5}}
+    damped_model = compute_model(config, optimal[1], 955.0, "optimal",
+                                 piece.get("damping_band"))
+    assert np.all(damped_model["damping_stiffness_coefficient"].values >= 2e-5)
+    again = compute_modes({**piece, "case_config": config}, damped_model)
     assert again.sizes["track"] <= again.sizes["mode"]
     assert np.all(np.isfinite(again["natural_frequency"].isel(speed=0).values))
