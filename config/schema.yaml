@@ -401,10 +401,10 @@ properties:
     default: {}
     description: "Damping of the drive train."
     properties:
-      modal_ratio: {type: number, minimum: 0, maximum: 1, default: 0.02, description: "Modal damping ratio on the modes of the mean system, 1."}
-      rayleigh_mass: {type: number, minimum: 0, default: 0.0, description: "Rayleigh coefficient α of C = αM + βK, 1/s."}
-      rayleigh_stiffness: {type: number, minimum: 0, default: 0.0, description: "Rayleigh coefficient β of C = αM + βK, s."}
-      mesh_ratio: {type: number, minimum: 0, maximum: 1, default: 0.05, description: "Default mesh damping ratio ζ_m, 1."}
+      modal_ratio: {type: number, minimum: 0, maximum: 1, default: 0.02, description: "Damping ratio added to the modes of the mean system up to the fit's band top (modal.max_frequency, default 2 × solver.harmonics × the highest mesh frequency of the sweep), on top of the bearing and mesh damping. The model stage turns it, per torque, into physical internal damping per element group (stiffness-proportional β_g K_g for each shaft's elements, each mesh, each bearing or coupling, whose bearing share is bearing damping and part of the bearing loads; relative-mass α_s M̃_s for each shaft), non-negative least squares on the modes of the band; the fitted ratios and their spread are in the model file and its log. 0: none, 1."}
+      rayleigh_mass: {type: number, minimum: 0, default: 0.0, description: "Rayleigh α of α M; must stay 0: α M acts on the inertial ground, so the bearing loads would not balance the inertia of the train (refused with a config error), 1/s."}
+      rayleigh_stiffness: {type: number, minimum: 0, default: 0.0, description: "Rayleigh β of β K̄, applied per element group (shaft elements, meshes, bearings and couplings): internal, and its bearing share β K_B is bearing damping, part of the bearing loads, s."}
+      mesh_ratio: {type: number, minimum: 0, maximum: 1, default: 0.05, description: "Default mesh damping ratio ζ_m of c_m = 2 ζ_m √(k̄ m_eq) (internal: acts along the mesh), 1."}
 
   modal:
     type: object
@@ -429,7 +429,7 @@ properties:
       method: {type: string, enum: [harmonic_balance, newmark, spectral_iteration], default: harmonic_balance, description: "Solver of the periodic response."}
       harmonics: {type: integer, minimum: 1, maximum: 64, default: 6, description: "Harmonics per mesh kept in the balance, 1."}
       gyroscopic: {type: boolean, default: true, description: "Include the gyroscopic terms of each shaft at its own speed."}
-      reduction: {type: string, enum: [modal, direct], default: modal, description: "modal: modes of the mean system with a static residual correction, modal damping added to the projected physical damping; direct: sparse solves of the full dynamic stiffness with the physical damping only (no damping.modal_ratio), exact for any gyroscopic effect."}
+      reduction: {type: string, enum: [modal, direct], default: modal, description: "modal: modes of the mean system with a static residual correction, the model's physical damping projected on them; direct: sparse solves of the full dynamic stiffness, exact for any gyroscopic effect. Both use the same physical damping matrix of the model stage (damping.*), so they agree to the modal truncation error."}
       tolerance: {type: number, exclusiveMinimum: 0, default: 1.0e-10, description: "Relative tolerance of iterative solvers, 1."}
       steps_per_period: {type: integer, minimum: 50, maximum: 5000, default: 200, description: "newmark: time steps per period of the fastest mesh, 1."}
       richardson: {type: boolean, default: false, description: "newmark: run with steps_per_period and twice as many and extrapolate the lines (error O(dt^4)); the error estimate goes to the file's attributes."}
