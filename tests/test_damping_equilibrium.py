@@ -10,11 +10,11 @@ F the static torque load (0 Hz line only), E the rigid motions of the train. Ref
 this balance is Newton's second law for the whole train, evaluated from the displacement lines
 X of the same solve (all DoFs as an extra output), independent of how the bearing loads are
 formed. Tolerance 1e-6 of the line's largest bearing force (forces) and of the largest moment
-about the origin (moments) for the lines above 1e-7 of the speed's largest force, and to
-1e-12 of that largest for the weaker lines (measured ≤ 1.3e-13), with the default damping (modal ratio 0.02, mesh ratio 0.05,
-bearing damping), for the direct reduction and for the modal one on every mode (the modal
-truncation error is not a damping leak). Measured: direct ≤ 4e-9 (forces and moments), modal on
-every mode ≤ 4e-9 (forces), 3e-7 (moments).
+about the origin (moments) for the lines above 1e-7 of the speed's largest force, and 1e-12
+of that largest for the weaker lines (measured ≤ 1.3e-13), with the default damping (modal
+ratio 0.02, mesh ratio 0.05, bearing damping), for the direct reduction and for the modal one
+on every mode (the modal truncation error is not a damping leak). Measured: direct ≤ 4e-9
+(forces and moments), modal on every mode ≤ 4e-9 (forces), 3e-7 (moments).
 """
 
 from __future__ import annotations

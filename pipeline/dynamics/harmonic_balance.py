@@ -282,7 +282,10 @@ def receptances(system, omega: np.ndarray, outputs: Sequence[OutputOperator],
 
     Returns H = D Z(ω)⁻¹ Dᵀ (…, M, M) [m/N] and G = (A + iωB) Z(ω)⁻¹ Dᵀ (…, R, M) [output/N],
     R the stacked rows of ``outputs``. ``shaft_speeds``: Ω_s [rad/s] for the gyroscopic terms
-    (one speed point). ``static``: precomputed K̄⁺Dᵀ (direct method, ω = 0).
+    (one speed point). ``static``: precomputed K̄⁺Dᵀ (direct method, ω = 0). The direct
+    method factorises the sparse part A of Z(ω) only when the damping comes as C = S + U W Uᵀ
+    (``system.damping_low_rank``, relative-mass shaft damping, dense over a shaft) and applies
+    the Woodbury identity Z⁻¹ = A⁻¹ − A⁻¹U ((iωW)⁻¹ + Uᵀ A⁻¹ U)⁻¹ Uᵀ A⁻¹.
     """
     omega = np.asarray(omega, float)
     d = sp.csr_matrix(system.mesh_vectors)
