@@ -85,7 +85,12 @@ RESULTS: dict[str, ResultName] = {
                               "(frequency = sum mesh_order*fe + sum shaft_order*f_shaft)"),
     "shaft": ResultName("1", "shaft name"),
     "bearing_load": ResultName(
-        "N or N*m", "load of the shaft on the housing at the bearing (line amplitude)", True
+        "N or N*m", "load of the shaft on the housing at the bearing, K_B q + C_B dq/dt "
+        "(line amplitude)", True
+    ),
+    "bearing_load_elastic": ResultName(
+        "N or N*m", "elastic part K_B q of the load of the shaft on the housing at the bearing "
+        "(line amplitude)", True
     ),
     "dynamic_transmission_error": ResultName(
         "m", "dynamic transmission error (line amplitude)", True
