@@ -7,6 +7,7 @@ beam         3D Timoshenko shaft element (12×12 K, M, G per unit speed) and sha
 disk         rigid disks / gear bodies (6×6 M, G) and annulus inertias
 bearing      6×6 bearing/coupling matrices, to ground or between two nodes
 mesh_vector  gear-mesh coupling vector D (cylindrical and spiral bevel)
+distributed_mesh  mesh element distributed over the face width (slices D_s, lead gaps)
 assembly     frozen-dataclass drive-train description and sparse assembly (M, K, C, G_s, D)
 static       static solution with the kinematic mode(s) removed by projection; mesh and
              bearing loads
@@ -36,12 +37,14 @@ from .assembly import (
     mass_matrix,
     mesh_damping,
     mesh_equivalent_mass,
+    mesh_rows,
     mesh_vectors,
     stiffness_matrix,
 )
 from .beam import HollowSection, ShaftMesh, beam_matrices, cowper_shear_factor, mesh_shaft
 from .bearing import bearing_matrix, bearing_to_housing, link_element
 from .disk import annulus_inertia, disk_gyroscopic, disk_mass
+from .distributed_mesh import MeshSlices, distributed_mesh, face_slices, lead_gaps
 from .frames import local_frame
 from .mesh_vector import (
     MeshGeometry,
@@ -56,23 +59,27 @@ from .static import (
     bearing_load_operators,
     bearing_loads,
     expected_rigid_modes,
+    gap_load,
     mesh_forces,
     null_space,
     rigid_modes,
     shaft_speed_ratios,
+    slice_loads,
     solve_static,
     torque_load,
 )
 
 __all__ = [
     "DOF_NAMES", "BeamElement", "Bearing", "Disk", "DofTable", "DriveTrain", "DriveTrainBuilder",
-    "HollowSection", "Inertia", "Material", "Mesh", "MeshGeometry", "Node", "Shaft", "ShaftMesh",
+    "HollowSection", "Inertia", "Material", "Mesh", "MeshGeometry", "MeshSlices", "Node",
+    "Shaft", "ShaftMesh",
     "SingularSupportError", "SystemMatrices", "annulus_inertia", "assemble",
     "balanced_torque_load", "beam_matrices", "bearing_load_operators", "bearing_loads",
     "bearing_matrix", "bearing_to_housing", "bevel_mesh", "bevel_thrust_case",
     "cowper_shear_factor", "cylindrical_mesh", "damping_matrix", "disk_gyroscopic", "disk_mass",
-    "dof_table", "expected_rigid_modes", "gyroscopic_matrices", "link_element", "local_frame",
+    "distributed_mesh", "dof_table", "expected_rigid_modes", "face_slices", "gap_load",
+    "gyroscopic_matrices", "lead_gaps", "link_element", "local_frame",
     "mass_matrix", "mesh_damping", "mesh_equivalent_mass", "mesh_forces", "mesh_shaft",
-    "mesh_vector_from", "mesh_vectors", "null_space", "rigid_modes", "shaft_speed_ratios",
-    "solve_static", "stiffness_matrix", "torque_load",
+    "mesh_rows", "mesh_vector_from", "mesh_vectors", "null_space", "rigid_modes",
+    "shaft_speed_ratios", "slice_loads", "solve_static", "stiffness_matrix", "torque_load",
 ]

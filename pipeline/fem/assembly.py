@@ -8,11 +8,15 @@ u, v, w, θX, θY, θZ.
 Matrices (design.md §5, §5.3)
 -----------------------------
 * M: shaft elements (consistent Timoshenko mass), disks, external polar inertias.
-* K: shaft elements, bearings and couplings, mean mesh stiffnesses k̄ DᵀD.
-* C: Rayleigh α M + β K (K the full mean stiffness), bearing damping, mesh damping c_m DᵀD.
+* K: shaft elements, bearings and couplings, mean mesh stiffnesses k̄ DᵀD (a mesh distributed
+  over the face width: Σ_s k̄ w_s D_sᵀ D_s, :mod:`pipeline.fem.distributed_mesh`).
+* C: Rayleigh α M + β K (K the full mean stiffness), bearing damping, mesh damping c_m DᵀD
+  (distributed: Σ_s c_m w_s D_sᵀ D_s, the same shares as the stiffness).
 * G_s: gyroscopic matrix per unit spin speed of shaft s (its beam elements and disks), about
   the shaft's axis vector; C(Ω) = C + Σ_s Ω_s G_s.
-* D: one row per mesh (n_mesh × n_dof, sparse), δ_m = D_m q.
+* D: one row per mesh row (n_row × n_dof, sparse), δ_r = D_r q: a single-point mesh owns one
+  row (its D), a distributed mesh one row per slice (D_s), rows in mesh order
+  (``SystemMatrices.row_mesh`` names the mesh of each row; identity without slices).
 
 Assembly is vectorised: element matrices come in stacks and go into one COO triplet list.
 """
@@ -28,6 +32,7 @@ import scipy.sparse as sp
 from .beam import beam_matrices, mesh_shaft
 from .bearing import bearing_to_housing, link_element
 from .disk import disk_gyroscopic, disk_mass, polar_inertia_mass
+from .distributed_mesh import MeshSlices, distributed_mesh
 from .frames import to_housing, unit
 from .mesh_vector import MeshGeometry, bevel_mesh, bevel_thrust_case, cylindrical_mesh
 
@@ -138,9 +143,11 @@ class Inertia:
 class Mesh:
     """Gear mesh between ``nodes`` = (driver node, driven node).
 
-    vector : D (12,) over the 12 DoFs of the two nodes [1, m]
+    vector : D (12,) over the 12 DoFs of the two nodes [1, m] (at the mesh point)
     stiffness : mean mesh stiffness k̄ along the STE direction [N/m]
     damping : mesh damping c_m [N·s/m] (see :func:`mesh_damping`)
+    slices : None for the single-point element k̄ DᵀD; else the slices of the element
+        distributed over the face width (:class:`pipeline.fem.distributed_mesh.MeshSlices`)
     """
 
     nodes: tuple[int, int]
@@ -148,6 +155,16 @@ class Mesh:
     stiffness: float
     damping: float = 0.0
     name: str = ""
+    slices: MeshSlices | None = None
+
+    def rows(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(D_r (R, 12) [1, m], k̄_r (R,) [N/m], c_r (R,) [N·s/m], e_r (R,) [m]) of the mesh
+        rows: (D, k̄, c_m, 0) for a single point, (D_s, k̄ w_s, c_m w_s, e_s) per slice."""
+        if self.slices is None:
+            return (np.asarray(self.vector, float).reshape(1, 12), np.array([self.stiffness]),
+                    np.array([self.damping]), np.zeros(1))
+        s = self.slices
+        return (s.vectors, self.stiffness * s.weights, self.damping * s.weights, s.gaps)
 
 
 @dataclass(frozen=True)
@@ -203,6 +220,14 @@ class DriveTrain:
                 raise ValueError(f"mesh {m.name!r} needs a 12-vector D")
             if m.stiffness < 0 or m.damping < 0:
                 raise ValueError(f"mesh {m.name!r} has a negative stiffness or damping")
+            if m.slices is not None:
+                s = m.slices
+                n_s = s.positions.size
+                if (s.weights.shape != (n_s,) or s.vectors.shape != (n_s, 12)
+                        or s.gaps.shape != (n_s,)):
+                    raise ValueError(f"mesh {m.name!r}: slice arrays of inconsistent sizes")
+                if np.any(s.weights <= 0) or abs(s.weights.sum() - 1.0) > 1e-12:
+                    raise ValueError(f"mesh {m.name!r}: slice weights must be > 0 and sum to 1")
 
     @property
     def n_dof(self) -> int:
@@ -376,14 +401,26 @@ class DriveTrainBuilder:
         pt = None if point is None else tuple(np.asarray(point, dtype=float).reshape(3).tolist())
         self._bearings.append(Bearing(n, k, c, other, pt, name))
 
-    def add_mesh(self, driver, driven, vector, stiffness, damping=0.0, name="") -> None:
+    def add_mesh(self, driver, driven, vector, stiffness, damping=0.0, name="",
+                 slices: MeshSlices | None = None) -> None:
         """Mesh between (shaft, station) of the driver and of the driven gear.
 
-        vector : D (12,) [1, m]; stiffness k̄ [N/m]; damping c_m [N·s/m]
+        vector : D (12,) [1, m]; stiffness k̄ [N/m]; damping c_m [N·s/m]; slices : None
+        (single point) or the slices of a distributed element
         """
         n1, n2 = self.node(*driver), self.node(*driven)
         self._meshes.append(Mesh((n1, n2), np.asarray(vector, float).reshape(12),
-                                 float(stiffness), float(damping), name))
+                                 float(stiffness), float(damping), name, slices))
+
+    def _slices(self, geo, n1, n2, slices, face_width, lead):
+        """Slices of a distributed mesh (None: single point); ``lead`` = (crowning, slope,
+        misalignment) [m]."""
+        if slices is None:
+            return None
+        if face_width is None:
+            raise ValueError("a mesh distributed over the face width needs face_width")
+        return distributed_mesh(geo, self._nodes[n1].position, self._nodes[n2].position,
+                                face_width, slices, *lead)
 
     def _mesh_damping(self, n1, n2, geo, stiffness, damping, damping_ratio):
         if damping_ratio is None:
@@ -397,12 +434,16 @@ class DriveTrainBuilder:
     def add_cylindrical_mesh(self, driver, driven, stiffness, pitch_radius_1, pitch_radius_2,
                              transverse_pressure_angle, base_helix_angle=0.0, drive_sense=1,
                              flank="drive", hand=None, axial_offset=0.0, damping=0.0,
-                             damping_ratio=None, name="") -> MeshGeometry:
+                             damping_ratio=None, name="", slices=None, face_width=None,
+                             lead=(0.0, 0.0, 0.0)) -> MeshGeometry:
         """External spur/helical mesh between (shaft, station) of driver and driven gear.
 
         Geometry arguments as :func:`pipeline.fem.mesh_vector.cylindrical_mesh` (radii [m],
         angles [rad]); stiffness k̄ [N/m]; damping c_m [N·s/m] or ``damping_ratio`` ζ_m [1]
         with c_m = 2ζ_m √(k̄ m_eq) from the polar inertias of the disks at the two nodes.
+        ``slices`` S (None: the single-point element) distributes the mesh over
+        ``face_width`` b [m] with the lead terms ``lead`` = (C_β,1 + C_β,2, f_Hβ,1 + f_Hβ,2,
+        f_ma) [m] (:func:`pipeline.fem.distributed_mesh.distributed_mesh`).
         Add the gear-body disks first. Returns the mesh geometry.
         """
         n1, n2 = self.node(*driver), self.node(*driven)
@@ -411,13 +452,15 @@ class DriveTrainBuilder:
                                pitch_radius_2, transverse_pressure_angle, base_helix_angle,
                                drive_sense, flank, hand, axial_offset)
         c = self._mesh_damping(n1, n2, geo, stiffness, damping, damping_ratio)
-        self._meshes.append(Mesh((n1, n2), geo.vector, float(stiffness), c, name))
+        self._meshes.append(Mesh((n1, n2), geo.vector, float(stiffness), c, name,
+                                 self._slices(geo, n1, n2, slices, face_width, lead)))
         return geo
 
     def add_bevel_mesh(self, driver, driven, stiffness, teeth_1, teeth_2, mean_cone_distance,
                        normal_pressure_angle, mean_spiral_angle, thrust=None, drive_sense=1,
                        flank="drive", hand=None, damping=0.0, damping_ratio=None,
-                       name="") -> MeshGeometry:
+                       name="", slices=None, face_width=None,
+                       lead=(0.0, 0.0, 0.0)) -> MeshGeometry:
         """Spiral bevel mesh between (shaft, station) of pinion and gear.
 
         The apex is the intersection of the two shaft axes (error if they do not intersect);
@@ -426,7 +469,7 @@ class DriveTrainBuilder:
         given directly or derived from the pinion's spiral ``hand`` ("right"/"left"), the
         drive sense and the flank (:func:`pipeline.fem.mesh_vector.bevel_thrust_case`).
         Other arguments as :func:`pipeline.fem.mesh_vector.bevel_mesh` and
-        :meth:`add_cylindrical_mesh`.
+        :meth:`add_cylindrical_mesh` (the slices lie along the pitch generator, toe → heel).
         """
         if (thrust is None) == (hand is None):
             raise ValueError("give exactly one of thrust (s = ±1) and hand")
@@ -447,7 +490,8 @@ class DriveTrainBuilder:
                          normal_pressure_angle, mean_spiral_angle, thrust, p1, p2, drive_sense,
                          flank)
         c = self._mesh_damping(n1, n2, geo, stiffness, damping, damping_ratio)
-        self._meshes.append(Mesh((n1, n2), geo.vector, float(stiffness), c, name))
+        self._meshes.append(Mesh((n1, n2), geo.vector, float(stiffness), c, name,
+                                 self._slices(geo, n1, n2, slices, face_width, lead)))
         return geo
 
     def build(self) -> DriveTrain:
@@ -572,8 +616,16 @@ def _bearing_blocks(model: DriveTrain, attr: str):
 
 
 def _mesh_blocks(model: DriveTrain, attr: str):
-    return [(_pair_dofs(*m.nodes), getattr(m, attr) * np.outer(m.vector, m.vector))
-            for m in model.meshes]
+    """(DoFs, Σ_r x_r D_rᵀ D_r) per mesh, x = k̄_r (``attr`` "stiffness") or c_r."""
+    out = []
+    for m in model.meshes:
+        if m.slices is None:  # the single-point element, literally k̄ DᵀD
+            out.append((_pair_dofs(*m.nodes), getattr(m, attr) * np.outer(m.vector, m.vector)))
+            continue
+        vec, k, c, _ = m.rows()
+        x = k if attr == "stiffness" else c
+        out.append((_pair_dofs(*m.nodes), (vec.T * x) @ vec))
+    return out
 
 
 def stiffness_matrix(model: DriveTrain, include_meshes: bool = True) -> sp.csr_matrix:
@@ -634,17 +686,37 @@ def gyroscopic_matrices(model: DriveTrain) -> dict[str, sp.csr_matrix]:
     return out
 
 
-def mesh_vectors(model: DriveTrain) -> sp.csr_matrix:
-    """Mesh vectors as a sparse (n_mesh × n_dof) matrix: δ = D q [m]."""
-    rows, cols, vals = [], [], []
+def mesh_rows(model: DriveTrain) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per mesh row (see the module docstring): (mesh index (R,), k̄_r (R,) [N/m],
+    e_r (R,) [m], the initial separation of the row)."""
+    owner, k, gap = [], [], []
     for i, m in enumerate(model.meshes):
-        rows.append(np.full(12, i))
-        cols.append(_pair_dofs(*m.nodes))
-        vals.append(np.asarray(m.vector, float))
+        _, kr, _, er = m.rows()
+        owner.append(np.full(kr.size, i))
+        k.append(kr)
+        gap.append(er)
+    if not owner:
+        return np.zeros(0, int), np.zeros(0), np.zeros(0)
+    return np.concatenate(owner), np.concatenate(k), np.concatenate(gap)
+
+
+def mesh_vectors(model: DriveTrain) -> sp.csr_matrix:
+    """Mesh-row vectors as a sparse (n_row × n_dof) matrix: δ_r = D_r q [m] (one row per
+    single-point mesh, one per slice of a distributed mesh, in mesh order)."""
+    rows, cols, vals = [], [], []
+    r0 = 0
+    for m in model.meshes:
+        vec = m.rows()[0]
+        dofs = _pair_dofs(*m.nodes)
+        for v in vec:
+            rows.append(np.full(12, r0))
+            cols.append(dofs)
+            vals.append(np.asarray(v, float))
+            r0 += 1
     if not rows:
         return sp.csr_matrix((0, model.n_dof))
     return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                         shape=(len(model.meshes), model.n_dof))
+                         shape=(r0, model.n_dof))
 
 
 def mesh_equivalent_mass(inertia_1, inertia_2, lever_1, lever_2) -> float:
@@ -666,9 +738,13 @@ def mesh_damping(stiffness, damping_ratio, inertia_1, inertia_2, lever_1, lever_
 
 @dataclass(frozen=True, eq=False)
 class SystemMatrices:
-    """Assembled model: M, K̄, C, G per shaft (keyed by shaft name), mesh vectors D (rows in
-    ``mesh_names`` order), mean mesh stiffnesses [N/m], DoF table, and the names of the meshes
-    and bearings in model order."""
+    """Assembled model: M, K̄, C, G per shaft (keyed by shaft name), mesh-row vectors D (rows
+    in ``mesh_names`` order, several per distributed mesh), mean stiffness of each row k̄_r
+    [N/m], DoF table, and the names of the meshes and bearings in model order.
+
+    row_mesh : mesh index of each row (None: one row per mesh, the identity)
+    row_gap : initial separation e_r of each row [m] (None: zeros)
+    """
 
     mass: sp.csr_matrix
     stiffness: sp.csr_matrix
@@ -679,6 +755,8 @@ class SystemMatrices:
     dofs: DofTable
     mesh_names: tuple[str, ...] = ()
     bearing_names: tuple[str, ...] = ()
+    row_mesh: np.ndarray | None = None
+    row_gap: np.ndarray | None = None
 
     def damping_at(self, speeds: dict[str, float]) -> sp.csr_matrix:
         """C(Ω) = C + Σ_s Ω_s G_s for shaft speeds ``speeds`` [rad/s] about the shaft axes."""
@@ -695,14 +773,17 @@ def assemble(
     m = mass_matrix(model)
     k = stiffness_matrix(model)
     c = damping_matrix(model, rayleigh_mass, rayleigh_stiffness, m, k)
+    owner, k_rows, gaps = mesh_rows(model)
     return SystemMatrices(
         mass=m,
         stiffness=k,
         damping=c,
         gyroscopic=gyroscopic_matrices(model),
         mesh_vectors=mesh_vectors(model),
-        mesh_stiffness=np.array([me.stiffness for me in model.meshes], dtype=float),
+        mesh_stiffness=k_rows,
         dofs=dof_table(model),
         mesh_names=tuple(me.name for me in model.meshes),
         bearing_names=tuple(b.name for b in model.bearings),
+        row_mesh=owner,
+        row_gap=gaps,
     )

@@ -61,6 +61,9 @@ class MeshGeometry:
         on gear i per unit normal load [1]: tangential = |F·e_ti|, radial = −F·e_ri (positive
         pushes the gear away from its mate), axial = F·a_i (positive along the gear's axis
         vector: for bevel gears, away from the apex, the Gleason sign convention)
+    face : unit vector along the face width through P [1]: a₁ (the driver's axis vector) for
+        cylindrical gears, the pitch generator g (toe → heel) for bevel gears; the slices of
+        :mod:`pipeline.fem.distributed_mesh` lie along it (None for a hand-made geometry)
     """
 
     vector: np.ndarray
@@ -77,6 +80,7 @@ class MeshGeometry:
     tangential_2: float
     radial_2: float
     axial_2: float
+    face: np.ndarray | None = None
 
 
 def mesh_vector_from(
@@ -107,7 +111,7 @@ def _split(force, point, center, axis):
     return abs(float(force @ et)), float(-(force @ er)), float(force @ a)
 
 
-def _geometry(p, n, w, c1, c2, a1, a2, ratio):
+def _geometry(p, n, w, c1, c2, a1, a2, ratio, face):
     d = mesh_vector_from(p, w, c1, c2)
     t1, r1, x1 = _split(-n, p, c1, a1)
     t2, r2, x2 = _split(n, p, c2, a2)
@@ -126,6 +130,7 @@ def _geometry(p, n, w, c1, c2, a1, a2, ratio):
         tangential_2=t2,
         radial_2=r2,
         axial_2=x2,
+        face=unit(face),
     )
 
 
@@ -216,7 +221,7 @@ def cylindrical_mesh(
     n = w / np.linalg.norm(w)
     p = c1 + pitch_radius_1 * ec + axial_offset * a1
     ratio = -(pitch_radius_1 / pitch_radius_2) * float(a1 @ a2)
-    return _geometry(p, n, w, c1, c2, a1, a2, ratio)
+    return _geometry(p, n, w, c1, c2, a1, a2, ratio, a1)
 
 
 def bevel_thrust_case(hand: str, drive_sense: int = 1, flank: str = "drive") -> int:
@@ -302,4 +307,4 @@ def bevel_mesh(
     er2 = unit(g - np.cos(d2) * a2)
     ratio = (np.sin(d1) / np.sin(d2)) * float(et1 @ np.cross(a2, er2))
     return _geometry(p, n, w, np.asarray(center_1, float), np.asarray(center_2, float), a1, a2,
-                     ratio)
+                     ratio, g)

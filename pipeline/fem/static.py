@@ -15,7 +15,10 @@ by a ground spring:
    bordered system [[K, c N], [c Nᵀ, 0]] [q; λ] = [F_p; 0], which gives the solution
    orthogonal to the null space (q = K⁺ F_p).
 
-Loads: mesh force k̄ D q along the STE direction (:func:`mesh_forces`); bearing loads
+Loads: mesh force k̄ D q along the STE direction (:func:`mesh_forces`; a mesh distributed over
+the face width sums its slices, Σ_s k̄ w_s (D_s q − e_s), and the slice separations e_s enter
+the static load as Σ_s k̄ w_s e_s D_sᵀ, :func:`gap_load`, self-equilibrated because every D_s
+annihilates the kinematic mode); bearing loads
 F_B = K_B q_B (+ C_B q̇_B), the load the shaft exerts on the housing, 6 components
 (Fx, Fy, Fz, Mx, My, Mz) in the housing frame at the bearing node (design.md §4, eq. 11).
 """
@@ -326,17 +329,40 @@ def balanced_torque_load(model: DriveTrain, basis: np.ndarray, input_node: int,
     return f, float(t_out)
 
 
+def _pair(m, q):
+    return q[np.concatenate([dofs_of(m.nodes[0]), dofs_of(m.nodes[1])])]
+
+
 def mesh_forces(model: DriveTrain, q: ArrayLike) -> np.ndarray:
-    """Mesh forces k̄_m D_m q [N] along each mesh's STE direction (positive = compression).
+    """Mesh forces k̄_m D_m q [N] along each mesh's STE direction (positive = compression);
+    for a distributed mesh the sum of its slice loads Σ_s k̄ w_s (D_s q − e_s).
 
     The force vector on the driven gear is this value times the mesh's w (:class:`MeshGeometry`
     ``direction``); on the driver it is the opposite.
     """
     q = np.asarray(q)
-    out = [m.stiffness * (np.asarray(m.vector) @ q[np.concatenate([dofs_of(m.nodes[0]),
-                                                                   dofs_of(m.nodes[1])])])
+    out = [m.stiffness * (np.asarray(m.vector) @ _pair(m, q)) if m.slices is None
+           else float(np.sum(slice_loads(model, q, m)))
            for m in model.meshes]
     return np.array(out, dtype=np.result_type(q, float))
+
+
+def slice_loads(model: DriveTrain, q: ArrayLike, mesh) -> np.ndarray:
+    """Row loads W_r = k̄_r (D_r q − e_r) [N] of one mesh (a :class:`Mesh` of ``model``):
+    one value for a single point, one per slice for a distributed mesh (real static q)."""
+    vec, k, _, gap = mesh.rows()
+    return k * (vec @ _pair(mesh, np.asarray(q, float)) - gap)
+
+
+def gap_load(model: DriveTrain) -> np.ndarray:
+    """Load vector Σ_r k̄_r e_r D_rᵀ (n_dof,) [N, N·m] of the slice separations (zero without
+    distributed meshes); add it to the applied load of the static problem."""
+    f = np.zeros(model.n_dof)
+    for m in model.meshes:
+        vec, k, _, gap = m.rows()
+        if np.any(gap):
+            f[np.concatenate([dofs_of(m.nodes[0]), dofs_of(m.nodes[1])])] += (k * gap) @ vec
+    return f
 
 
 def bearing_load_operators(model: DriveTrain) -> tuple[sp.csr_matrix, sp.csr_matrix]:
