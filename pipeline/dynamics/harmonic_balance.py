@@ -11,6 +11,14 @@ H(ω) = D Z(ω)⁻¹ Dᵀ (n_mesh × n_mesh) the balance collapses to (I + H T) 
 (T the Toeplitz coupling of the δk lines, f the excitation lines), and the outputs follow from
 Y_k = (A + iω_k B) Z(ω_k)⁻¹ Dᵀ (f_k − (T y)_k).
 
+Rows and lattice dimensions: the sums above run over mesh *rows* r (one per single-point mesh,
+one per slice of a mesh distributed over the face width), each with its own D_r, δk_r, δ_s,r,
+and the lattice has one dimension per mesh frequency. Row r lives on dimension d(r)
+(``MeshExcitation.dimension``, default the identity): its coupling lines g_{r,j} shift along
+e_{d(r)}, its forcing sits at k = n e_{d(r)}, and the unknowns are y_{k,r} = D_r X_k for every
+row, so a mesh of S slices contributes the rank-S parametric term Σ_s δk_s(t) D_sᵀ D_s.
+The unknown (k, r) sits at index k·R + r (R rows).
+
 Receptances come either from the modal basis of the mean system (``method="modal"``: diagonal
 modal damping or the projected damping + gyroscopic matrices, plus the static residual
 K̄⁺Dᵀ − Σ_kept φ_j b_jᵀ/ω_j²) or from sparse direct solves of Z(ω) (``method="direct"``, for
@@ -41,7 +49,14 @@ from .lattice import (
     group_lines,
     mesh_frequency_ratios,
 )
-from .model import MeshExcitation, ModalBasis, OutputOperator, modal_basis, static_pinv
+from .model import (
+    MeshExcitation,
+    ModalBasis,
+    OutputOperator,
+    modal_basis,
+    row_dimensions,
+    static_pinv,
+)
 
 __all__ = [
     "DEFAULT_HARMONICS", "ReducedProblem", "Response", "SolverTrouble", "apply_coupling",
@@ -65,13 +80,15 @@ class Response:
     t = 0 at pinion angle 0.
 
     frequencies : f_l (n_speed, n_line) [Hz]
-    mesh_orders : representative orders (n_line, n_mesh) [1] (f_l = Σ_m orders_m fe_m)
-    line_members : per line, every lattice order summed into it (k_i, n_mesh) [1]
-    mesh_frequencies : fe_m (n_speed, n_mesh) [Hz]
-    dte : dynamic transmission error D_m q (n_speed, n_mesh, n_line) [m]
-    mesh_force : total dynamic mesh force along the STE direction
-        F_m(t) = W_m + k_m(t)(D_m q − δ_s,m(t)) (n_speed, n_mesh, n_line) [N]; its mean is W_m
-        in the quasi-static limit (positive = compression)
+    mesh_orders : representative orders (n_line, n_dimension) [1] (f_l = Σ_d orders_d fe_d)
+    line_members : per line, every lattice order summed into it (k_i, n_dimension) [1]
+    mesh_frequencies : fe_d (n_speed, n_dimension) [Hz], one per lattice dimension (mesh)
+    dte : dynamic transmission error D_r q of every mesh row (n_speed, n_row, n_line) [m]
+        (one row per mesh, or per slice of a distributed mesh)
+    mesh_force : total dynamic mesh force of every row along the STE direction
+        F_r(t) = W_r + k_r(t)(D_r q − δ_s,r(t)) (n_speed, n_row, n_line) [N]; its mean is W_r
+        in the quasi-static limit (positive = compression); sum the rows of a mesh for its
+        force
     outputs : name → (n_speed, n_row, n_line) complex line amplitudes of each output operator
     stable : (n_speed,) bool, False where the system is parametrically unstable (amplitudes
         there are NaN unless the caller asked to keep them); all True when not checked
@@ -126,10 +143,11 @@ class ReducedProblem:
     """Speed-independent part of the reduced balance on a lattice.
 
     lattice, groups : the lattice and its physical lines
-    coupling : T (P·M × P·M), sparse, unknown (p, m) at index p·M + m [N/m]
-    forcing : f (P·M,) lines of k_m δ_s,m at n e_m [N]
-    ste : s (P·M,) lines of δ_s,m at n e_m [m]
-    mean_stiffness : k̄_m (M,) [N/m]; loads : W_m (M,) [N]
+    coupling : T (P·R × P·R), sparse, unknown (p, r) of row r at index p·R + r [N/m]
+    forcing : f (P·R,) lines of k_r δ_s,r at n e_d(r) [N]
+    ste : s (P·R,) lines of δ_s,r at n e_d(r) [m]
+    mean_stiffness : k̄_r (R,) [N/m]; loads : W_r (R,) [N]
+    dimensions : lattice dimension d(r) of every row (R,); None: the identity (R = n_mesh)
     """
 
     lattice: Lattice
@@ -139,14 +157,33 @@ class ReducedProblem:
     ste: np.ndarray
     mean_stiffness: np.ndarray
     loads: np.ndarray
+    dimensions: np.ndarray | None = None
+
+    @property
+    def n_row(self) -> int:
+        """R, the number of mesh rows (unknowns per lattice point)."""
+        return int(self.mean_stiffness.size)
+
+    @property
+    def row_dimensions(self) -> np.ndarray:
+        """d(r) (R,) int."""
+        if self.dimensions is None:
+            return np.arange(self.n_row)
+        return np.asarray(self.dimensions, int)
 
 
 def reduced_problem(meshes: Sequence[MeshExcitation], ratios: np.ndarray,
-                    harmonics: int) -> ReducedProblem:
+                    harmonics: int, dimensions: Sequence[int] | None = None) -> ReducedProblem:
     """Build T, f and s of the reduced balance (notes §2.4) for mesh frequency ratios
-    ``ratios`` = fe_m/fe_0 [1] and N = ``harmonics``."""
+    ``ratios`` = fe_d/fe_0 [1] (one per lattice dimension) and N = ``harmonics``; one row per
+    entry of ``meshes``, on the lattice dimensions ``dimensions`` (default
+    :func:`pipeline.dynamics.model.row_dimensions`: the identity unless the rows name theirs)."""
     nm = len(meshes)
-    lat = build_lattice(nm, harmonics)
+    dims = row_dimensions(meshes) if dimensions is None else np.asarray(dimensions, int)
+    if dims.shape != (nm,):
+        raise ValueError(f"{dims.size} lattice dimension(s) for {nm} mesh row(s)")
+    nd = int(dims.max()) + 1
+    lat = build_lattice(nd, harmonics)
     groups = group_lines(lat, ratios)
     p, n = lat.size, harmonics
     tr, tc, tv = [], [], []
@@ -154,6 +191,7 @@ def reduced_problem(meshes: Sequence[MeshExcitation], ratios: np.ndarray,
     s = np.zeros(p * nm, complex)
     rows = np.arange(p)
     for m, me in enumerate(meshes):
+        dim = int(dims[m])
         g = two_sided(me.stiffness_lines, 2 * n)          # orders −2N…2N
         sd = two_sided(me.ste_lines, n)
         e = np.convolve(g, sd)                            # orders −3N…3N
@@ -162,14 +200,14 @@ def reduced_problem(meshes: Sequence[MeshExcitation], ratios: np.ndarray,
         for j in range(-2 * n, 2 * n + 1):
             if dg[j + 2 * n] == 0:
                 continue
-            src = lat.shift(m, j)
+            src = lat.shift(dim, j)
             ok = src >= 0
             tr.append(rows[ok] * nm + m)
             tc.append(src[ok] * nm + m)
             tv.append(np.full(int(ok.sum()), dg[j + 2 * n]))
         for order in range(-n, n + 1):
-            k = np.zeros(nm, int)
-            k[m] = order
+            k = np.zeros(nd, int)
+            k[dim] = order
             idx = lat.index(k)
             f[idx * nm + m] = e[order + 3 * n]
             s[idx * nm + m] = sd[order + n]
@@ -180,7 +218,9 @@ def reduced_problem(meshes: Sequence[MeshExcitation], ratios: np.ndarray,
                           shape=(p * nm, p * nm))
     else:
         t = sp.csr_matrix((p * nm, p * nm), dtype=complex)
-    return ReducedProblem(lat, groups, t, f, s, kbar, loads)
+    return ReducedProblem(lat, groups, t, f, s, kbar, loads,
+                          None if dimensions is None and np.array_equal(dims, np.arange(nm))
+                          else dims)
 
 
 def apply_coupling(prob: ReducedProblem, y: np.ndarray) -> np.ndarray:
@@ -361,12 +401,12 @@ def assemble_response(prob: ReducedProblem, y: np.ndarray, y_out: np.ndarray,
     """
     lat, groups = prob.lattice, prob.groups
     ns = y.shape[0]
-    nm = lat.n_mesh
+    nm = prob.n_row
     yy = y.reshape(ns, lat.size, nm)
     rel = y - prob.ste[None]
     force = (prob.mean_stiffness[None, None] * rel.reshape(ns, lat.size, nm)
              + apply_coupling(prob, rel).reshape(ns, lat.size, nm))
-    origin = lat.index(np.zeros(nm, int))
+    origin = lat.index(np.zeros(lat.n_mesh, int))
     force[:, origin, :] += prob.loads[None]
     dte = _lines(groups, np.moveaxis(yy, 1, 2))
     mf = _lines(groups, np.moveaxis(force, 1, 2))
@@ -467,7 +507,7 @@ def point_receptances(system, prob: ReducedProblem, mesh_frequencies: np.ndarray
         hs.append(h)
         gs.append(g)
     g = np.stack(gs)
-    nm = prob.lattice.n_mesh
+    nm = prob.n_row
 
     def out_fn(w: np.ndarray) -> np.ndarray:
         return np.einsum("sprm,spm->spr", g, w.reshape(w.shape[0], -1, nm))
@@ -478,7 +518,7 @@ def point_receptances(system, prob: ReducedProblem, mesh_frequencies: np.ndarray
 def _real_coupling(prob: ReducedProblem):
     """Speed-independent pieces of the real reduction (see :func:`solve_reduced`): T Q on the
     rows of the half lattice, Q on those rows, and the index sets."""
-    p, nm = prob.lattice.size, prob.lattice.n_mesh
+    p, nm = prob.lattice.size, prob.n_row
     n = p * nm
     c = p // 2
     zero = np.arange(c * nm, (c + 1) * nm)
@@ -501,7 +541,7 @@ def _sparse_pattern(prob: ReducedProblem):
     """COO pattern of I + blockdiag(H) T: for each nonzero T[(p, b), col] and each mesh m an
     entry ((p, m), col) of value H[p, m, b] T[(p, b), col], plus the identity."""
     t = sp.coo_matrix(prob.coupling)
-    nm = prob.lattice.n_mesh
+    nm = prob.n_row
     n = prob.lattice.size * nm
     pt, bt = t.row // nm, t.row % nm
     rows = np.concatenate([pt * nm + m for m in range(nm)] + [np.arange(n)])
@@ -596,8 +636,9 @@ def solve_reduced(prob: ReducedProblem, h: np.ndarray, dense_limit: int = 160) -
 def prepare(system, meshes: Sequence[MeshExcitation], mesh_frequencies, harmonics: int,
             basis: ModalBasis | None, method: str):
     """Checks and speed-independent set-up shared by the lattice solvers: returns
-    (fe (n_speed, n_mesh) [Hz], ReducedProblem, basis, K̄⁺Dᵀ or None)."""
-    fe = as_speed_mesh(mesh_frequencies, len(meshes))
+    (fe (n_speed, n_dimension) [Hz], ReducedProblem, basis, K̄⁺Dᵀ or None)."""
+    dims = row_dimensions(meshes)
+    fe = as_speed_mesh(mesh_frequencies, int(dims.max()) + 1 if dims.size else 0)
     if method not in ("modal", "direct"):
         raise ValueError(f"method must be 'modal' or 'direct', got {method!r}")
     _check_meshes(system, meshes)
@@ -618,7 +659,7 @@ def receptance_chunks(system, prob: ReducedProblem, fe: np.ndarray,
                       budget_bytes: float = 2e8):
     """Yield (speed slice, H, output map) over chunks of speeds (memory ≤ ~``budget_bytes``;
     see :func:`point_receptances`)."""
-    nm = prob.lattice.n_mesh
+    nm = prob.n_row
     n_rows = sum(o.n_rows for o in outputs)
     size = prob.lattice.size * nm * (prob.lattice.size * nm + n_rows + 8) + 1
     if basis is not None:
@@ -647,9 +688,11 @@ def solve_harmonic_balance(
     Parameters
     ----------
     system : :class:`~pipeline.dynamics.model.LinearSystem` or ``pipeline.fem.SystemMatrices``
-    meshes : one :class:`MeshExcitation` per row of ``system.mesh_vectors``
-    mesh_frequencies : fe_m [Hz], shape (n_speed, n_mesh) (or (n_mesh,) for one speed, or
-        (n_speed,) for one mesh); ratios fe_m/fe_0 must be the same at every speed
+    meshes : one :class:`MeshExcitation` per row of ``system.mesh_vectors`` (several rows of
+        one lattice dimension for a mesh distributed over the face width)
+    mesh_frequencies : fe_d [Hz] of each lattice dimension, shape (n_speed, n_dimension) (or
+        (n_dimension,) for one speed, or (n_speed,) for one mesh); ratios fe_d/fe_0 must be
+        the same at every speed
     outputs : :class:`OutputOperator` list (displacements, bearing loads, …)
     harmonics : N, |k_m| ≤ N per mesh (default 6)
     basis : modal basis (method "modal"); None builds :func:`modal_basis` with all modes

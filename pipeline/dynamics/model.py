@@ -5,7 +5,10 @@ Equation (design.md §5.2, notes §1.6)::
 
     M q̈ + C(Ω) q̇ + (K̄ + Σ_m δk_m(t) D_mᵀ D_m) q = Σ_m k_m(t) δ_s,m(t) D_mᵀ
 
-with k_m(t) = Re Σ_n K_{m,n} e^{i n ω_m t}, δ_s,m(t) = Re Σ_n S_{m,n} e^{i n ω_m t} (one-sided
+(m runs over the mesh rows: one per single-point mesh, one per slice of a mesh distributed
+over the face width, :mod:`pipeline.fem.distributed_mesh`; the rows of one mesh share its mesh
+frequency, i.e. one lattice dimension, ``MeshExcitation.dimension``), with
+k_m(t) = Re Σ_n K_{m,n} e^{i n ω_m t}, δ_s,m(t) = Re Σ_n S_{m,n} e^{i n ω_m t} (one-sided
 complex peak amplitudes by mesh order n ≥ 0, K_{m,0} = k̄_m), δk_m = k_m − k̄_m, ω_m = 2π fe_m,
 t = 0 at pinion angle 0.
 
@@ -31,7 +34,7 @@ import scipy.sparse.linalg as spla
 __all__ = [
     "LinearSystem", "MeshExcitation", "ModalBasis", "OutputOperator", "bearing_output",
     "displacement_output", "linear_system", "mesh_excitations", "mesh_frequencies",
-    "modal_basis", "rigid_basis",
+    "modal_basis", "rigid_basis", "row_dimensions",
     "static_pinv",
 ]
 
@@ -45,8 +48,8 @@ class LinearSystem:
     stiffness : K̄ (n × n), mean mesh stiffnesses included [N/m, N·m/rad]
     damping : C (n × n) viscous damping, speed independent part [N·s/m …]
     gyroscopic : G_s per unit spin speed of shaft s [kg·m²]; C(Ω) = C + Σ_s Ω_s G_s
-    mesh_vectors : D (n_mesh × n) [1, m]; δ_m = D_m q [m]
-    mesh_stiffness : k̄_m (n_mesh,) [N/m]
+    mesh_vectors : D (n_row × n) [1, m]; δ_r = D_r q [m], one row per mesh or per slice
+    mesh_stiffness : k̄_r (n_row,) [N/m]
     """
 
     mass: sp.csr_matrix
@@ -93,6 +96,9 @@ class MeshExcitation:
     name : label
     frequency_per_rpm : mesh frequency per input-shaft speed, fe_m / n_in [Hz/rpm]
         (= z_m × speed ratio of the mesh's shaft / 60); optional, see :func:`mesh_frequencies`
+    dimension : lattice dimension (index of the mesh frequency) of this row; None = its own
+        index in the list (one row per mesh). The slices of a distributed mesh are rows with
+        the same dimension: their lines are orders of the same mesh frequency
     """
 
     vector: np.ndarray
@@ -101,6 +107,7 @@ class MeshExcitation:
     mean_load: float | None = None
     name: str = ""
     frequency_per_rpm: float | None = None
+    dimension: int | None = None
 
     def __post_init__(self):
         v = self.vector.toarray().ravel() if sp.issparse(self.vector) else self.vector
@@ -130,15 +137,35 @@ class MeshExcitation:
         return float((k[0] * s[0]).real + 0.5 * np.sum(k[1:n] * np.conj(s[1:n])).real)
 
 
+def row_dimensions(meshes: Sequence[MeshExcitation]) -> np.ndarray:
+    """Lattice dimension of every row (n_row,) int: ``dimension``, or the row index when no
+    row gives one. ValueError unless the dimensions are 0…L−1, each used by some row."""
+    given = [me.dimension for me in meshes]
+    if all(d is None for d in given):
+        return np.arange(len(meshes))
+    if any(d is None for d in given):
+        raise ValueError("give a lattice dimension for every mesh row or for none")
+    dims = np.array(given, int)
+    if dims.size and set(dims.tolist()) != set(range(int(dims.max()) + 1)):
+        raise ValueError(f"lattice dimensions {sorted(set(dims.tolist()))} of the mesh rows "
+                         "must be 0, 1, …, L−1, each used")
+    return dims
+
+
 def mesh_frequencies(meshes: Sequence[MeshExcitation], speeds_rpm) -> np.ndarray:
-    """Mesh frequencies fe_m = frequency_per_rpm_m × n_in [Hz], (n_speed, n_mesh), for input
-    speeds ``speeds_rpm`` [rpm]; ValueError if a mesh has no ``frequency_per_rpm``."""
-    per = []
-    for me in meshes:
+    """Mesh frequencies fe_d = frequency_per_rpm × n_in [Hz], (n_speed, n_dimension), for
+    input speeds ``speeds_rpm`` [rpm], one column per lattice dimension (from its first row);
+    ValueError if a row has no ``frequency_per_rpm`` or rows of one dimension disagree."""
+    dims = row_dimensions(meshes)
+    per = np.zeros(int(dims.max()) + 1 if dims.size else 0)
+    for me, d in zip(meshes, dims, strict=True):
         if me.frequency_per_rpm is None or me.frequency_per_rpm <= 0:
             raise ValueError(f"mesh {me.name!r} has no positive frequency_per_rpm")
-        per.append(float(me.frequency_per_rpm))
-    return np.atleast_1d(np.asarray(speeds_rpm, float))[:, None] * np.array(per)[None]
+        if per[d] and abs(per[d] - me.frequency_per_rpm) > 1e-12 * per[d]:
+            raise ValueError(f"mesh row {me.name!r}: frequency_per_rpm differs from the other "
+                             f"rows of lattice dimension {d}")
+        per[d] = float(me.frequency_per_rpm)
+    return np.atleast_1d(np.asarray(speeds_rpm, float))[:, None] * per[None]
 
 
 def mesh_excitations(system, stiffness_lines: Sequence, ste_lines: Sequence,

@@ -29,7 +29,14 @@ import scipy.sparse.linalg as spla
 
 from .harmonic_balance import Response, SolverTrouble, _static_offset, reduced_problem
 from .lattice import as_speed_mesh, mesh_frequency_ratios
-from .model import MeshExcitation, ModalBasis, OutputOperator, modal_basis, static_pinv
+from .model import (
+    MeshExcitation,
+    ModalBasis,
+    OutputOperator,
+    modal_basis,
+    row_dimensions,
+    static_pinv,
+)
 from .stability import common_period
 
 __all__ = ["DEFAULT_STEPS_PER_PERIOD", "solve_newmark", "transient_time"]
@@ -128,7 +135,8 @@ def solve_newmark(
             r2, dte=extra(r1.dte, r2.dte), mesh_force=extra(r1.mesh_force, r2.mesh_force),
             outputs={k: extra(r1.outputs[k], r2.outputs[k]) for k in r2.outputs},
             diagnostics=diag, method=r2.method + "+richardson")
-    fe = as_speed_mesh(mesh_frequencies, len(meshes))
+    dims = row_dimensions(meshes)
+    fe = as_speed_mesh(mesh_frequencies, int(dims.max()) + 1)
     ratios = mesh_frequency_ratios(fe)
     prob = reduced_problem(meshes, ratios, harmonics)
     if basis is None:
@@ -152,7 +160,7 @@ def solve_newmark(
     dt = periods / n_c
     n_tr = np.ceil(t_tr / periods).astype(int)
     n_periods = int(np.max(n_tr)) + record_periods
-    omega_m = 2.0 * np.pi * fe                                   # (S, M)
+    omega_m = 2.0 * np.pi * fe[:, dims]                          # (S, R): each row's mesh
     if space == "modal":
         from .harmonic_balance import _modal_damping
 

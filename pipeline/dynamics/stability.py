@@ -24,7 +24,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .lattice import as_speed_mesh
-from .model import MeshExcitation, ModalBasis, modal_basis
+from .model import MeshExcitation, ModalBasis, modal_basis, row_dimensions
 
 __all__ = ["ParametricInstability", "common_period", "floquet_multipliers", "mark_unstable",
            "stability_screen", "unstable_speeds"]
@@ -67,12 +67,14 @@ def floquet_multipliers(basis: ModalBasis, meshes: Sequence[MeshExcitation],
                         rtol: float = 1e-11) -> np.ndarray:
     """Floquet multipliers μ (2m,) of the modal equations at one speed point.
 
-    η̈ + C_m η̇ + (Λ + Σ_m δk_m(t) b_m b_mᵀ) η = 0 on the modes ``modes`` (default all) of
-    ``basis``; δk_m(t) = Re Σ_{n≥1} K_{m,n} e^{i n 2π fe_m t} [N/m]; ``mesh_frequencies`` fe_m
-    (n_mesh,) [Hz]; ``shaft_speeds`` Ω_s [rad/s]. The residual flexibility is not part of the
-    state (modal truncation). Monodromy by DOP853 over the common period (rtol ``rtol``).
+    η̈ + C_m η̇ + (Λ + Σ_r δk_r(t) b_r b_rᵀ) η = 0 on the modes ``modes`` (default all) of
+    ``basis``, r over the mesh rows; δk_r(t) = Re Σ_{n≥1} K_{r,n} e^{i n 2π fe_d(r) t} [N/m];
+    ``mesh_frequencies`` fe_d (n_dimension,) [Hz]; ``shaft_speeds`` Ω_s [rad/s]. The residual
+    flexibility is not part of the state (modal truncation). Monodromy by DOP853 over the
+    common period (rtol ``rtol``).
     """
-    fe = np.atleast_1d(np.asarray(mesh_frequencies, float))
+    fe_dim = np.atleast_1d(np.asarray(mesh_frequencies, float))
+    fe = fe_dim[row_dimensions(meshes)]                             # per row
     modes = np.arange(basis.n_modes) if modes is None else np.asarray(modes, int)
     m = modes.size
     lam = basis.omega[modes] ** 2
@@ -80,7 +82,7 @@ def floquet_multipliers(basis: ModalBasis, meshes: Sequence[MeshExcitation],
     b = basis.mesh_modal[modes]                                     # (m, M)
     outer = np.einsum("im,jm->mij", b, b)                           # (M, m, m)
     lines = [np.asarray(me.stiffness_lines[1:], complex) for me in meshes]
-    period = common_period(fe)
+    period = common_period(fe_dim)
 
     def dk(t):
         out = np.zeros(len(meshes))
@@ -110,29 +112,42 @@ def stability_screen(basis: ModalBasis, meshes: Sequence[MeshExcitation],
                      min_width: float = 0.005) -> tuple[np.ndarray, list[list[tuple]]]:
     """First-order parametric-instability screen (see module docstring).
 
-    mesh_frequencies : fe_m (n_speed, n_mesh) [Hz]
+    mesh_frequencies : fe_d (n_speed, n_dimension) [Hz]
     margin : factor on the tongue half-width [1]; min_width : minimum relative half-width of a
         flagged band once the threshold ε_h ρ > 4ζ is met [1]
-    Returns (flag (n_speed,) bool, candidates per speed: list of (mesh, h, i, j) tuples).
+    Returns (flag (n_speed,) bool, candidates per speed: list of (dimension, h, i, j) tuples).
+
+    The rows of one lattice dimension (the slices of a distributed mesh) act together: the
+    modal fluctuation of harmonic h is bounded by Σ_r |K_{r,h}| |b_ri b_rj|, which replaces
+    ε_h √(ρ_i ρ_j) ω_i ω_j (equal to it for a single row).
     """
-    fe = as_speed_mesh(mesh_frequencies, len(meshes))
+    dims = row_dimensions(meshes)
+    fe = as_speed_mesh(mesh_frequencies, int(dims.max()) + 1)
     f = basis.frequencies
     zeta = basis.damping_ratios if basis.damping_matrix is None else (
         np.diag(basis.damping_matrix) / (2.0 * basis.omega))
     flags = np.zeros(fe.shape[0], bool)
     cands: list[list[tuple]] = [[] for _ in range(fe.shape[0])]
-    for mi, me in enumerate(meshes):
-        eps = np.abs(me.stiffness_lines[1:]) / me.mean_stiffness
-        rho = basis.energy_ratio[:, mi]
+    om = basis.omega
+    for mi in range(fe.shape[1]):
+        rows = np.flatnonzero(dims == mi)
+        n_h = max(meshes[r].stiffness_lines.size for r in rows) - 1
+        amp = np.zeros((len(rows), n_h))
+        for a_, r in enumerate(rows):
+            ln = np.abs(meshes[r].stiffness_lines[1:])
+            amp[a_, :ln.size] = ln
+        b = np.abs(basis.mesh_modal[:, rows])                      # (m, R_d)
+        rho = basis.energy_ratio[:, rows].sum(axis=1)
         sig = np.flatnonzero(rho > 1e-6 * max(rho.max(initial=0.0), 1e-300))
-        for h, e in enumerate(eps, start=1):
-            if e == 0:
+        for h in range(1, n_h + 1):
+            kh = amp[:, h - 1]
+            if not np.any(kh):
                 continue
             for a, i in enumerate(sig):
                 for j in sig[a:]:
-                    r = np.sqrt(rho[i] * rho[j])
+                    er = float(np.sum(kh * b[i] * b[j])) / (om[i] * om[j])  # ε_h √(ρ_i ρ_j)
                     z = np.sqrt(zeta[i] * zeta[j])
-                    x = (e * r / 4.0) ** 2 - z**2
+                    x = (er / 4.0) ** 2 - z**2
                     if x <= 0:
                         continue
                     half = max(margin * np.sqrt(x), min_width)
@@ -157,7 +172,8 @@ def unstable_speeds(basis: ModalBasis, meshes: Sequence[MeshExcitation],
     The reason names the multiplier and the tongue (mesh, harmonic h, modes i, j), or says the
     speed could not be confirmed (incommensurate mesh frequencies: kept flagged).
     """
-    fe = as_speed_mesh(mesh_frequencies, len(meshes))
+    dims = row_dimensions(meshes)
+    fe = as_speed_mesh(mesh_frequencies, int(dims.max()) + 1)
     flags, cands = stability_screen(basis, meshes, fe)
     check = np.ones(fe.shape[0], bool) if mode == "floquet" else flags
     if mode not in ("screen", "floquet"):
