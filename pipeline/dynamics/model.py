@@ -172,17 +172,46 @@ def mesh_excitations(system, stiffness_lines: Sequence, ste_lines: Sequence,
                      mean_loads: Sequence | None = None,
                      names: Sequence[str] | None = None,
                      frequency_per_rpm: Sequence[float] | None = None) -> list[MeshExcitation]:
-    """One :class:`MeshExcitation` per mesh row of ``system.mesh_vectors`` (lines [N/m], [m];
-    loads [N]; mesh frequency per input speed [Hz/rpm])."""
+    """One :class:`MeshExcitation` per mesh row of ``system.mesh_vectors`` from the lines of
+    each *mesh* (lines [N/m], [m]; loads [N]; mesh frequency per input speed [Hz/rpm]).
+
+    Without ``system.row_mesh`` (or with one row per mesh) row m is mesh m. A mesh distributed
+    over the face width (rows r of mesh m, ``system.row_mesh``) shares its lines out by the
+    row stiffness, w_r = k̄_r / Σ_{r∈m} k̄_r (the slice share of the face width):
+    K_r = w_r K_m, S_r = S_m + e_r (the row's initial separation ``system.row_gap`` on the
+    mean), W_r = w_r W_m (W_m given or the mean of k_m δ_s,m, without the separations), all
+    on lattice dimension m. The rows' stiffness lines are thus uniform shares: per-slice STE
+    and stiffness from the tooth-contact model are not used.
+    """
     d = sp.csr_matrix(system.mesh_vectors)
+    owner = getattr(system, "row_mesh", None)
+    n_mesh = d.shape[0] if owner is None else (int(np.max(owner)) + 1 if len(owner) else 0)
+    if owner is None or np.array_equal(owner, np.arange(d.shape[0])):
+        owner, share_rows = np.arange(d.shape[0]), None
+    else:
+        share_rows = np.asarray(owner, int)
+    gaps = getattr(system, "row_gap", None)
+    gaps = np.zeros(d.shape[0]) if gaps is None else np.asarray(gaps, float)
+    kbar = np.asarray(system.mesh_stiffness, float)
     out = []
-    for i in range(d.shape[0]):
-        k = np.array(stiffness_lines[i], dtype=complex)
-        out.append(MeshExcitation(
-            d[i].toarray().ravel(), k, np.array(ste_lines[i], dtype=complex),
-            None if mean_loads is None else mean_loads[i],
-            names[i] if names is not None else str(i),
-            None if frequency_per_rpm is None else float(frequency_per_rpm[i])))
+    for m in range(n_mesh):
+        k = np.array(stiffness_lines[m], dtype=complex)
+        s = np.array(ste_lines[m], dtype=complex)
+        load = None if mean_loads is None else mean_loads[m]
+        name = names[m] if names is not None else str(m)
+        fpr = None if frequency_per_rpm is None else float(frequency_per_rpm[m])
+        if share_rows is None:
+            out.append(MeshExcitation(d[m].toarray().ravel(), k, s, load, name, fpr))
+            continue
+        rows = np.flatnonzero(share_rows == m)
+        total = float(kbar[rows].sum())
+        w_mesh = MeshExcitation(d[rows[0]].toarray().ravel(), k, s, load).load()
+        for j, r in enumerate(rows):
+            w = kbar[r] / total
+            sr = s.copy()
+            sr[0] = sr[0] + gaps[r]
+            out.append(MeshExcitation(d[r].toarray().ravel(), w * k, sr, w * w_mesh,
+                                      f"{name}[{j}]" if rows.size > 1 else name, fpr, m))
     return out
 
 
