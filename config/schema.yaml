@@ -295,6 +295,15 @@ properties:
         flank: {type: string, enum: [drive, coast], default: drive, description: "Loaded flank."}
         excitation: {$ref: "#/$defs/excitation"}
         damping_ratio: {type: number, minimum: 0, maximum: 1, description: "Mesh damping ratio ζ_m (default damping.mesh_ratio), 1."}
+        slices:
+          type: integer
+          minimum: 1
+          maximum: 50
+          default: 1
+          description: "Slices of the finite-element mesh element across the face width (Gauss points, each with its share of the mesh stiffness, damping and stiffness/STE lines; pipeline/fem/README.md): 1 = the single-point element k̄ DᵀD; ≥ 2 adds the tilting stiffness k̄ b²/12, the moving load centroid and the moment excitation at the mesh orders, and lets lead crowning, helix slope and misalignment (analytic excitation) load the face unevenly, 1."
+        misalignment:
+          type: number
+          description: "Synthetic and table excitation, slices ≥ 2: misalignment f_ma of the mesh element, separation difference between the +a₁ (driver axis vector; bevel: heel) and the −a₁ face end along the line of action, m (default 0). With the analytic excitation use excitation.misalignment."
 
   bearings:
     type: object

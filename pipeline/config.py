@@ -558,6 +558,16 @@ def _check_mesh(cfg, name: str, mesh: Mapping, base_dir: Path, case: str | None)
     else:
         _check_cylindrical_placement(cfg, name, g1, g2, mesh, case)
     _check_excitation(cfg, name, mesh, base_dir, case)
+    if "misalignment" in mesh:
+        if mesh["excitation"]["method"] == "analytic":
+            raise ConfigError(f"{path}.misalignment", mesh["misalignment"],
+                              "with the analytic excitation give the misalignment as "
+                              f"{path}.excitation.misalignment (the tooth contact and the slices "
+                              "both use it)", case)
+        if mesh.get("slices", 1) < 2:
+            raise ConfigError(f"{path}.misalignment", mesh["misalignment"],
+                              f"needs {path}.slices ≥ 2: a single-point mesh carries no load "
+                              "distribution across the face", case)
 
 
 def _check_cylindrical_placement(cfg, name, g1, g2, mesh, case) -> None:
@@ -877,12 +887,29 @@ MODEL_KEYS = ("materials", "shafts", "gears", "disks", "bearings", "couplings", 
               "damping")
 
 
+def mesh_lead_terms(mesh: Mapping) -> list[float]:
+    """[C_β,1 + C_β,2, f_Hβ,1 + f_Hβ,2, f_ma] [m] of a mesh distributed over the face width:
+    the lead crowning and helix slope of both gears and the misalignment of the analytic
+    excitation, or ``meshes.<name>.misalignment`` for the other methods."""
+    excitation = mesh.get("excitation", {})
+    if excitation.get("method") != "analytic":
+        return [0.0, 0.0, float(mesh.get("misalignment", 0.0))]
+    mods = excitation.get("modifications", {})
+    crown = sum(mods.get(r, {}).get("lead_crowning", 0.0) for r in ("driver", "driven"))
+    slope = sum(mods.get(r, {}).get("helix_slope", 0.0) for r in ("driver", "driven"))
+    return [float(crown), float(slope), float(excitation.get("misalignment", 0.0))]
+
+
 def model_slice(case: Case, torque_label: str) -> dict:
-    """Config slice of the ``model`` stage for one case at one input torque."""
+    """Config slice of the ``model`` stage for one case at one input torque (a mesh with
+    ``slices`` ≥ 2 carries its lead terms as ``lead``, :func:`mesh_lead_terms`)."""
     config = case.config
     piece = {key: copy.deepcopy(config.get(key, {})) for key in MODEL_KEYS}
     piece["meshes"] = {name: {k: v for k, v in mesh.items() if k != "excitation"}
                        for name, mesh in config["meshes"].items()}
+    for name, mesh in config["meshes"].items():
+        if mesh.get("slices", 1) > 1:
+            piece["meshes"][name]["lead"] = mesh_lead_terms(mesh)
     operating = config["operating"]
     piece["operating"] = {k: copy.deepcopy(operating[k]) for k in ("input", "output", "rotation")
                           if k in operating}

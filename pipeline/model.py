@@ -13,6 +13,13 @@ stiffnesses k̄ of the ``stiffness`` stage at this torque. The stage then
 - solves the static problem K̄ q = F under the input torque balanced by the output reaction,
   with the kinematic mode removed by projection, and gives the mean mesh forces k̄ D q and the
   mean bearing loads K_B q_B (the load of the shaft on the housing);
+- a mesh with ``meshes.<name>.slices`` S ≥ 2 is distributed over the face width
+  (:mod:`pipeline.fem.distributed_mesh`: S Gauss slices, the share w_s of k̄ each, slice
+  separations from the lead crowning and helix slope of both gears and the misalignment,
+  weighted mean removed): the static load adds Σ k̄ w_s e_s D_sᵀ, the file holds the slice
+  rows (``mesh_row`` dimension) with their static loads and each mesh's load centroid, and
+  slices whose static load is negative (opened contact: the linear element is not valid
+  there) are counted in ``mesh_open_slices`` and logged as a warning;
 - writes everything the modes and response stages need (design.md §4) to
   ``results/{case}/model/T{torque}.nc``.
 
@@ -39,6 +46,7 @@ from pipeline.cli import run_stage, stage_parser
 from pipeline.fem import assembly, static
 from pipeline.fem.bearing import bearing_matrix
 from pipeline.fem.disk import annulus_inertia
+from pipeline.fem.distributed_mesh import open_slices
 from pipeline.gears import geometry
 from pipeline.io import read_dataset
 
@@ -221,8 +229,19 @@ def build_drive_train(config: dict, mean_stiffness: dict[str, float],
                       model.node_index(op["output"]["shaft"], op["output"]["station"]))
 
 
+def lead_terms(mesh: dict) -> tuple[float, float, float]:
+    """(C_β,1 + C_β,2, f_Hβ,1 + f_Hβ,2, f_ma) [m] of a mesh element's slices (y = face
+    position along +a₁, the driver's axis vector; bevel: towards the heel): ``lead`` of a
+    stage's config slice, else :func:`pipeline.config.mesh_lead_terms` of the mesh."""
+    crown, slope, fma = mesh["lead"] if "lead" in mesh else cfg.mesh_lead_terms(mesh)
+    return float(crown), float(slope), float(fma)
+
+
 def _add_mesh(builder, config, name, mesh, sense, stiffness, damping_ratio, shaft_angle):
     g1, g2 = config["gears"][mesh["driver"]], config["gears"][mesh["driven"]]
+    count = int(mesh.get("slices", 1))
+    distributed = dict(slices=count, face_width=min(g1["face_width"], g2["face_width"]),
+                       lead=lead_terms(mesh)) if count > 1 else {}
     driver = (g1["shaft"], g1["station"])
     driven = (g2["shaft"], g2["station"])
     drive_sense = sense[g1["shaft"]]
@@ -237,6 +256,7 @@ def _add_mesh(builder, config, name, mesh, sense, stiffness, damping_ratio, shaf
             driver, driven, stiffness, g1["teeth"], g2["teeth"], mean_cone, alpha_n, beta_m,
             hand=hand if beta_m > 0 else None, thrust=None if beta_m > 0 else 1,
             drive_sense=drive_sense, flank=flank, damping_ratio=damping_ratio, name=name,
+            **distributed,
         )
     beta = math.radians(g1.get("helix_angle_deg", 0.0))
     rb1 = geometry.base_radius(g1["teeth"], g1["module"], alpha_n, beta)
@@ -255,6 +275,7 @@ def _add_mesh(builder, config, name, mesh, sense, stiffness, damping_ratio, shaf
         driver, driven, stiffness, r1, r2, alpha_actual,
         float(geometry.base_helix_angle(alpha_n, beta)), drive_sense, flank, hand,
         axial_offset=float(offset @ a1) / 2.0, damping_ratio=damping_ratio, name=name,
+        **distributed,
     )
 
 
@@ -265,6 +286,7 @@ class StaticSolution:
     displacement : (n_dof,) m, rad; mesh_force : (n_mesh,) N along each STE direction;
     bearing_load : (n_bearing, 6) N, N·m; output_torque : N·m (reaction at the output);
     speed_ratio : dict shaft → spin per unit input spin [1]; kinematic_mode : (n_dof,)
+    row_load : (n_row,) N, static load of every mesh row (slice) k̄_r (D_r q − e_r)
     """
 
     displacement: np.ndarray
@@ -273,6 +295,7 @@ class StaticSolution:
     output_torque: float
     speed_ratio: dict
     kinematic_mode: np.ndarray
+    row_load: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
 def solve_static(built: BuiltModel, matrices: assembly.SystemMatrices,
@@ -289,10 +312,19 @@ def solve_static(built: BuiltModel, matrices: assembly.SystemMatrices,
     sense = built.drive_sense[model.nodes[built.input_node].shaft]
     load, output_torque = static.balanced_torque_load(model, basis, built.input_node,
                                                       sense * input_torque, built.output_node)
-    q = static.solve_static(matrices.stiffness, load, basis=basis)
+    q = static.solve_static(matrices.stiffness, load + static.gap_load(model), basis=basis)
     ratios = static.shaft_speed_ratios(model, basis, built.input_node)
+    rows = [static.slice_loads(model, q, m) for m in model.meshes]
+    for m, w in zip(model.meshes, rows, strict=True):
+        opened = open_slices(w)
+        if opened.size:
+            LOG.warning("mesh %s: %d of %d slices carry a negative static load (%s N): they "
+                        "open, and the linear distributed mesh element is not valid there "
+                        "(reduce the misalignment or lead slope, or raise the torque)", m.name,
+                        opened.size, w.size, np.array2string(w[opened], precision=4))
     return StaticSolution(q, static.mesh_forces(model, q), static.bearing_loads(model, q),
-                          output_torque, ratios, basis[:, 0])
+                          output_torque, ratios, basis[:, 0],
+                          np.concatenate(rows) if rows else np.zeros(0))
 
 
 def check_supports(config: dict, case: str | None = None) -> None:
@@ -431,6 +463,7 @@ def model_dataset(built: BuiltModel, matrices: assembly.SystemMatrices,
                                    "long_name": "static displacement under the mean torque"})
     data["mean_mesh_force"] = ("mesh", solution.mesh_force, {"units": "N", "long_name":
                                "mean mesh force k D q along the STE direction"})
+    data.update(_row_variables(model, matrices, solution))
     data["mean_bearing_load"] = (("bearing", "component"), solution.bearing_load,
                                  {"units": "N or N*m", "long_name": "mean load of the shaft on "
                                   "the housing at the bearing (Fx Fy Fz N, Mx My Mz N*m)"})
@@ -462,6 +495,47 @@ def model_dataset(built: BuiltModel, matrices: assembly.SystemMatrices,
              "C(Omega) = C + sum_s Omega_s G_s with Omega_s = shaft_speed_ratio_s Omega_input",
              "drive_sense": json.dumps(built.drive_sense, sort_keys=True)}
     return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _row_variables(model: assembly.DriveTrain, matrices: assembly.SystemMatrices,
+                   solution: StaticSolution) -> dict:
+    """Mesh rows (one per single-point mesh, one per slice of a distributed mesh)."""
+    pos = np.concatenate([np.zeros(1) if m.slices is None else m.slices.positions
+                          for m in model.meshes]) if model.meshes else np.zeros(0)
+    owner = np.asarray(matrices.row_mesh, dtype=np.int32)
+    loads = solution.row_load
+    opened = np.array([open_slices(loads[owner == i]).size for i in range(len(model.meshes))],
+                      dtype=np.int32)
+    total = np.array([loads[owner == i].sum() for i in range(len(model.meshes))])
+    centroid = np.array([pos[owner == i] @ loads[owner == i] / t if t else 0.0
+                         for i, t in enumerate(total)])
+    one = {"units": "1"}
+    return {
+        "mesh_row_mesh": ("mesh_row", owner, {**one, "long_name": "index into the mesh "
+                          "coordinate of each mesh row (slice)"}),
+        "mesh_row_position": ("mesh_row", pos, {"units": "m", "long_name": "face position of "
+                              "the row from the mesh point, along the driver axis vector "
+                              "(bevel: towards the heel)"}),
+        "mesh_row_vector": (("mesh_row", "mesh_dof"), np.concatenate(
+            [m.rows()[0] for m in model.meshes]).reshape(-1, 12), {
+            "units": "SI (1 for translations, m for rotations)", "long_name": "mesh vector D_r "
+            "of the row: delta_r = D_r q over the 12 DoFs of the two gear nodes"}),
+        "mesh_row_lever_ratio": ("mesh_row", np.asarray(matrices.row_lever, float), {
+            **one, "long_name": "torsional lever of the row over that of the mesh point "
+            "(1 for cylindrical gears; cone distance ratio for bevel slices)"}),
+        "mesh_row_stiffness": ("mesh_row", np.asarray(matrices.mesh_stiffness, float),
+                               {"units": "N/m", "long_name": "mean stiffness of the row "
+                                "(share of the mean mesh stiffness)"}),
+        "mesh_row_gap": ("mesh_row", np.asarray(matrices.row_gap, float), {
+            "units": "m", "long_name": "initial separation of the row from lead modifications "
+            "and misalignment (zero mean over the mesh)"}),
+        "mean_mesh_row_load": ("mesh_row", loads, {"units": "N", "long_name": "static load of "
+                               "the row k_r (D_r q - e_r); negative: the slice opens"}),
+        "mesh_open_slices": ("mesh", opened, {**one, "long_name": "slices with a negative "
+                             "static load (the linear distributed element is not valid there)"}),
+        "mesh_load_centroid": ("mesh", centroid, {"units": "m", "long_name": "face position of "
+                               "the static mesh load resultant from the mesh point"}),
+    }
 
 
 def compute_model(case_config: dict, stiffness: dict[str, xr.Dataset], input_torque: float,

@@ -112,7 +112,7 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
     """The ``response`` stage for one config slice (see :func:`pipeline.config.response_slice`)
     and its model-stage result."""
     from pipeline.dynamics.harmonic_balance import solve_harmonic_balance
-    from pipeline.dynamics.model import MeshExcitation, OutputOperator
+    from pipeline.dynamics.model import OutputOperator, mesh_excitations
     from pipeline.dynamics.newmark import solve_newmark
     from pipeline.dynamics.spectral import solve_spectral
     from pipeline.dynamics.stability import mark_unstable
@@ -128,14 +128,18 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
     if [m.name for m in model.meshes] != names:
         raise RuntimeError("mesh order of the rebuilt model differs from the model file")
     orders = model_ds["order"].values
-    meshes = []
+    k_all, s_all = [], []
     for i, name in enumerate(names):
         k_lines = integer_order_lines(orders, model_ds["mesh_stiffness_harmonic"].values[i], name)
         s_lines = integer_order_lines(orders, model_ds["ste_harmonic"].values[i], name)
         k_lines[0] = k_lines[0].real
         s_lines[0] = s_lines[0].real
-        meshes.append(MeshExcitation(matrices.mesh_vectors[i].toarray().ravel(), k_lines,
-                                     s_lines, float(model_ds["normal_load"].values[i]), name))
+        k_all.append(k_lines)
+        s_all.append(s_lines)
+    # one excitation per mesh row: a mesh distributed over the face width shares its lines
+    # out to its slices (pipeline.dynamics.model.mesh_excitations)
+    meshes = mesh_excitations(matrices, k_all, s_all,
+                              [float(w) for w in model_ds["normal_load"].values], names)
     block = speed_block(piece["block"])
     speeds = np.asarray(block.speeds_rpm)
     ratio = dict(zip(model_ds["shaft"].values.tolist(),
@@ -207,7 +211,21 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
         if np.ndim(value) == 1 and np.asarray(value).dtype == bool and np.any(value):
             LOG.info("block %s: %s at %d of %d speeds", block.name, key,
                      int(np.count_nonzero(value)), speeds.size)
-    return response_dataset(resp, speeds, model, names)
+    return response_dataset(mesh_totals(resp, matrices), speeds, model, names)
+
+
+def mesh_totals(resp, matrices):
+    """Per mesh from per mesh row (slice): the mesh force is the sum of its rows' forces and
+    the DTE their stiffness-weighted mean Σ w_r D_r q (the DTE at the mesh point, since
+    Σ w_s ξ_s = 0). Unchanged for single-point meshes."""
+    owner = matrices.row_mesh
+    if owner is None or np.array_equal(owner, np.arange(len(owner))):
+        return resp
+    k = np.asarray(matrices.mesh_stiffness, float)
+    weight = k / assembly.sum_rows_by_mesh(k, owner)[owner]
+    return dataclasses.replace(
+        resp, mesh_force=assembly.sum_rows_by_mesh(resp.mesh_force, owner, axis=1),
+        dte=assembly.sum_rows_by_mesh(resp.dte * weight[None, :, None], owner, axis=1))
 
 
 def response_dataset(resp, speeds, model, names) -> xr.Dataset:

@@ -176,12 +176,13 @@ def mesh_excitations(system, stiffness_lines: Sequence, ste_lines: Sequence,
     each *mesh* (lines [N/m], [m]; loads [N]; mesh frequency per input speed [Hz/rpm]).
 
     Without ``system.row_mesh`` (or with one row per mesh) row m is mesh m. A mesh distributed
-    over the face width (rows r of mesh m, ``system.row_mesh``) shares its lines out by the
-    row stiffness, w_r = k̄_r / Σ_{r∈m} k̄_r (the slice share of the face width):
-    K_r = w_r K_m, S_r = S_m + e_r (the row's initial separation ``system.row_gap`` on the
-    mean), W_r = w_r W_m (W_m given or the mean of k_m δ_s,m, without the separations), all
-    on lattice dimension m. The rows' stiffness lines are thus uniform shares: per-slice STE
-    and stiffness from the tooth-contact model are not used.
+    over the face width (rows r of mesh m, ``system.row_mesh``) shares its lines out to the
+    rows (:mod:`pipeline.fem.distributed_mesh`) with the stiffness share s_r = k̄_r / K_{m,0}
+    and the lever ratio λ_r (``system.row_lever``): K_r = s_r K_m, S_r = λ_r S_m + e_r at the
+    mean (the row's initial separation ``system.row_gap``), S_r = λ_r S_m at n ≥ 1,
+    W_r = s_r λ_r W_m (W_m given or the mean of k_m δ_s,m, without the separations), all on
+    lattice dimension m. The rows' lines are thus uniform shares: per-slice STE and stiffness
+    from the tooth-contact model are not used.
     """
     d = sp.csr_matrix(system.mesh_vectors)
     owner = getattr(system, "row_mesh", None)
@@ -192,6 +193,8 @@ def mesh_excitations(system, stiffness_lines: Sequence, ste_lines: Sequence,
         share_rows = np.asarray(owner, int)
     gaps = getattr(system, "row_gap", None)
     gaps = np.zeros(d.shape[0]) if gaps is None else np.asarray(gaps, float)
+    levers = getattr(system, "row_lever", None)
+    levers = np.ones(d.shape[0]) if levers is None else np.asarray(levers, float)
     kbar = np.asarray(system.mesh_stiffness, float)
     out = []
     for m in range(n_mesh):
@@ -204,13 +207,13 @@ def mesh_excitations(system, stiffness_lines: Sequence, ste_lines: Sequence,
             out.append(MeshExcitation(d[m].toarray().ravel(), k, s, load, name, fpr))
             continue
         rows = np.flatnonzero(share_rows == m)
-        total = float(kbar[rows].sum())
         w_mesh = MeshExcitation(d[rows[0]].toarray().ravel(), k, s, load).load()
         for j, r in enumerate(rows):
-            w = kbar[r] / total
-            sr = s.copy()
+            w = kbar[r] / k[0].real
+            sr = levers[r] * s
             sr[0] = sr[0] + gaps[r]
-            out.append(MeshExcitation(d[r].toarray().ravel(), w * k, sr, w * w_mesh,
+            out.append(MeshExcitation(d[r].toarray().ravel(), w * k, sr,
+                                      w * levers[r] * w_mesh,
                                       f"{name}[{j}]" if rows.size > 1 else name, fpr, m))
     return out
 

@@ -159,12 +159,13 @@ class Mesh:
 
     def rows(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(D_r (R, 12) [1, m], k̄_r (R,) [N/m], c_r (R,) [N·s/m], e_r (R,) [m]) of the mesh
-        rows: (D, k̄, c_m, 0) for a single point, (D_s, k̄ w_s, c_m w_s, e_s) per slice."""
+        rows: (D, k̄, c_m, 0) for a single point, (D_s, k̄ w_s/c, c_m w_s/c, e_s) per slice
+        (:attr:`pipeline.fem.distributed_mesh.MeshSlices.shares`)."""
         if self.slices is None:
             return (np.asarray(self.vector, float).reshape(1, 12), np.array([self.stiffness]),
                     np.array([self.damping]), np.zeros(1))
         s = self.slices
-        return (s.vectors, self.stiffness * s.weights, self.damping * s.weights, s.gaps)
+        return (s.vectors, self.stiffness * s.shares, self.damping * s.shares, s.gaps)
 
 
 @dataclass(frozen=True)
@@ -224,7 +225,7 @@ class DriveTrain:
                 s = m.slices
                 n_s = s.positions.size
                 if (s.weights.shape != (n_s,) or s.vectors.shape != (n_s, 12)
-                        or s.gaps.shape != (n_s,)):
+                        or s.gaps.shape != (n_s,) or s.levers.shape != (n_s,)):
                     raise ValueError(f"mesh {m.name!r}: slice arrays of inconsistent sizes")
                 if np.any(s.weights <= 0) or abs(s.weights.sum() - 1.0) > 1e-12:
                     raise ValueError(f"mesh {m.name!r}: slice weights must be > 0 and sum to 1")
@@ -686,18 +687,37 @@ def gyroscopic_matrices(model: DriveTrain) -> dict[str, sp.csr_matrix]:
     return out
 
 
-def mesh_rows(model: DriveTrain) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def mesh_rows(model: DriveTrain) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Per mesh row (see the module docstring): (mesh index (R,), k̄_r (R,) [N/m],
-    e_r (R,) [m], the initial separation of the row)."""
-    owner, k, gap = [], [], []
+    e_r (R,) [m] the initial separation of the row, λ_r (R,) [1] its torsional lever over the
+    mesh point's)."""
+    owner, k, gap, lever = [], [], [], []
     for i, m in enumerate(model.meshes):
         _, kr, _, er = m.rows()
         owner.append(np.full(kr.size, i))
         k.append(kr)
         gap.append(er)
+        lever.append(np.ones(1) if m.slices is None else m.slices.levers)
     if not owner:
-        return np.zeros(0, int), np.zeros(0), np.zeros(0)
-    return np.concatenate(owner), np.concatenate(k), np.concatenate(gap)
+        return np.zeros(0, int), np.zeros(0), np.zeros(0), np.zeros(0)
+    return (np.concatenate(owner), np.concatenate(k), np.concatenate(gap),
+            np.concatenate(lever))
+
+
+def sum_rows_by_mesh(values, row_mesh: np.ndarray | None, axis: int = -1) -> np.ndarray:
+    """Sum per-row quantities (strain energies, forces) over the rows of each mesh along
+    ``axis``; ``row_mesh`` None (one row per mesh) returns them unchanged."""
+    x = np.asarray(values)
+    if row_mesh is None:
+        return x
+    owner = np.asarray(row_mesh, int)
+    if np.array_equal(owner, np.arange(x.shape[axis])):
+        return x
+    x = np.moveaxis(x, axis, -1)
+    out = np.zeros(x.shape[:-1] + (int(owner.max()) + 1,), dtype=x.dtype)
+    for r, m in enumerate(owner):
+        out[..., m] += x[..., r]
+    return np.moveaxis(out, -1, axis)
 
 
 def mesh_vectors(model: DriveTrain) -> sp.csr_matrix:
@@ -744,6 +764,8 @@ class SystemMatrices:
 
     row_mesh : mesh index of each row (None: one row per mesh, the identity)
     row_gap : initial separation e_r of each row [m] (None: zeros)
+    row_lever : torsional lever of each row over that of its mesh point, λ_r [1] (None: ones;
+        ≠ 1 only for the slices of a bevel mesh)
     """
 
     mass: sp.csr_matrix
@@ -757,6 +779,7 @@ class SystemMatrices:
     bearing_names: tuple[str, ...] = ()
     row_mesh: np.ndarray | None = None
     row_gap: np.ndarray | None = None
+    row_lever: np.ndarray | None = None
 
     def damping_at(self, speeds: dict[str, float]) -> sp.csr_matrix:
         """C(Ω) = C + Σ_s Ω_s G_s for shaft speeds ``speeds`` [rad/s] about the shaft axes."""
@@ -773,7 +796,7 @@ def assemble(
     m = mass_matrix(model)
     k = stiffness_matrix(model)
     c = damping_matrix(model, rayleigh_mass, rayleigh_stiffness, m, k)
-    owner, k_rows, gaps = mesh_rows(model)
+    owner, k_rows, gaps, levers = mesh_rows(model)
     return SystemMatrices(
         mass=m,
         stiffness=k,
@@ -786,4 +809,5 @@ def assemble(
         bearing_names=tuple(b.name for b in model.bearings),
         row_mesh=owner,
         row_gap=gaps,
+        row_lever=levers,
     )

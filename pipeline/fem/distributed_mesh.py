@@ -5,19 +5,30 @@ relative tilt of the two gears about an axis in the plane of contact and a fixed
 centroid, so the moment of the mesh force about the gear nodes never fluctuates. Cut the face
 width b into S slices (Velex & Maatar 1996, JSV 191(5), the thin-slice model of
 :mod:`pipeline.gears.slices`): slice s sits at face position ξ_s (0 at the mesh point P,
-along the face direction f, +ξ towards +f) and carries the share w_s of the mesh stiffness,
+along the face direction f, +ξ towards +f) and carries its share of the mesh stiffness,
 
     P_s = P + ξ_s f,   D_s = [wᵀ, (r₁ₛ × w)ᵀ, −wᵀ, −(r₂ₛ × w)ᵀ],   r_is = P_s − c_i,
-    K_m = Σ_s k̄ w_s D_sᵀ D_s,   Σ_s w_s = 1,
+    K_m = Σ_s k̄ (w_s/c) D_sᵀ D_s,   Σ_s w_s = 1,   c = Σ_s w_s λ_s² (1 for cylindrical),
 
 with the same force direction w as the single point (the transverse line-of-action unit
 vector plus the helix term, or the bevel normal at the mean point, taken constant along the
 face). f = a₁ (the driver's axis vector) for cylindrical gears; for bevel gears f = g, the
 pitch generator from the apex (toe → heel), so that a slice at cone distance R_m + ξ_s has the
-torsional levers scaled by (R_m + ξ_s)/R_m. Because n·(θ × r) = θ·(r × n), every D_s still
-annihilates the rigid motions of the pair, and the kinematic rotation of the train (the
-torsional levers a_i·(r_is × w) do not change along a cylinder generator; along a cone
-generator both scale with R) gives δ_s = 0: the rigid kinematic mode is unchanged.
+torsional levers scaled by λ_s = (R_m + ξ_s)/R_m (λ_s = 1 for cylindrical gears; in general
+λ_s = a₁·(r₁ₛ × w) / a₁·(r₁ × w)). The transmission error is a rotation, so slice s sees the
+approach λ_s δ_s,m of the mesh's STE δ_s,m, and its stiffness k̄ w_s/c keeps the torsional
+mesh stiffness k̄ r² of the single point (bevel: c = 1 + b²/(12 R_m²)). With a uniform share
+of the lines the slice rows are, at the mesh order n,
+
+    K_s,n = (w_s/c) K_n,   S_s,n = λ_s S_n (+ e_s at n = 0),   W_s = (w_s/c) λ_s W,
+
+so that Σ_s W_s λ_s = W (the driver torque) and a rigid rotation accommodates the STE of
+every slice exactly (the quasi-static limit D q = STE holds slice by slice).
+
+Because n·(θ × r) = θ·(r × n), every D_s still annihilates the rigid motions of the pair,
+and the kinematic rotation of the train (the torsional levers a_i·(r_is × w) do not change
+along a cylinder generator; along a cone generator both scale with R) gives δ_s = 0: the
+rigid kinematic mode is unchanged.
 
 Quadrature: Gauss–Legendre points on [−b/2, b/2], ξ_s = (b/2) x_s, w_s = W_s/2. They make the
 element exact for the uniform elastic foundation (stiffness k̄/b per unit face width) with a
@@ -27,7 +38,8 @@ linear or quadratic approach across the face from S = 2: Σ w_s ξ_s = 0 and
     F = Σ_s k̄ w_s δ_s = k̄ δ̄,   M = Σ_s k̄ w_s δ_s ξ_s = k̄ (b²/12) θ |f × w|,
 
 (|f × w| = 1 for cylindrical gears: the transverse part of w is a unit vector), tilting
-stiffness k̄ b²/12 and load centroid e = M/F. S = 1 is the point ξ = 0, w = 1: the
+stiffness k̄ b²/12 and load centroid e = M/F (cylindrical gears; bevel gears: the same with
+the shares w_s/c). S = 1 is the point ξ = 0, w = 1: the
 single-point element exactly. (Uniform midpoints would give b²/12 (1 − 1/S²).)
 
 Initial separations (lead modifications and misalignment, removals along the transverse line
@@ -38,7 +50,7 @@ of action, :func:`pipeline.gears.modifications.lead_removal`), at y = ξ_s:
 The weighted mean ē is removed: the mean separation is part of the loaded STE of the tooth
 contact model (a zero-mean separation changes neither the mean approach nor the mean load of
 a fully loaded linear foundation, so only the redistribution is added here, never counted
-twice). A slice then transmits W_s = k̄ w_s (D_s q − e_s) (compression positive): the linear
+twice). A slice then transmits W_s = k̄ (w_s/c) (D_s q − e_s) (compression positive): the linear
 element assumes every slice stays in contact. A negative W_s means that slice has opened and
 the linear load distribution is invalid there; :func:`open_slices` reports them.
 """
@@ -63,7 +75,8 @@ class MeshSlices:
     """The slices of one distributed mesh element.
 
     positions : ξ_s (S,) face positions from the mesh point along ``face`` [m]
-    weights : w_s (S,) shares of the mesh stiffness, Σ w_s = 1 [1]
+    weights : w_s (S,) quadrature weights (shares of the face width), Σ w_s = 1 [1]
+    levers : λ_s (S,) torsional lever of the slice over that of the mesh point [1]
     vectors : D_s (S, 12) slice mesh vectors over the DoFs of the two gear nodes [1, m]
     gaps : e_s (S,) initial separations (zero weighted mean) [m]
     face : f, unit vector of the face direction [1]
@@ -72,6 +85,7 @@ class MeshSlices:
 
     positions: np.ndarray
     weights: np.ndarray
+    levers: np.ndarray
     vectors: np.ndarray
     gaps: np.ndarray
     face: np.ndarray
@@ -80,6 +94,11 @@ class MeshSlices:
     @property
     def count(self) -> int:
         return int(self.positions.size)
+
+    @property
+    def shares(self) -> np.ndarray:
+        """Stiffness shares w_s / Σ w_s λ_s² (S,) [1]: slice stiffness = k̄ × share."""
+        return self.weights / float(self.weights @ self.levers**2)
 
 
 def face_slices(face_width: float, count: int) -> tuple[np.ndarray, np.ndarray]:
@@ -138,7 +157,10 @@ def distributed_mesh(geometry: MeshGeometry, center_1: ArrayLike, center_2: Arra
     vec = slice_vectors(geometry.point, geometry.direction, geometry.face, xi, center_1,
                         center_2)
     gaps = lead_gaps(xi, w, face_width, crowning, slope, misalignment)
-    return MeshSlices(xi, w, vec, gaps, unit(geometry.face), float(face_width))
+    if geometry.axis_1 is None:
+        raise ValueError("the mesh geometry has no driver axis")
+    levers = (vec[:, 3:6] @ geometry.axis_1) / geometry.lever_1 if count > 1 else np.ones(1)
+    return MeshSlices(xi, w, levers, vec, gaps, unit(geometry.face), float(face_width))
 
 
 def tilt_axis(slices: MeshSlices, direction: ArrayLike) -> np.ndarray:
@@ -149,12 +171,12 @@ def tilt_axis(slices: MeshSlices, direction: ArrayLike) -> np.ndarray:
 
 def slice_loads(slices: MeshSlices, stiffness: float, pair_displacement: ArrayLike
                 ) -> np.ndarray:
-    """W_s = k̄ w_s (D_s q − e_s) [N] (compression positive), q the 12 DoFs of the pair
+    """W_s = k̄ (w_s/c) (D_s q − e_s) [N] (compression positive), q the 12 DoFs of the pair
     (driver node then driven node) [m, rad], possibly with trailing dimensions."""
     q = np.asarray(pair_displacement)
     delta = np.tensordot(slices.vectors, q, axes=(1, 0))
     gaps = slices.gaps.reshape((-1,) + (1,) * (delta.ndim - 1))
-    w = slices.weights.reshape(gaps.shape)
+    w = slices.shares.reshape(gaps.shape)
     return stiffness * w * (delta - gaps)
 
 

@@ -64,6 +64,7 @@ class MeshGeometry:
     face : unit vector along the face width through P [1]: a₁ (the driver's axis vector) for
         cylindrical gears, the pitch generator g (toe → heel) for bevel gears; the slices of
         :mod:`pipeline.fem.distributed_mesh` lie along it (None for a hand-made geometry)
+    axis_1 : unit spin-axis vector a₁ of the driver [1] (the axis of ``lever_1``)
     """
 
     vector: np.ndarray
@@ -81,6 +82,7 @@ class MeshGeometry:
     radial_2: float
     axial_2: float
     face: np.ndarray | None = None
+    axis_1: np.ndarray | None = None
 
 
 def mesh_vector_from(
@@ -131,6 +133,7 @@ def _geometry(p, n, w, c1, c2, a1, a2, ratio, face):
         radial_2=r2,
         axial_2=x2,
         face=unit(face),
+        axis_1=unit(a1),
     )
 
 

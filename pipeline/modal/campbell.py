@@ -56,7 +56,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 from scipy.optimize import linear_sum_assignment
 
-from pipeline.fem.assembly import DriveTrain, SystemMatrices
+from pipeline.fem.assembly import DriveTrain, SystemMatrices, sum_rows_by_mesh
 from pipeline.fem.frames import local_frame
 from pipeline.fem.static import shaft_speed_ratios
 
@@ -344,7 +344,10 @@ def campbell(
             dpsi = d @ psi
             share = np.abs(basis.shapes.T @ (matrices.mass @ psi)) ** 2
         idx, lat, fw, bw = _whirl(psi, matrices, model, ratios, sense)
-        return dict(lam=lam, psi=psi, coords=weight_coords, rho=_complex_rho(dpsi, strain, kbar),
+        # the slices of a distributed mesh add up their strain energies
+        rho = sum_rows_by_mesh(_complex_rho(dpsi, strain, kbar),
+                               getattr(matrices, "row_mesh", None), axis=1)
+        return dict(lam=lam, psi=psi, coords=weight_coords, rho=rho,
                     whirl=idx, lateral=lat, forward=fw, backward=bw,
                     mean=np.argmax(share, axis=0), dropped=dropped)
 

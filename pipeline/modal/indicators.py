@@ -28,7 +28,13 @@ from dataclasses import dataclass, replace
 import numpy as np
 import scipy.sparse as sp
 
-from pipeline.fem.assembly import DriveTrain, SystemMatrices, dofs_of, stiffness_matrix
+from pipeline.fem.assembly import (
+    DriveTrain,
+    SystemMatrices,
+    dofs_of,
+    stiffness_matrix,
+    sum_rows_by_mesh,
+)
 from pipeline.fem.bearing import link_transform
 from pipeline.fem.frames import local_frame
 from pipeline.fem.static import bearing_load_operators, solve_static
@@ -104,8 +110,10 @@ def mesh_energy_ratio(shapes: np.ndarray, matrices: SystemMatrices) -> np.ndarra
     strain = np.einsum("ij,ij->j", phi, matrices.stiffness @ phi)
     if np.any(strain <= 0):
         raise ValueError("a shape carries no strain energy (rigid motion): ρ undefined")
-    dphi = np.asarray(matrices.mesh_vectors @ phi)  # (n_mesh, n_modes)
-    return (np.asarray(matrices.mesh_stiffness)[:, None] * dphi**2 / strain).T
+    dphi = np.asarray(matrices.mesh_vectors @ phi)  # (n_row, n_modes)
+    rho = (np.asarray(matrices.mesh_stiffness)[:, None] * dphi**2 / strain).T
+    # a mesh distributed over the face width: the strain energies of its slices add up
+    return sum_rows_by_mesh(rho, getattr(matrices, "row_mesh", None), axis=1)
 
 
 def mesh_ratio_sum(matrices: SystemMatrices, rigid_shapes: np.ndarray | None = None) -> np.ndarray:
@@ -120,7 +128,8 @@ def mesh_ratio_sum(matrices: SystemMatrices, rigid_shapes: np.ndarray | None = N
         return np.zeros(0)
     basis = np.zeros((d.shape[1], 0)) if rigid_shapes is None else np.linalg.qr(rigid_shapes)[0]
     x = solve_static(matrices.stiffness, d.T.toarray(), basis=basis)
-    return np.asarray(matrices.mesh_stiffness) * np.einsum("mi,im->m", d.toarray(), x)
+    rows = np.asarray(matrices.mesh_stiffness) * np.einsum("mi,im->m", d.toarray(), x)
+    return sum_rows_by_mesh(rows, getattr(matrices, "row_mesh", None))
 
 
 def _shaft_stiffness(model: DriveTrain) -> dict[str, sp.csr_matrix]:

@@ -1,0 +1,131 @@
+"""Model and response stages with meshes distributed over the face width
+(``meshes.<name>.slices``, ``meshes.<name>.misalignment``) on the default study."""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import pytest
+
+from pipeline import config as cfg
+from pipeline.model import compute_model
+from pipeline.response import compute_response
+from pipeline.ste import compute_ste
+from pipeline.stiffness import compute_stiffness
+
+
+def _case(slices, misalignment=None):
+    raw = copy.deepcopy(cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH))
+    for name in ("spur", "bevel"):
+        raw["meshes"][name]["slices"] = slices
+    if misalignment is not None:  # synthetic excitation: the case realistic only
+        raw["cases"]["realistic"]["meshes"]["spur"]["misalignment"] = misalignment
+    return cfg.prepare_study(raw, cfg.DEFAULT_CONFIG_PATH.parent).case("realistic")
+
+
+def _model(case, label="955"):
+    stiffness = {m: compute_stiffness(compute_ste(cfg.ste_slice(case, m, label)))
+                 for m in case.meshes}
+    return stiffness, compute_model(case.config, stiffness, case.torque(label), case.name)
+
+
+def _response(case, speeds, model, label="955"):
+    piece = cfg.response_slice(case, label, case.speed_blocks[0].name)
+    piece["block"] = {"name": "test", "values": list(speeds)}
+    return compute_response(piece, model)
+
+
+@pytest.fixture(scope="module")
+def runs():
+    out = {}
+    for key, (slices, fma) in {"point": (1, None), "sliced": (5, None),
+                               "misaligned": (5, 20e-6)}.items():
+        case = _case(slices, fma)
+        stiffness, model = _model(case)
+        out[key] = (case, stiffness, model)
+    return out
+
+
+def test_model_file_rows_loads_and_centroid(runs):
+    """Kind: equilibrium and closed form. With 5 slices on both meshes the slice loads carry
+    the driver torque of the point element, Σ W_s r_s = T (1e-9; spur: Σ W_s = T/r_b1);
+    without misalignment the centroid of the spur mesh (moved by shaft bending only) stays
+    inside the middle third of the face (a linear load distribution fully in contact), with
+    f_ma = 20 µm it moves towards the closer end by about k̄ f_ma b/(12 F) (the uniform
+    foundation on rigid supports; the shafts' compliance lets the tilt relieve part of it:
+    between 10 % and 100 % of it); no spur slice opens. The bevel pinion's shaft bending
+    opens a bevel slice (toe or heel): it is counted in ``mesh_open_slices`` and logged."""
+    _, _, point = runs["point"]
+    for key in ("sliced", "misaligned"):
+        _, _, ds = runs[key]
+        assert ds.sizes["mesh_row"] == 10
+        rows = ds["mean_mesh_row_load"].values
+        owner = ds["mesh_row_mesh"].values
+        config = runs[key][0].config
+        for m, name in enumerate(("spur", "bevel")):
+            shaft = config["gears"][config["meshes"][name]["driver"]]["shaft"]
+            axis = np.asarray(config["shafts"][shaft]["axis"], float)
+            axis /= np.linalg.norm(axis)
+            lever = ds["mesh_row_vector"].values[owner == m, 3:6] @ axis
+            torque = point["mean_mesh_force"].values[m] * (
+                point["mesh_vector"].values[m, 3:6] @ axis)
+            # the driver torque is carried by the slices (levers ∝ cone distance for bevels)
+            assert rows[owner == m] @ lever == pytest.approx(torque, rel=1e-9)
+        assert rows[owner == 0].sum() == pytest.approx(float(point["mean_mesh_force"][0]),
+                                                       rel=1e-9)
+        np.testing.assert_allclose(ds["mean_mesh_force"].values,
+                                   [rows[owner == m].sum() for m in range(2)], rtol=1e-12)
+        assert int(ds["mesh_open_slices"][0]) == 0
+        assert int(ds["mesh_open_slices"][1]) == int(np.count_nonzero(rows[owner == 1] < 0))
+    b = 0.04
+    e_aligned = float(runs["sliced"][2]["mesh_load_centroid"][0])
+    assert abs(e_aligned) < b / 6.0    # linear load all in contact: inside the middle third
+    ds = runs["misaligned"][2]
+    k, force = float(ds["mean_mesh_stiffness"][0]), float(ds["mean_mesh_force"][0])
+    rigid = -k * 20e-6 * b / (12.0 * force)
+    e = float(ds["mesh_load_centroid"][0]) - e_aligned
+    assert 0.1 * abs(rigid) < abs(e) <= abs(rigid) and np.sign(e) == np.sign(rigid)
+
+
+def test_response_quasi_static_limit_and_moment_line(runs):
+    """Kind: invariant (design.md §5.2) and comparison with the point element. At 0.05 rpm the
+    stiffness-weighted DTE of the 5-slice meshes reproduces the loaded STE lines (1e-6) and the
+    total mesh forces have the point element's mean; at 3000 rpm the misaligned spur mesh
+    changes the moment lines of its bearing B4 at its mesh order by more than 1 % relative
+    to the aligned distributed mesh, while the aligned one stays within 5 % of the point element
+    (no misalignment: only the tilting stiffness differs)."""
+    case, stiffness, model = runs["sliced"]
+    ds = _response(case, [0.05], model)
+    lines = ds["mesh_order"].values
+    for m, mesh in enumerate(ds["mesh"].values):
+        ste = stiffness[str(mesh)]["ste_harmonic"]
+        for n in range(0, 3):
+            idx = int(np.flatnonzero(np.all(lines == ([n, 0] if m == 0 else [0, n]), axis=1))[0])
+            got = complex(ds["dynamic_transmission_error"].values[0, m, idx])
+            want = complex(ste.sel(order=float(n)))
+            assert abs(got - want) <= 1e-6 * abs(complex(ste.sel(order=0.0))), (mesh, n)
+    out = {}
+    for key in ("point", "sliced", "misaligned"):
+        case, _, model = runs[key]
+        ds = _response(case, [3000.0], model)
+        idx = int(np.flatnonzero(np.all(ds["mesh_order"].values == [1, 0], axis=1))[0])
+        out[key] = ds["bearing_load"].sel(bearing="B4").values[0, 3:, idx]
+        assert ds.sizes["mesh"] == 2
+    ref = np.linalg.norm(out["sliced"])
+    assert np.linalg.norm(out["misaligned"] - out["sliced"]) > 0.01 * ref
+    assert np.linalg.norm(out["sliced"] - out["point"]) < 0.05 * np.linalg.norm(out["point"])
+
+
+def test_misalignment_key_is_checked():
+    """Kind: input check. ``meshes.<name>.misalignment`` needs slices ≥ 2 (a point carries no
+    load distribution) and is refused with the analytic excitation (which has its own)."""
+    raw = copy.deepcopy(cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH))
+    raw["meshes"]["spur"]["misalignment"] = 1e-5
+    with pytest.raises(cfg.ConfigError, match=r"meshes\.spur\.misalignment.*slices"):
+        cfg.prepare_study(raw, cfg.DEFAULT_CONFIG_PATH.parent)
+    raw["meshes"]["spur"]["slices"] = 3
+    raw["meshes"]["spur"]["excitation"] = {"method": "analytic"}
+    raw["cases"]["realistic"]["meshes"]["spur"]["excitation"] = {"method": "analytic"}
+    with pytest.raises(cfg.ConfigError, match="excitation.misalignment"):
+        cfg.prepare_study(raw, cfg.DEFAULT_CONFIG_PATH.parent)
