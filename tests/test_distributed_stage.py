@@ -129,3 +129,25 @@ def test_misalignment_key_is_checked():
     raw["cases"]["realistic"]["meshes"]["spur"]["excitation"] = {"method": "analytic"}
     with pytest.raises(cfg.ConfigError, match="excitation.misalignment"):
         cfg.prepare_study(raw, cfg.DEFAULT_CONFIG_PATH.parent)
+
+
+def test_modes_stage_sums_the_slice_energies(runs):
+    """Kind: invariant (strain energy is additive over the slices, design.md §5.4). With 5
+    slices per mesh the modes stage reports one energy ratio per mesh, ρ_j,m = Σ_s ρ_j,s, and
+    the exact sum over all modes Σ_j ρ_j,m = Σ_s k̄_s D_s K̄⁺ D_sᵀ stays within 10 % of the point
+    element's for the spur mesh (only the tilt stiffness is added); every mesh keeps a
+    coverage ≤ 1 (1e-9)."""
+    from pipeline.modes import compute_modes
+
+    out = {}
+    for key in ("point", "sliced"):
+        case, _, model = runs[key]
+        out[key] = compute_modes(cfg.modes_slice(case, "955"), model)
+    sliced, point = out["sliced"], out["point"]
+    assert sliced.sizes["mesh"] == 2
+    assert float(sliced["mesh_coverage"].max()) <= 1.0 + 1e-9
+    total = {k: v["mesh_ratio_sum"].values / v["mesh_coverage"].values for k, v in out.items()}
+    assert total["sliced"][0] == pytest.approx(total["point"][0], rel=0.1)
+    n = min(sliced.sizes["mode"], point.sizes["mode"])
+    assert not np.allclose(sliced["mesh_energy_ratio"].values[0, :n],
+                           point["mesh_energy_ratio"].values[0, :n], rtol=1e-6)

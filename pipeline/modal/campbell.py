@@ -366,7 +366,7 @@ def campbell(
     shape = (speeds.size, n_tracks)
     freq, zeta, widx, lat, fwd, bwd, mac = (np.full(shape, np.nan) for _ in range(7))
     mean = np.full(shape, -1, dtype=int)
-    rho = np.full(shape + (kbar.size,), np.nan)
+    rho = np.full(shape + (len(model.meshes),), np.nan)
     dropped = np.zeros(speeds.size, dtype=int)
     prev = None
     for i, rpm in enumerate(speeds):
