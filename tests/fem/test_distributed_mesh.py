@@ -193,3 +193,21 @@ def test_single_slice_reproduces_the_point_element():
     np.testing.assert_allclose(qs[0], qs[1], rtol=0, atol=1e-10 * np.abs(qs[1]).max())
     assert static.mesh_forces(one, qs[0])[0] == pytest.approx(
         static.mesh_forces(ref, qs[1])[0], rel=1e-10)
+
+
+def test_bevel_slices_keep_the_torsional_mesh_stiffness():
+    """Kind: closed form. Bevel slices at cone distance R_m + ξ_s have the lever ratio
+    λ_s = (R_m + ξ_s)/R_m (1e-12); with the shares w_s/Σ w λ² the torsional stiffness of the
+    driver against the fixed gear is k̄ rm₁², that of the single point (1e-12), and a driver
+    rotation giving the point approach δ gives every slice λ_s δ (the STE of a slice is λ_s
+    times the mesh's, so a rigid rotation accommodates it exactly)."""
+    geo, c1, c2, _ = bevel()
+    k, b = 9e8, 0.03
+    sl = distributed_mesh(geo, c1, c2, b, 4)
+    rm = float(np.linalg.norm(geo.point))                      # apex at the origin
+    np.testing.assert_allclose(sl.levers, (rm + sl.positions) / rm, rtol=1e-12)
+    q = np.concatenate([np.zeros(3), geo.axis_1, np.zeros(6)])  # unit driver rotation
+    kk = (sl.vectors.T * (k * sl.shares)) @ sl.vectors
+    assert q @ kk @ q == pytest.approx(k * geo.lever_1**2, rel=1e-12)
+    np.testing.assert_allclose(sl.vectors @ q, sl.levers * (geo.vector @ q), rtol=1e-12)
+    assert sl.weights @ sl.levers**2 == pytest.approx(1.0 + b**2 / (12.0 * rm**2), rel=1e-12)
