@@ -296,6 +296,15 @@ properties:
         excitation: {$ref: "#/$defs/excitation"}
         damping_ratio: {type: number, minimum: 0, maximum: 1, description: "Mesh damping ratio ζ_m (default damping.mesh_ratio), 1."}
         clocking_deg: {type: number, minimum: -360, maximum: 360, default: 0.0, description: "Mesh phasing: pinion (driver) rotation angle at t = 0 from the pinion position of angle 0 of its STE (tooth 1 as in the ste stage), in the drive sense, deg; multiplies the line at mesh order n by exp(i n z₁ φ) and the pinion shaft order j by exp(i j φ). Relevant where lines of several meshes coincide (idlers, split paths, planetary stages); see config/README.md, Mesh phasing."}
+        slices:
+          type: integer
+          minimum: 1
+          maximum: 50
+          default: 1
+          description: "Slices of the finite-element mesh element across the face width (Gauss points, each with its share of the mesh stiffness, damping and stiffness/STE lines; pipeline/fem/README.md): 1 = the single-point element k̄ DᵀD; ≥ 2 adds the tilting stiffness k̄ b²/12, the moving load centroid and the moment excitation at the mesh orders, and lets lead crowning, helix slope and misalignment (analytic excitation) load the face unevenly, 1."
+        misalignment:
+          type: number
+          description: "Synthetic and table excitation, slices ≥ 2: misalignment f_ma of the mesh element, separation difference between the +a₁ (driver axis vector; bevel: heel) and the −a₁ face end along the line of action, m (default 0). With the analytic excitation use excitation.misalignment."
 
   bearings:
     type: object

@@ -15,6 +15,16 @@ H(ω) = D Z(ω)⁻¹ Dᵀ (n_mesh × n_mesh) the balance collapses to (I + H T) 
 (T the Toeplitz coupling of the δk lines, f the excitation lines), and the outputs follow from
 Y_k = (A + iω_k B) Z(ω_k)⁻¹ Dᵀ (f_k − (T y)_k).
 
+Rows and lattice dimensions: the sums above run over mesh *rows* r (one per single-point mesh,
+one per slice of a mesh distributed over the face width), each with its own D_r, δk_r, δ_s,r,
+and the lattice has one dimension per mesh frequency. Row r lives on dimension d(r)
+(``MeshExcitation.dimension``, default the identity): its coupling lines g_{r,o} shift along
+the offsets o = n e_{d(r)} + j e_{s(d(r))} of its mesh dimension (and that mesh's shaft
+dimension, if any), its forcing sits at those offsets, and the unknowns are y_{k,r} = D_r X_k
+for every
+row, so a mesh of S slices contributes the rank-S parametric term Σ_s δk_s(t) D_sᵀ D_s.
+The unknown (k, r) sits at index k·R + r (R rows).
+
 Receptances come either from the modal basis of the mean system (``method="modal"``: diagonal
 modal damping or the projected damping + gyroscopic matrices, plus the static residual
 K̄⁺Dᵀ − Σ_kept φ_j b_jᵀ/ω_j²) or from sparse direct solves of Z(ω) (``method="direct"``, for
@@ -52,6 +62,7 @@ from .model import (
     OutputOperator,
     mesh_damping_force,
     modal_basis,
+    row_dimensions,
     static_pinv,
 )
 from .placement import ShaftLayout, place_lines, shaft_layout, two_sided_shaft
@@ -78,16 +89,17 @@ class Response:
     t = 0 at pinion angle 0.
 
     frequencies : f_l (n_speed, n_line) [Hz]
-    mesh_orders : representative mesh orders (n_line, n_mesh) [1]
-        (f_l = Σ_m mesh_orders_m fe_m + Σ_s shaft_orders_s f_s)
+    mesh_orders : representative mesh orders (n_line, n_mesh) [1], one column per mesh
+        dimension (f_l = Σ_m mesh_orders_m fe_m + Σ_s shaft_orders_s f_s)
     line_members : per line, every lattice point summed into it (k_i, n_mesh + n_shaft) [1]
         (mesh orders, then shaft orders)
-    mesh_frequencies : fe_m (n_speed, n_mesh) [Hz]
-    dte : dynamic transmission error D_m q (n_speed, n_mesh, n_line) [m]
-    mesh_force : total dynamic mesh force along the STE direction
-        F_m(t) = W_m + k_m(t)(D_m q − δ_s,m(t)) + c_m D_m q̇ (n_speed, n_mesh, n_line) [N]
-        (elastic and viscous parts of the tooth force); its mean is W_m in the quasi-static
-        limit (positive = compression)
+    mesh_frequencies : fe_m (n_speed, n_mesh) [Hz], one per mesh dimension
+    dte : dynamic transmission error D_r q of every mesh row (n_speed, n_row, n_line) [m]
+        (one row per mesh, or per slice of a distributed mesh)
+    mesh_force : total dynamic mesh force of every row along the STE direction
+        F_r(t) = W_r + k_r(t)(D_r q − δ_s,r(t)) + c_r D_r q̇ (n_speed, n_row, n_line) [N]
+        (elastic and viscous parts of the tooth force); its mean is W_r in the quasi-static
+        limit (positive = compression); sum the rows of a mesh for its force
     outputs : name → (n_speed, n_row, n_line) complex line amplitudes of each output operator
     stable : (n_speed,) bool, False where the system is parametrically unstable (amplitudes
         there are NaN unless the caller asked to keep them); all True when not checked
@@ -158,11 +170,12 @@ class ReducedProblem:
     """Speed-independent part of the reduced balance on a lattice.
 
     lattice, groups : the lattice and its physical lines
-    coupling : T (P·M × P·M), sparse, unknown (p, m) at index p·M + m [N/m]
-    forcing : f (P·M,) lines of k_m δ_s,m placed on the lattice [N]
-    ste : s (P·M,) lines of δ_s,m placed on the lattice [m]
-    mean_stiffness : k̄_m (M,) [N/m]; loads : W_m (M,) [N]
+    coupling : T (P·R × P·R), sparse, unknown (p, r) of row r at index p·R + r [N/m]
+    forcing : f (P·R,) lines of k_r δ_s,r placed on the lattice [N]
+    ste : s (P·R,) lines of δ_s,r placed on the lattice [m]
+    mean_stiffness : k̄_r (R,) [N/m]; loads : W_r (R,) [N]
     layout : the shaft dimensions (:class:`~pipeline.dynamics.placement.ShaftLayout`)
+    dimensions : mesh dimension d(r) of every row (R,); None: the identity (R = n_mesh)
     """
 
     lattice: Lattice
@@ -173,6 +186,19 @@ class ReducedProblem:
     mean_stiffness: np.ndarray
     loads: np.ndarray
     layout: ShaftLayout | None = None
+    dimensions: np.ndarray | None = None
+
+    @property
+    def n_row(self) -> int:
+        """R, the number of mesh rows (unknowns per lattice point)."""
+        return int(self.mean_stiffness.size)
+
+    @property
+    def row_dimensions(self) -> np.ndarray:
+        """d(r) (R,) int."""
+        if self.dimensions is None:
+            return np.arange(self.n_row)
+        return np.asarray(self.dimensions, int)
 
     def base_frequencies(self, mesh_frequencies: np.ndarray) -> np.ndarray:
         """Frequency of every lattice dimension (n_s, D) [Hz] (fe_m, then f_s)."""
@@ -182,7 +208,7 @@ class ReducedProblem:
 
 def _mesh_terms(me: MeshExcitation, n: int, jmax: int):
     """Placed two-sided δk offsets (n, j, g) within |n| ≤ 2N, |j| ≤ 2J (origin excluded) and
-    the forcing and STE lines (n, j, e), (n, j, s) within |n| ≤ N, |j| ≤ J of one mesh."""
+    the forcing and STE lines (n, j, e), (n, j, s) within |n| ≤ N, |j| ≤ J of one mesh row."""
     p = me.mesh_periods
     ig, g = two_sided_shaft(me.stiffness_lines)
     isd, sd = two_sided_shaft(me.ste_lines)
@@ -199,48 +225,58 @@ def _mesh_terms(me: MeshExcitation, n: int, jmax: int):
 
 def reduced_problem(meshes: Sequence[MeshExcitation], ratios: np.ndarray,
                     harmonics: int, shaft_harmonics: int | None = None,
-                    prune: bool = True) -> ReducedProblem:
+                    prune: bool = True,
+                    dimensions: Sequence[int] | None = None) -> ReducedProblem:
     """Build T, f and s of the reduced balance (notes §2.4) for mesh frequency ratios
-    ``ratios`` = fe_m/fe_0 [1], N = ``harmonics`` and J = ``shaft_harmonics`` (shaft orders
-    kept; None: all the excitation carries within |n| ≤ N, 0: none).
+    ``ratios`` = fe_m/fe_0 [1] (one per mesh dimension), N = ``harmonics`` and
+    J = ``shaft_harmonics`` (shaft orders kept; None: all the excitation carries within
+    |n| ≤ N, 0: none).
 
-    The lattice has one dimension per mesh and one per shaft whose orders appear in some
-    excitation (:func:`~pipeline.dynamics.placement.shaft_layout`); lines are placed by
+    One row per entry of ``meshes``, on the mesh dimensions ``dimensions`` (default
+    :func:`pipeline.dynamics.model.row_dimensions`: the identity unless the rows name theirs;
+    the slices of a distributed mesh share one). The lattice has one dimension per mesh and
+    one per shaft whose orders appear in some excitation
+    (:func:`~pipeline.dynamics.placement.shaft_layout`); lines are placed by
     :mod:`pipeline.dynamics.placement`. With shaft dimensions and ``prune``, the lattice keeps
     only the points reachable from the excitation (:func:`~.lattice.reachable`); without
     shaft dimensions it is the full box |k_m| ≤ N of the plain mesh lattice.
     """
     nm = len(meshes)
     n = harmonics
-    layout = shaft_layout(meshes, ratios, harmonics, shaft_harmonics)
+    dims = row_dimensions(meshes) if dimensions is None else np.asarray(dimensions, int)
+    if dims.shape != (nm,):
+        raise ValueError(f"{dims.size} lattice dimension(s) for {nm} mesh row(s)")
+    nd = int(dims.max()) + 1
+    layout = shaft_layout(meshes, ratios, harmonics, shaft_harmonics, dims)
     jmax = layout.shaft_harmonics
     ns = layout.n_shaft
     terms = []
-    for m, me in enumerate(meshes):
-        terms.append(_mesh_terms(me, n, jmax if layout.mesh_shaft[m] >= 0 else 0))
-    dim = nm + ns
+    for r, me in enumerate(meshes):
+        terms.append(_mesh_terms(me, n, jmax if layout.mesh_shaft[dims[r]] >= 0 else 0))
+    dim = nd + ns
 
-    def offsets(m, nn, jj):
+    def offsets(r, nn, jj):
+        d = int(dims[r])
         o = np.zeros((nn.size, dim), np.int64)
-        o[:, m] = nn
-        if layout.mesh_shaft[m] >= 0:
-            o[:, nm + layout.mesh_shaft[m]] = jj
+        o[:, d] = nn
+        if layout.mesh_shaft[d] >= 0:
+            o[:, nd + layout.mesh_shaft[d]] = jj
         return o
 
     keep = None
     if ns and prune:
         src = [np.zeros((1, dim), np.int64)]
-        for m, (_, fo, so) in enumerate(terms):
-            src += [offsets(m, fo[0], fo[1]), offsets(m, so[0], so[1])]
-        keep = reachable(nm, n, ns, jmax, np.concatenate(src),
-                         [offsets(m, *t[0][:2]) for m, t in enumerate(terms)])
-    lat = build_lattice(nm, n, ns, jmax, layout.weights, layout.shafts, keep)
+        for r, (_, fo, so) in enumerate(terms):
+            src += [offsets(r, fo[0], fo[1]), offsets(r, so[0], so[1])]
+        keep = reachable(nd, n, ns, jmax, np.concatenate(src),
+                         [offsets(r, *t[0][:2]) for r, t in enumerate(terms)])
+    lat = build_lattice(nd, n, ns, jmax, layout.weights, layout.shafts, keep)
     if layout.weights is not None:
         groups = group_lines(lat)
     else:
         ext = np.concatenate([np.asarray(ratios, float),
                               [ratios[layout.mesh_shaft.index(s)]
-                               / meshes[layout.mesh_shaft.index(s)].mesh_periods
+                               / layout.mesh_periods[layout.mesh_shaft.index(s)]
                                for s in range(ns)]])
         groups = group_lines(lat, ext)
     p = lat.size
@@ -248,17 +284,17 @@ def reduced_problem(meshes: Sequence[MeshExcitation], ratios: np.ndarray,
     f = np.zeros(p * nm, complex)
     s = np.zeros(p * nm, complex)
     rows = np.arange(p)
-    for m, ((gn, gj, gv), fo, so) in enumerate(terms):
-        for o, val in zip(offsets(m, gn, gj), gv, strict=True):
+    for r, ((gn, gj, gv), fo, so) in enumerate(terms):
+        for o, val in zip(offsets(r, gn, gj), gv, strict=True):
             src = lat.shift_by(o)
             ok = src >= 0
-            tr.append(rows[ok] * nm + m)
-            tc.append(src[ok] * nm + m)
+            tr.append(rows[ok] * nm + r)
+            tc.append(src[ok] * nm + r)
             tv.append(np.full(int(ok.sum()), val))
         for vec, (nn, jj, val) in ((f, fo), (s, so)):
-            idx = lat.lookup(offsets(m, nn, jj))
+            idx = lat.lookup(offsets(r, nn, jj))
             ok = idx >= 0
-            np.add.at(vec, idx[ok] * nm + m, val[ok])
+            np.add.at(vec, idx[ok] * nm + r, val[ok])
     kbar = np.array([me.mean_stiffness for me in meshes])
     loads = np.array([me.load() for me in meshes])
     if tr:
@@ -266,7 +302,9 @@ def reduced_problem(meshes: Sequence[MeshExcitation], ratios: np.ndarray,
                           shape=(p * nm, p * nm))
     else:
         t = sp.csr_matrix((p * nm, p * nm), dtype=complex)
-    return ReducedProblem(lat, groups, t, f, s, kbar, loads, layout)
+    return ReducedProblem(lat, groups, t, f, s, kbar, loads, layout,
+                          None if dimensions is None and np.array_equal(dims, np.arange(nm))
+                          else dims)
 
 
 def apply_coupling(prob: ReducedProblem, y: np.ndarray) -> np.ndarray:
@@ -449,7 +487,7 @@ def assemble_response(prob: ReducedProblem, y: np.ndarray, y_out: np.ndarray,
     """
     lat, groups = prob.lattice, prob.groups
     ns = y.shape[0]
-    nm = lat.n_mesh
+    nm = prob.n_row
     yy = y.reshape(ns, lat.size, nm)
     rel = y - prob.ste[None]
     force = (prob.mean_stiffness[None, None] * rel.reshape(ns, lat.size, nm)
@@ -565,7 +603,7 @@ def point_receptances(system, prob: ReducedProblem, mesh_frequencies: np.ndarray
         hs.append(h)
         gs.append(g)
     g = np.stack(gs)
-    nm = prob.lattice.n_mesh
+    nm = prob.n_row
 
     def out_fn(w: np.ndarray) -> np.ndarray:
         return np.einsum("sprm,spm->spr", g, w.reshape(w.shape[0], -1, nm))
@@ -576,7 +614,7 @@ def point_receptances(system, prob: ReducedProblem, mesh_frequencies: np.ndarray
 def _real_coupling(prob: ReducedProblem):
     """Speed-independent pieces of the real reduction (see :func:`solve_reduced`): T Q on the
     rows of the half lattice, Q on those rows, and the index sets."""
-    p, nm = prob.lattice.size, prob.lattice.n_mesh
+    p, nm = prob.lattice.size, prob.n_row
     n = p * nm
     c = p // 2
     zero = np.arange(c * nm, (c + 1) * nm)
@@ -599,7 +637,7 @@ def _sparse_pattern(prob: ReducedProblem):
     """COO pattern of I + blockdiag(H) T: for each nonzero T[(p, b), col] and each mesh m an
     entry ((p, m), col) of value H[p, m, b] T[(p, b), col], plus the identity."""
     t = sp.coo_matrix(prob.coupling)
-    nm = prob.lattice.n_mesh
+    nm = prob.n_row
     n = prob.lattice.size * nm
     pt, bt = t.row // nm, t.row % nm
     rows = np.concatenate([pt * nm + m for m in range(nm)] + [np.arange(n)])
@@ -694,8 +732,9 @@ def solve_reduced(prob: ReducedProblem, h: np.ndarray, dense_limit: int = 160) -
 def prepare(system, meshes: Sequence[MeshExcitation], mesh_frequencies, harmonics: int,
             basis: ModalBasis | None, method: str, shaft_harmonics: int | None = None):
     """Checks and speed-independent set-up shared by the lattice solvers: returns
-    (fe (n_speed, n_mesh) [Hz], ReducedProblem, basis, K̄⁺Dᵀ or None)."""
-    fe = as_speed_mesh(mesh_frequencies, len(meshes))
+    (fe (n_speed, n_dimension) [Hz], ReducedProblem, basis, K̄⁺Dᵀ or None)."""
+    dims = row_dimensions(meshes)
+    fe = as_speed_mesh(mesh_frequencies, int(dims.max()) + 1 if dims.size else 0)
     if method not in ("modal", "direct"):
         raise ValueError(f"method must be 'modal' or 'direct', got {method!r}")
     _check_meshes(system, meshes)
@@ -716,7 +755,7 @@ def receptance_chunks(system, prob: ReducedProblem, fe: np.ndarray,
                       budget_bytes: float = 2e8):
     """Yield (speed slice, H, output map) over chunks of speeds (memory ≤ ~``budget_bytes``;
     see :func:`point_receptances`)."""
-    nm = prob.lattice.n_mesh
+    nm = prob.n_row
     n_rows = sum(o.n_rows for o in outputs)
     size = prob.lattice.size * nm * (prob.lattice.size * nm + n_rows + 8) + 1
     if basis is not None:
@@ -746,9 +785,11 @@ def solve_harmonic_balance(
     Parameters
     ----------
     system : :class:`~pipeline.dynamics.model.LinearSystem` or ``pipeline.fem.SystemMatrices``
-    meshes : one :class:`MeshExcitation` per row of ``system.mesh_vectors``
-    mesh_frequencies : fe_m [Hz], shape (n_speed, n_mesh) (or (n_mesh,) for one speed, or
-        (n_speed,) for one mesh); ratios fe_m/fe_0 must be the same at every speed
+    meshes : one :class:`MeshExcitation` per row of ``system.mesh_vectors`` (several rows of
+        one lattice dimension for a mesh distributed over the face width)
+    mesh_frequencies : fe_d [Hz] of each lattice dimension, shape (n_speed, n_dimension) (or
+        (n_dimension,) for one speed, or (n_speed,) for one mesh); ratios fe_d/fe_0 must be
+        the same at every speed
     outputs : :class:`OutputOperator` list (displacements, bearing loads, …)
     harmonics : N, |k_m| ≤ N per mesh (default 6)
     basis : modal basis (method "modal"); None builds :func:`modal_basis` with all modes

@@ -41,6 +41,7 @@ from .model import (
     OutputOperator,
     mesh_damping_force,
     modal_basis,
+    row_dimensions,
     static_pinv,
 )
 from .stability import common_period
@@ -146,7 +147,8 @@ def solve_newmark(
             r2, dte=extra(r1.dte, r2.dte), mesh_force=extra(r1.mesh_force, r2.mesh_force),
             outputs={k: extra(r1.outputs[k], r2.outputs[k]) for k in r2.outputs},
             diagnostics=diag, method=r2.method + "+richardson")
-    fe = as_speed_mesh(mesh_frequencies, len(meshes))
+    dims = row_dimensions(meshes)
+    fe = as_speed_mesh(mesh_frequencies, int(dims.max()) + 1)
     ratios = mesh_frequency_ratios(fe)
     prob = reduced_problem(meshes, ratios, harmonics, shaft_harmonics)
     if basis is None:
@@ -163,14 +165,14 @@ def solve_newmark(
             raise ParametricInstability(f"no steady state at speed index(es) "
                                         f"{np.flatnonzero(bad).tolist()}: {why[i]}")
     t_tr = transient_time(basis, transient_time_constants) if transient is None else transient
-    periods = np.array([common_period(f) for f in _base_frequencies(meshes, fe)])  # (S,)
+    periods = np.array([common_period(f) for f in _base_frequencies(meshes, fe, dims)])
     rmax = float(np.max(ratios))
     per_common = np.rint(periods * fe[:, 0] * rmax).astype(int)   # fastest-mesh periods
     n_c = steps_per_period * per_common                          # steps per common period
     dt = periods / n_c
     n_tr = np.ceil(t_tr / periods).astype(int)
     n_periods = int(np.max(n_tr)) + record_periods
-    omega_m = 2.0 * np.pi * fe                                   # (S, M)
+    omega_m = 2.0 * np.pi * fe[:, dims]                          # (S, R): each row's mesh
     if space == "modal":
         from .harmonic_balance import _modal_damping
 
@@ -226,10 +228,10 @@ def solve_newmark(
     return line_response(prob, freqs, fe, dte, mf, res, f"newmark/{space}", diag)
 
 
-def _base_frequencies(meshes, fe: np.ndarray) -> np.ndarray:
-    """fe_m and, for meshes whose lines span P > 1 mesh periods, fe_m / P (n_s, ·) [Hz]: the
-    excitation repeats after the common period of these."""
-    extra = [fe[:, m:m + 1] / me.mesh_periods for m, me in enumerate(meshes)
+def _base_frequencies(meshes, fe: np.ndarray, dims: np.ndarray) -> np.ndarray:
+    """fe_m (one per mesh dimension) and, for mesh rows whose lines span P > 1 mesh periods,
+    fe_d(r) / P (n_s, ·) [Hz]: the excitation repeats after the common period of these."""
+    extra = [fe[:, d:d + 1] / me.mesh_periods for me, d in zip(meshes, dims, strict=True)
              if me.mesh_periods > 1]
     return np.concatenate([fe] + extra, axis=1)
 

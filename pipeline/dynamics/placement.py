@@ -58,7 +58,7 @@ class ShaftLayout:
     """Lattice dimensions of a set of meshes.
 
     shafts : names of the shaft dimensions (in order of first appearance)
-    mesh_shaft : per mesh, the index of its shaft dimension, −1 when it has none
+    mesh_shaft : per mesh dimension, the index of its shaft dimension, −1 when it has none
     shaft_harmonics : J, the bound |j_s| ≤ J of the shaft dimensions
     weights : integer frequency of every dimension (meshes, then shafts) in units of the
         common fundamental f0, or None when the frequencies are not rational
@@ -105,18 +105,43 @@ def _fractional(me: MeshExcitation, harmonics: int, bound: int | None) -> int:
     return top
 
 
+def _dimension_meshes(meshes: Sequence[MeshExcitation], dimensions: Sequence[int] | None,
+                      harmonics: int, bound: int | None):
+    """Per mesh dimension d: its first row (name, shaft, mesh_periods) and the largest
+    :func:`_fractional` |j| over its rows. ValueError when the rows of one dimension (the
+    slices of a distributed mesh) disagree on ``mesh_periods`` or ``shaft``."""
+    dims = np.arange(len(meshes)) if dimensions is None else np.asarray(dimensions, int)
+    reps: list[MeshExcitation] = []
+    need: list[int] = []
+    for d in range(int(dims.max()) + 1 if dims.size else 0):
+        rows = [meshes[r] for r in np.flatnonzero(dims == d)]
+        first = rows[0]
+        for me in rows[1:]:
+            if me.mesh_periods != first.mesh_periods or me.shaft != first.shaft:
+                raise ValueError(f"rows of lattice dimension {d} ({first.name!r}, "
+                                 f"{me.name!r}) differ in mesh_periods or shaft")
+        reps.append(first)
+        need.append(max(_fractional(me, harmonics, bound) for me in rows))
+    return reps, need
+
+
 def shaft_layout(meshes: Sequence[MeshExcitation], ratios: np.ndarray, harmonics: int,
-                 shaft_harmonics: int | None) -> ShaftLayout:
+                 shaft_harmonics: int | None,
+                 dimensions: Sequence[int] | None = None) -> ShaftLayout:
     """Shaft dimensions of the lattice: one per shaft whose rotation orders appear (nonzero
     lines at j ≠ 0) in some excitation, none when ``shaft_harmonics`` J = 0; J = None takes
     the largest |j| the STE lines carry within |n| ≤ N. Meshes naming the same ``shaft``
     share its dimension (their f_s = fe_m/P_m must agree). Integer weights in units of the
-    common fundamental f0 when the frequency ratios are rational."""
+    common fundamental f0 when the frequency ratios are rational.
+
+    ``dimensions`` : mesh dimension d(r) of every row of ``meshes`` (the slices of a
+    distributed mesh share theirs); None: one dimension per row. ``ratios`` and the returned
+    ``mesh_shaft`` / ``mesh_periods`` are per mesh dimension."""
     from .lattice import frequency_weights
 
     if shaft_harmonics is not None and shaft_harmonics < 0:
         raise ValueError(f"shaft_harmonics must be ≥ 0, got {shaft_harmonics}")
-    need = [_fractional(me, harmonics, shaft_harmonics) for me in meshes]
+    meshes, need = _dimension_meshes(meshes, dimensions, harmonics, shaft_harmonics)
     if shaft_harmonics is None:
         shaft_harmonics = max(need + [0])
     shafts: list[str] = []
