@@ -94,7 +94,8 @@ def test_response_quasi_static_limit_and_moment_line(runs):
     total mesh forces have the point element's mean; at 3000 rpm the misaligned spur mesh
     changes the moment lines of its bearing B4 at its mesh order by more than 1 % relative
     to the aligned distributed mesh, while the aligned one stays within 5 % of the point element
-    (no misalignment: only the tilting stiffness differs)."""
+    (no misalignment: only the tilting stiffness differs), and so does the dynamic excursion
+    1 − min F(t)/W of the contact check on the mesh totals (observed 1.7 % and 0.2 %)."""
     case, stiffness, model = runs["sliced"]
     ds = _response(case, [0.05], model)
     lines = ds["mesh_order"].values
@@ -105,16 +106,20 @@ def test_response_quasi_static_limit_and_moment_line(runs):
             got = complex(ds["dynamic_transmission_error"].values[0, m, idx])
             want = complex(ste.sel(order=float(n)))
             assert abs(got - want) <= 1e-6 * abs(complex(ste.sel(order=0.0))), (mesh, n)
-    out = {}
+    out, margin = {}, {}
     for key in ("point", "sliced", "misaligned"):
         case, _, model = runs[key]
         ds = _response(case, [3000.0], model)
         idx = int(np.flatnonzero(np.all(ds["mesh_order"].values == [1, 0], axis=1))[0])
         out[key] = ds["bearing_load"].sel(bearing="B4").values[0, 3:, idx]
         assert ds.sizes["mesh"] == 2
+        margin[key] = ds["contact_margin"].values[0]
     ref = np.linalg.norm(out["sliced"])
     assert np.linalg.norm(out["misaligned"] - out["sliced"]) > 0.01 * ref
     assert np.linalg.norm(out["sliced"] - out["point"]) < 0.05 * np.linalg.norm(out["point"])
+    # contact check on the per-mesh totals (sum of the slice forces): the dynamic excursion
+    # 1 − min F/W of the aligned slices stays within 5 % of the point element's
+    np.testing.assert_allclose(1.0 - margin["sliced"], 1.0 - margin["point"], rtol=0.05)
 
 
 def test_misalignment_key_is_checked():
@@ -151,3 +156,40 @@ def test_modes_stage_sums_the_slice_energies(runs):
     n = min(sliced.sizes["mode"], point.sizes["mode"])
     assert not np.allclose(sliced["mesh_energy_ratio"].values[0, :n],
                            point["mesh_energy_ratio"].values[0, :n], rtol=1e-6)
+
+
+def test_runout_sidebands_reach_the_slices():
+    """Kind: comparison with the point element. Case ``designed`` (analytic STE with a 5 µm
+    pinion runout: lines over one input-pinion revolution, sidebands fe1 ± j·f_input), spur
+    mesh with 3 slices against the point element at 3000 rpm: the revolution lines of the
+    model file are shared out to the slice rows (one path, response.mesh_lines → distribute),
+    so the spur mesh's force and DTE totals at fe1 ± f_input, f_input and 2fe1 + f_input
+    agree with the point element's to 2 % and 0.5 % (observed 0.7 % and 0.06 %: only the
+    tilting stiffness differs), and these lines are excited (> 1e-3 of the fe1 line)."""
+    res = {}
+    for slices in (1, 3):
+        raw = copy.deepcopy(cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH))
+        raw["meshes"]["spur"]["slices"] = slices
+        case = cfg.prepare_study(raw, cfg.DEFAULT_CONFIG_PATH.parent).case("designed")
+        _, model = _model(case)
+        res[slices] = _response(case, [3000.0], model)
+    ds = res[1]
+    shafts = ds["shaft"].values.tolist()
+    mo, so = ds["mesh_order"].values, ds["shaft_order"].values
+    assert np.array_equal(mo, res[3]["mesh_order"].values)
+    assert np.array_equal(so, res[3]["shaft_order"].values)
+
+    def line(n, j):
+        want = np.zeros(len(shafts))
+        want[shafts.index("input")] = j
+        return int(np.flatnonzero(np.all(mo == [n, 0], axis=1) & np.all(so == want, axis=1))[0])
+
+    top = abs(complex(ds["mesh_force"].values[0, 0, line(1, 0)]))
+    for n, j in ((1, 1), (1, -1), (0, 1), (2, 1)):
+        i = line(n, j)
+        point, sliced = (complex(res[s]["mesh_force"].values[0, 0, i]) for s in (1, 3))
+        assert abs(point) > 1e-3 * top
+        assert abs(sliced - point) <= 0.02 * abs(point), (n, j)
+        point, sliced = (complex(res[s]["dynamic_transmission_error"].values[0, 0, i])
+                         for s in (1, 3))
+        assert abs(sliced - point) <= 0.005 * abs(point), (n, j)
