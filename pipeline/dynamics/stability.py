@@ -157,7 +157,10 @@ def stability_screen(basis: ModalBasis, meshes: Sequence[MeshExcitation],
                 continue
             for a, i in enumerate(sig):
                 for j in sig[a:]:
-                    er = float(np.sum(kh * b[i] * b[j])) / (om[i] * om[j])  # ε_h √(ρ_i ρ_j)
+                    if rows.size == 1:   # ε_h √(ρ_i ρ_j), as for the single-point element
+                        er = kh[0] / kbar[0] * np.sqrt(rho[i] * rho[j])
+                    else:
+                        er = float(np.sum(kh * b[i] * b[j])) / (om[i] * om[j])
                     z = np.sqrt(zeta[i] * zeta[j])
                     x = (er / 4.0) ** 2 - z**2
                     if x <= 0:
