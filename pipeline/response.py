@@ -121,13 +121,19 @@ def revolution_lines(orders: np.ndarray, lines: np.ndarray, teeth: int,
 
 
 def mesh_lines(model_ds: xr.Dataset, model, matrices, mesh_config: dict) -> list:
-    """:class:`~pipeline.dynamics.model.MeshExcitation` of every mesh from the model file's
-    lines (:func:`revolution_lines`; shaft orders of the pinion's shaft), clocked by
-    ``meshes.<name>.clocking_deg`` (:func:`pipeline.dynamics.model.clocked`)."""
-    from pipeline.dynamics.model import MeshExcitation, clocked
+    """:class:`~pipeline.dynamics.model.MeshExcitation` of every mesh row from the model
+    file's lines of each mesh (:func:`revolution_lines`; shaft orders of the pinion's shaft),
+    clocked by ``meshes.<name>.clocking_deg`` (:func:`pipeline.dynamics.model.clocked`), with
+    the mesh damping c_m; a mesh distributed over the face width (``meshes.<name>.slices``)
+    then shares them out to its slice rows (:func:`pipeline.dynamics.model.distribute`)."""
+    from pipeline.dynamics.model import MeshExcitation, clocked, distribute
 
     orders = model_ds["order"].values
     teeth = model_ds["pinion_teeth"].values
+    vectors = matrices.mesh_vectors.tocsr()
+    owner = (np.arange(vectors.shape[0]) if matrices.row_mesh is None
+             else np.asarray(matrices.row_mesh, int))
+    first = [int(np.flatnonzero(owner == m)[0]) for m in range(len(model.meshes))]
     meshes = []
     for i, name in enumerate(model_ds["mesh"].values.tolist()):
         k_lines, p_k = revolution_lines(orders, model_ds["mesh_stiffness_harmonic"].values[i],
@@ -141,12 +147,12 @@ def mesh_lines(model_ds: xr.Dataset, model, matrices, mesh_config: dict) -> list
         k_lines[0] = k_lines[0].real
         s_lines[0] = s_lines[0].real
         shaft = model.nodes[model.meshes[i].nodes[0]].shaft
-        me = MeshExcitation(matrices.mesh_vectors[i].toarray().ravel(), k_lines, s_lines,
+        me = MeshExcitation(vectors[first[i]].toarray().ravel(), k_lines, s_lines,
                             float(model_ds["normal_load"].values[i]), name,
                             mesh_periods=periods, shaft=shaft, damping=model.meshes[i].damping)
         angle = float(mesh_config.get(name, {}).get("clocking_deg", 0.0))
         meshes.append(clocked(me, np.radians(angle), int(teeth[i])) if angle else me)
-    return meshes
+    return distribute(matrices, meshes)
 
 
 def _spread(lines: np.ndarray, periods: int) -> np.ndarray:
@@ -253,8 +259,23 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
         if np.ndim(value) == 1 and np.asarray(value).dtype == bool and np.any(value):
             LOG.info("block %s: %s at %d of %d speeds", block.name, key,
                      int(np.count_nonzero(value)), speeds.size)
-    contact = contact_check(resp, names, block.name)
-    return response_dataset(resp, speeds, model, names, contact)
+    totals = mesh_totals(resp, matrices)
+    contact = contact_check(totals, names, block.name)
+    return response_dataset(totals, speeds, model, names, contact)
+
+
+def mesh_totals(resp, matrices):
+    """Per mesh from per mesh row (slice): the mesh force is the sum of its rows' forces and
+    the DTE their stiffness-weighted mean Σ w_r D_r q (the DTE at the mesh point, since
+    Σ w_s ξ_s = 0). Unchanged for single-point meshes."""
+    owner = matrices.row_mesh
+    if owner is None or np.array_equal(owner, np.arange(len(owner))):
+        return resp
+    k = np.asarray(matrices.mesh_stiffness, float)
+    weight = k / assembly.sum_rows_by_mesh(k, owner)[owner]
+    return dataclasses.replace(
+        resp, mesh_force=assembly.sum_rows_by_mesh(resp.mesh_force, owner, axis=1),
+        dte=assembly.sum_rows_by_mesh(resp.dte * weight[None, :, None], owner, axis=1))
 
 
 def contact_check(resp, names, block: str):

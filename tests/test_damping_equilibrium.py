@@ -27,11 +27,11 @@ import scipy.sparse as sp
 
 from pipeline import config as cfg
 from pipeline.dynamics.harmonic_balance import solve_harmonic_balance
-from pipeline.dynamics.model import MeshExcitation, OutputOperator, displacement_output, modal_basis
+from pipeline.dynamics.model import OutputOperator, displacement_output, modal_basis
 from pipeline.fem import assembly, static
 from pipeline.fem.damping import rigid_motions
 from pipeline.model import compute_model, stored_drive_train
-from pipeline.response import compute_response, integer_order_lines
+from pipeline.response import compute_response, mesh_lines
 from pipeline.ste import compute_ste
 from pipeline.stiffness import compute_stiffness
 
@@ -70,14 +70,7 @@ def _solve(piece, model_ds, basis_hook=None):
     built = stored_drive_train(piece["case_config"], model_ds, piece["case"])
     model = built.model
     matrices = assembly.assemble(model)
-    orders = model_ds["order"].values
-    meshes = []
-    for i, name in enumerate(model_ds["mesh"].values.tolist()):
-        k = integer_order_lines(orders, model_ds["mesh_stiffness_harmonic"].values[i], name)
-        s = integer_order_lines(orders, model_ds["ste_harmonic"].values[i], name)
-        k[0], s[0] = k[0].real, s[0].real
-        meshes.append(MeshExcitation(matrices.mesh_vectors[i].toarray().ravel(), k, s,
-                                     float(model_ds["normal_load"].values[i]), name))
+    meshes = mesh_lines(model_ds, model, matrices, piece["case_config"].get("meshes", {}))
     speeds = np.asarray(SPEEDS)
     ratio = dict(zip(model_ds["shaft"].values.tolist(),
                      model_ds["shaft_speed_ratio"].values.tolist(), strict=True))
@@ -89,9 +82,9 @@ def _solve(piece, model_ds, basis_hook=None):
     outputs = [OutputOperator("bearings", bk, bc),
                displacement_output("q", np.arange(model.n_dof), model.n_dof)]
     rigid = static.rigid_modes(matrices.stiffness, expected=None, model=model)
-    sense = built.drive_sense[model.nodes[built.input_node].shaft]
     load, _ = static.balanced_torque_load(model, rigid, built.input_node,
-                                          sense * piece["input_torque"], built.output_node)
+                                          built.input_torque(piece["input_torque"]),
+                                          built.output_node)
     harmonics = piece["solver"]["harmonics"]
     top = piece["modal"].get("max_frequency") or 2.0 * harmonics * fe.max()
     basis = modal_basis(matrices, max_frequency=top, damping_ratio=None)

@@ -5,7 +5,10 @@ Equation (design.md §5.2, notes §1.6)::
 
     M q̈ + C(Ω) q̇ + (K̄ + Σ_m δk_m(t) D_mᵀ D_m) q = Σ_m k_m(t) δ_s,m(t) D_mᵀ
 
-with k_m(t) = Re Σ_n K_{m,n} e^{i n ω_m t}, δ_s,m(t) = Re Σ_n S_{m,n} e^{i n ω_m t} (one-sided
+(m runs over the mesh rows: one per single-point mesh, one per slice of a mesh distributed
+over the face width, :mod:`pipeline.fem.distributed_mesh`; the rows of one mesh share its mesh
+frequency, i.e. one lattice dimension, ``MeshExcitation.dimension``), with
+k_m(t) = Re Σ_n K_{m,n} e^{i n ω_m t}, δ_s,m(t) = Re Σ_n S_{m,n} e^{i n ω_m t} (one-sided
 complex peak amplitudes by mesh order n ≥ 0, K_{m,0} = k̄_m), δk_m = k_m − k̄_m, ω_m = 2π fe_m,
 t = 0 at pinion angle 0.
 
@@ -20,6 +23,7 @@ Conventions
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
@@ -30,9 +34,8 @@ import scipy.sparse.linalg as spla
 
 __all__ = [
     "LinearSystem", "MeshExcitation", "ModalBasis", "OutputOperator", "bearing_output", "clocked",
-    "displacement_output", "linear_system", "mesh_damping_force", "mesh_excitations",
-    "mesh_frequencies",
-    "modal_basis", "rigid_basis",
+    "displacement_output", "distribute", "linear_system", "mesh_damping_force",
+    "mesh_excitations", "mesh_frequencies", "modal_basis", "rigid_basis", "row_dimensions",
     "static_pinv",
 ]
 
@@ -46,8 +49,8 @@ class LinearSystem:
     stiffness : K̄ (n × n), mean mesh stiffnesses included [N/m, N·m/rad]
     damping : C (n × n) viscous damping, speed independent part [N·s/m …]
     gyroscopic : G_s per unit spin speed of shaft s [kg·m²]; C(Ω) = C + Σ_s Ω_s G_s
-    mesh_vectors : D (n_mesh × n) [1, m]; δ_m = D_m q [m]
-    mesh_stiffness : k̄_m (n_mesh,) [N/m]
+    mesh_vectors : D (n_row × n) [1, m]; δ_r = D_r q [m], one row per mesh or per slice
+    mesh_stiffness : k̄_r (n_row,) [N/m]
     """
 
     mass: sp.csr_matrix
@@ -102,6 +105,10 @@ class MeshExcitation:
         None: a dimension of its own when P > 1
     damping : mesh damping c_m [N·s/m] (the c_m DᵀD term of the system's C); used for the
         viscous part c_m D q̇ of the reported mesh force (:func:`mesh_damping_force`)
+    dimension : mesh lattice dimension (index of the mesh frequency) of this row; None = its
+        own index in the list (one row per mesh). The slices of a distributed mesh are rows
+        with the same dimension (and the same ``mesh_periods`` and ``shaft``): their lines are
+        orders of the same mesh frequency
     """
 
     vector: np.ndarray
@@ -113,6 +120,7 @@ class MeshExcitation:
     mesh_periods: int = 1
     shaft: str | None = None
     damping: float = 0.0
+    dimension: int | None = None
 
     def __post_init__(self):
         v = self.vector.toarray().ravel() if sp.issparse(self.vector) else self.vector
@@ -158,9 +166,10 @@ class MeshExcitation:
 
 def mesh_damping_force(meshes: Sequence[MeshExcitation], frequencies: np.ndarray,
                        dte: np.ndarray) -> np.ndarray:
-    """Lines of the viscous mesh force c_m D_m q̇ = c_m iω_l Y_{m,l} [N] from the DTE lines
-    ``dte`` (n_speed, n_mesh, n_line) [m] at line frequencies ``frequencies`` (n_speed, n_line)
-    [Hz] (exact for line spectra: the time derivative of Re Y e^{iωt} is Re iωY e^{iωt})."""
+    """Lines of the viscous mesh force c_r D_r q̇ = c_r iω_l Y_{r,l} [N] of every mesh row from
+    the DTE lines ``dte`` (n_speed, n_row, n_line) [m] at line frequencies ``frequencies``
+    (n_speed, n_line) [Hz] (exact for line spectra: the time derivative of Re Y e^{iωt} is
+    Re iωY e^{iωt})."""
     c = np.array([float(me.damping) for me in meshes])
     omega = 2.0 * np.pi * np.asarray(frequencies, float)
     return 1j * omega[:, None, :] * c[None, :, None] * dte
@@ -177,38 +186,122 @@ def clocked(mesh: MeshExcitation, angle: float, teeth: int) -> MeshExcitation:
     """
     i = np.arange(max(mesh.stiffness_lines.size, mesh.ste_lines.size))
     phase = np.exp(1j * i * teeth * float(angle) / mesh.mesh_periods)
-    return MeshExcitation(mesh.vector, mesh.stiffness_lines * phase[:mesh.stiffness_lines.size],
-                          mesh.ste_lines * phase[:mesh.ste_lines.size], mesh.mean_load,
-                          mesh.name, mesh.frequency_per_rpm, mesh.mesh_periods, mesh.shaft,
-                          mesh.damping)
+    return dataclasses.replace(mesh,
+                               stiffness_lines=mesh.stiffness_lines
+                               * phase[:mesh.stiffness_lines.size],
+                               ste_lines=mesh.ste_lines * phase[:mesh.ste_lines.size])
+
+
+def row_dimensions(meshes: Sequence[MeshExcitation]) -> np.ndarray:
+    """Lattice dimension of every row (n_row,) int: ``dimension``, or the row index when no
+    row gives one. ValueError unless the dimensions are 0…L−1, each used by some row."""
+    given = [me.dimension for me in meshes]
+    if all(d is None for d in given):
+        return np.arange(len(meshes))
+    if any(d is None for d in given):
+        raise ValueError("give a lattice dimension for every mesh row or for none")
+    dims = np.array(given, int)
+    if dims.size and set(dims.tolist()) != set(range(int(dims.max()) + 1)):
+        raise ValueError(f"lattice dimensions {sorted(set(dims.tolist()))} of the mesh rows "
+                         "must be 0, 1, …, L−1, each used")
+    return dims
 
 
 def mesh_frequencies(meshes: Sequence[MeshExcitation], speeds_rpm) -> np.ndarray:
-    """Mesh frequencies fe_m = frequency_per_rpm_m × n_in [Hz], (n_speed, n_mesh), for input
-    speeds ``speeds_rpm`` [rpm]; ValueError if a mesh has no ``frequency_per_rpm``."""
-    per = []
-    for me in meshes:
+    """Mesh frequencies fe_d = frequency_per_rpm × n_in [Hz], (n_speed, n_dimension), for
+    input speeds ``speeds_rpm`` [rpm], one column per lattice dimension (from its first row);
+    ValueError if a row has no ``frequency_per_rpm`` or rows of one dimension disagree."""
+    dims = row_dimensions(meshes)
+    per = np.zeros(int(dims.max()) + 1 if dims.size else 0)
+    for me, d in zip(meshes, dims, strict=True):
         if me.frequency_per_rpm is None or me.frequency_per_rpm <= 0:
             raise ValueError(f"mesh {me.name!r} has no positive frequency_per_rpm")
-        per.append(float(me.frequency_per_rpm))
-    return np.atleast_1d(np.asarray(speeds_rpm, float))[:, None] * np.array(per)[None]
+        if per[d] and abs(per[d] - me.frequency_per_rpm) > 1e-12 * per[d]:
+            raise ValueError(f"mesh row {me.name!r}: frequency_per_rpm differs from the other "
+                             f"rows of lattice dimension {d}")
+        per[d] = float(me.frequency_per_rpm)
+    return np.atleast_1d(np.asarray(speeds_rpm, float))[:, None] * per[None]
 
 
 def mesh_excitations(system, stiffness_lines: Sequence, ste_lines: Sequence,
                      mean_loads: Sequence | None = None,
                      names: Sequence[str] | None = None,
                      frequency_per_rpm: Sequence[float] | None = None) -> list[MeshExcitation]:
-    """One :class:`MeshExcitation` per mesh row of ``system.mesh_vectors`` (lines [N/m], [m];
-    loads [N]; mesh frequency per input speed [Hz/rpm])."""
+    """One :class:`MeshExcitation` per mesh row of ``system.mesh_vectors`` from the lines of
+    each *mesh* by whole mesh order (lines [N/m], [m]; loads [N]; mesh frequency per input
+    speed [Hz/rpm]), shared out to the rows of distributed meshes by :func:`distribute`."""
+    n_mesh = _mesh_count(system)
+    vectors = sp.csr_matrix(system.mesh_vectors)
+    first = _first_rows(system)
+    meshes = [MeshExcitation(vectors[first[m]].toarray().ravel(),
+                             np.array(stiffness_lines[m], dtype=complex),
+                             np.array(ste_lines[m], dtype=complex),
+                             None if mean_loads is None else mean_loads[m],
+                             names[m] if names is not None else str(m),
+                             None if frequency_per_rpm is None else float(frequency_per_rpm[m]))
+              for m in range(n_mesh)]
+    return distribute(system, meshes)
+
+
+def _mesh_count(system) -> int:
+    owner = getattr(system, "row_mesh", None)
+    if owner is None:
+        return sp.csr_matrix(system.mesh_vectors).shape[0]
+    return int(np.max(owner)) + 1 if len(owner) else 0
+
+
+def _first_rows(system) -> np.ndarray:
+    owner = getattr(system, "row_mesh", None)
+    if owner is None:
+        return np.arange(sp.csr_matrix(system.mesh_vectors).shape[0])
+    owner = np.asarray(owner, int)
+    return np.array([int(np.flatnonzero(owner == m)[0]) for m in range(_mesh_count(system))],
+                    int)
+
+
+def distribute(system, meshes: Sequence[MeshExcitation]) -> list[MeshExcitation]:
+    """The mesh rows of ``system.mesh_vectors`` from one :class:`MeshExcitation` per *mesh*
+    (``meshes``, in mesh order; their lines may span several mesh periods, be clocked, carry
+    the mesh damping c_m).
+
+    Without ``system.row_mesh`` (or with one row per mesh) row m is mesh m, returned
+    unchanged. A mesh distributed over the face width (rows r of mesh m, ``system.row_mesh``,
+    :mod:`pipeline.fem.distributed_mesh`) shares its lines out to the rows with the stiffness
+    share s_r = k̄_r / K_{m,0} and the lever ratio λ_r (``system.row_lever``): K_r = s_r K_m
+    (every line i, whole mesh or shaft order), S_r = λ_r S_m + e_r at the mean (the row's
+    initial separation ``system.row_gap``), S_r = λ_r S_m at i ≥ 1, c_r = s_r c_m,
+    W_r = s_r λ_r W_m (W_m given or the mean of k_m δ_s,m, without the separations), all on
+    mesh dimension m with the mesh's ``mesh_periods``, ``shaft`` and frequency. The rows'
+    lines are thus uniform shares: per-slice STE and stiffness from the tooth-contact model
+    are not used.
+    """
     d = sp.csr_matrix(system.mesh_vectors)
+    owner = getattr(system, "row_mesh", None)
+    n_mesh = _mesh_count(system)
+    if len(meshes) != n_mesh:
+        raise ValueError(f"{len(meshes)} mesh excitation(s) for {n_mesh} mesh(es)")
+    if owner is None or np.array_equal(owner, np.arange(d.shape[0])):
+        return list(meshes)
+    owner = np.asarray(owner, int)
+    gaps = getattr(system, "row_gap", None)
+    gaps = np.zeros(d.shape[0]) if gaps is None else np.asarray(gaps, float)
+    levers = getattr(system, "row_lever", None)
+    levers = np.ones(d.shape[0]) if levers is None else np.asarray(levers, float)
+    kbar = np.asarray(system.mesh_stiffness, float)
     out = []
-    for i in range(d.shape[0]):
-        k = np.array(stiffness_lines[i], dtype=complex)
-        out.append(MeshExcitation(
-            d[i].toarray().ravel(), k, np.array(ste_lines[i], dtype=complex),
-            None if mean_loads is None else mean_loads[i],
-            names[i] if names is not None else str(i),
-            None if frequency_per_rpm is None else float(frequency_per_rpm[i])))
+    for m, me in enumerate(meshes):
+        k, s = me.stiffness_lines, me.ste_lines
+        rows = np.flatnonzero(owner == m)
+        w_mesh = me.load()
+        for j, r in enumerate(rows):
+            w = kbar[r] / k[0].real
+            sr = levers[r] * s
+            sr[0] = sr[0] + gaps[r]
+            out.append(dataclasses.replace(
+                me, vector=d[r].toarray().ravel(), stiffness_lines=w * k, ste_lines=sr,
+                mean_load=w * levers[r] * w_mesh,
+                name=f"{me.name}[{j}]" if rows.size > 1 else me.name,
+                damping=w * float(me.damping), dimension=m))
     return out
 
 
