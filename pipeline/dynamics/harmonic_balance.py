@@ -78,6 +78,9 @@ class Response:
     stability_reason : per speed, why it was flagged ("" when stable)
     method : solver used; harmonics : N
     diagnostics : solver-specific figures (iterations, fallbacks, steps, ...)
+    stability_margin : (n_speed,) largest Floquet growth rate max Re(s)/(2π fe_1) [1] of the
+        free vibrations (> 0: unstable; see :mod:`pipeline.dynamics.monodromy`); NaN where not
+        computed, None when no stability check ran
     """
 
     frequencies: np.ndarray
@@ -92,6 +95,7 @@ class Response:
     method: str
     harmonics: int
     diagnostics: dict = field(default_factory=dict)
+    stability_margin: np.ndarray | None = None
 
     @property
     def n_line(self) -> int:
@@ -639,7 +643,7 @@ def solve_harmonic_balance(
     method: str = "modal",
     shaft_speeds: Mapping[str, np.ndarray] | None = None,
     static_load: np.ndarray | None = None,
-    stability: str = "screen",
+    stability: str = "monodromy",
     on_unstable: str = "nan",
 ) -> Response:
     """Steady-state periodic response by the reduced harmonic balance (notes §2.4).
@@ -657,13 +661,16 @@ def solve_harmonic_balance(
     shaft_speeds : Ω_s [rad/s] per shaft name, each (n_speed,), for the gyroscopic terms
     static_load : applied load F (n_dof,) [N, N·m]; adds Δ = K̄⁺(F − Σ W_m D_mᵀ) to the 0 Hz
         line of the outputs (design.md §5.2; the mean bearing loads then balance F)
-    stability : "screen" (ε_h ρ_j > 4ζ_j screen, Floquet at flagged speeds), "floquet" (Floquet
-        at every speed) or "none"
+    stability : "monodromy" (default: Magnus Floquet monodromy of the reduced modal system at
+        every speed, :func:`pipeline.dynamics.stability.check_stability`), "screen"
+        (first-order screen, DOP853 Floquet at flagged speeds; misses higher-order tongues),
+        "floquet" (DOP853 at every speed) or "none"
     on_unstable : "nan" (amplitudes at unstable speeds set to NaN), "raise" or "keep"
 
     Returns
     -------
-    :class:`Response`; unstable speeds have ``stable`` False and a reason.
+    :class:`Response`; unstable speeds have ``stable`` False and a reason; the margin per
+    speed is ``stability_margin``.
     """
     fe, prob, basis, static = prepare(system, meshes, mesh_frequencies, harmonics, basis,
                                       method)
@@ -688,7 +695,7 @@ def finish_response(system, meshes: Sequence[MeshExcitation], prob: ReducedProbl
                     on_unstable: str, shaft_speeds) -> Response:
     """The lines of a solved lattice (:func:`assemble_response`) with the static offset of
     ``static_load`` on the 0 Hz line, then the stability check ``stability`` ("none",
-    "screen" or "floquet", see :func:`solve_harmonic_balance`)."""
+    "monodromy", "screen" or "floquet", see :func:`solve_harmonic_balance`)."""
     rigid = basis.rigid if basis is not None else None
     offset = _static_offset(system, meshes, static_load, outputs, rigid)
     resp = assemble_response(prob, y, y_out, fe, outputs, label, offset, diagnostics)

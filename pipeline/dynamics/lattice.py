@@ -11,11 +11,12 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass
+from fractions import Fraction
 
 import numpy as np
 
-__all__ = ["Lattice", "LineGroups", "as_speed_mesh", "build_lattice", "group_lines",
-           "mesh_frequency_ratios"]
+__all__ = ["Lattice", "LineGroups", "as_speed_mesh", "build_lattice", "common_period",
+           "group_lines", "mesh_frequency_ratios"]
 
 
 def as_speed_mesh(mesh_frequencies, n_mesh: int) -> np.ndarray:
@@ -145,3 +146,19 @@ def group_lines(lattice: Lattice, ratios: np.ndarray, tol: float = 1e-9) -> Line
         orders.append(pts[best[0]])
     return LineGroups(tuple(members), np.array(orders, int).reshape(-1, lattice.n_mesh),
                       uniq * scale, point_line)
+
+
+def common_period(mesh_frequencies: np.ndarray, max_denominator: int = 1000,
+                  rtol: float = 1e-9) -> float:
+    """Common period T [s] of mesh frequencies fe_m [Hz] (one speed point): T = q/fe_0 with
+    fe_m/fe_0 = p_m/q rational; ValueError when a ratio is not rational within ``rtol`` and
+    denominator ``max_denominator``."""
+    fe = np.atleast_1d(np.asarray(mesh_frequencies, float))
+    q = 1
+    for r in fe[1:] / fe[0]:
+        fr = Fraction(float(r)).limit_denominator(max_denominator)
+        if abs(float(fr) - r) > rtol * r:
+            raise ValueError(f"mesh frequency ratio {r!r} is not rational (denominator ≤ "
+                             f"{max_denominator}): no common period")
+        q = q * fr.denominator // np.gcd(q, fr.denominator)
+    return q / fe[0]

@@ -27,10 +27,9 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .harmonic_balance import Response, SolverTrouble, _static_offset, reduced_problem
-from .lattice import as_speed_mesh, mesh_frequency_ratios
+from .harmonic_balance import Response, _static_offset, reduced_problem
+from .lattice import as_speed_mesh, common_period, mesh_frequency_ratios
 from .model import MeshExcitation, ModalBasis, OutputOperator, modal_basis, static_pinv
-from .stability import common_period
 
 __all__ = ["DEFAULT_STEPS_PER_PERIOD", "solve_newmark", "transient_time"]
 
@@ -73,9 +72,10 @@ def solve_newmark(
     transient_time_constants: float = 5.0,
     record_periods: int = 1,
     richardson: bool = False,
-    stability: str = "screen",
+    stability: str = "monodromy",
     static_load: np.ndarray | None = None,
     shaft_speeds: dict | None = None,
+    periodic_tol: float = 0.05,
 ) -> Response:
     """Periodic steady state by Newmark time integration, as line spectra (same
     :class:`~pipeline.dynamics.harmonic_balance.Response` as the harmonic balance).
@@ -97,9 +97,17 @@ def solve_newmark(
         (projected on the basis in modal space, physical in full space)
     static_load : applied load F (n_dof,) [N, N·m]: adds K̄⁺(F − Σ W_m D_mᵀ) to the 0 Hz
         output lines, as in the harmonic balance
-    stability : "screen", "floquet" or "none" as for the harmonic balance; unstable speeds
+    stability : "monodromy", "screen", "floquet" or "none" as for the harmonic balance
+        (checked before integrating); unstable speeds
         raise :class:`~pipeline.dynamics.stability.ParametricInstability` (a time series there
         grows without bound and has no steady state)
+    periodic_tol : tolerance of the periodicity check [1] (:func:`periodicity`): speeds whose
+        last two common periods differ by more than this fraction of the DTE fluctuation, or
+        whose period-to-period change grows (parametric growth, detected at any rate), get
+        ``stable`` False, a reason and NaN amplitudes — a growing integration is never returned
+        as a steady state. The default 5 % tolerates the remnant of a non-synchronous free
+        transient after 5 time constants (e⁻⁵ ≈ 0.7 % of its start, up to twice that between
+        periods); ``diagnostics["period_change"]`` gives the measured change per speed
     richardson : run with ``steps_per_period`` and twice as many and extrapolate the lines,
         X = (4 X_2n − X_n)/3 (the average-acceleration error is O(Δt²)); the estimated error of
         X_2n, |X_2n − X_n|/3, goes to ``diagnostics["error_estimate"]`` (per output name)
@@ -110,7 +118,8 @@ def solve_newmark(
         kw = dict(outputs=outputs, harmonics=harmonics, basis=basis, space=space,
                   transient=transient, transient_time_constants=transient_time_constants,
                   record_periods=record_periods, stability=stability,
-                  static_load=static_load, shaft_speeds=shaft_speeds)
+                  static_load=static_load, shaft_speeds=shaft_speeds,
+                  periodic_tol=periodic_tol)
         r1 = solve_newmark(system, meshes, mesh_frequencies, steps_per_period=steps_per_period,
                            **kw)
         r2 = solve_newmark(system, meshes, mesh_frequencies,
@@ -124,8 +133,12 @@ def solve_newmark(
         est["mesh_force"] = np.abs(r2.mesh_force - r1.mesh_force) / 3.0
         diag = dict(r2.diagnostics, richardson=(steps_per_period, 2 * steps_per_period),
                     error_estimate=est)
+        stable = r1.stable & r2.stable
+        why = tuple(b or a for a, b in zip(r1.stability_reason, r2.stability_reason,
+                                           strict=True))
         return dataclasses.replace(
-            r2, dte=extra(r1.dte, r2.dte), mesh_force=extra(r1.mesh_force, r2.mesh_force),
+            r2, stable=stable, stability_reason=why, dte=extra(r1.dte, r2.dte),
+            mesh_force=extra(r1.mesh_force, r2.mesh_force),
             outputs={k: extra(r1.outputs[k], r2.outputs[k]) for k in r2.outputs},
             diagnostics=diag, method=r2.method + "+richardson")
     fe = as_speed_mesh(mesh_frequencies, len(meshes))
@@ -151,7 +164,7 @@ def solve_newmark(
     n_c = steps_per_period * per_common                          # steps per common period
     dt = periods / n_c
     n_tr = np.ceil(t_tr / periods).astype(int)
-    n_periods = int(np.max(n_tr)) + record_periods
+    n_periods = max(int(np.max(n_tr)), 1) + record_periods      # ≥ 1 period to compare with
     omega_m = 2.0 * np.pi * fe                                   # (S, M)
     if space == "modal":
         from .harmonic_balance import _modal_damping
@@ -171,12 +184,14 @@ def solve_newmark(
                          {k: float(np.asarray(v).ravel()[i])
                           for k, v in (shaft_speeds or {}).items()})
                for i in range(fe.shape[0])]
-        rec = tuple(np.concatenate([r[k] for r in rec]) for k in range(3))
+        rec = tuple(np.concatenate([r[k] for r in rec]) for k in range(4))
     else:
         raise ValueError(f"space must be 'modal' or 'full', got {space!r}")
-    t_rec, dte_t, out_t = rec                                    # (S,K), (S,K,M), (S,K,R)
-    if not (np.all(np.isfinite(dte_t)) and np.all(np.isfinite(out_t))):
-        raise SolverTrouble("Newmark integration produced non-finite values")
+    t_rec, dte_t, out_t, diff = rec                              # (S,K), (S,K,M), (S,K,R)
+    periodic, change, why = periodicity(dte_t, diff, periodic_tol)
+    dead = ~np.isfinite(change)                                  # diverged: lines are NaN
+    dte_t[dead] = 0.0
+    out_t[dead] = 0.0
     # mesh force time series W + k (Dq − δ_s)
     force_t = np.empty_like(dte_t)
     for m, me in enumerate(meshes):
@@ -205,10 +220,55 @@ def solve_newmark(
     diag = {"dt": dt, "steps": n_periods * n_c, "steps_per_common_period": n_c,
             "transient": n_tr * periods, "simulated_time": n_periods * periods,
             "space": space}
-    ns = fe.shape[0]
+    diag["period_change"] = change
+    bad = ~periodic
+    if bad.any():
+        dte[bad] = np.nan
+        mf[bad] = np.nan
+        for v in res.values():
+            v[bad] = np.nan
     return Response(freqs, groups.orders, tuple(prob.lattice.points[m] for m in groups.members),
-                    fe, dte, mf, res, np.ones(ns, bool), ("",) * ns, f"newmark/{space}",
-                    harmonics, diag)
+                    fe, dte, mf, res, periodic, why, f"newmark/{space}", harmonics, diag)
+
+
+def periodicity(dte_t: np.ndarray, diff: np.ndarray, tol: float
+                ) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
+    """Is the integration a periodic steady state? (periodic (S,) bool, change (S,) [1],
+    reasons).
+
+    dte_t : DTE samples of the recorded common periods (S, K, M) [m]; diff : d_p, the largest
+    |δ(t) − δ(t − T)| over common period p (S, n_periods) [m] (d_0 = 0). With a the largest
+    DTE fluctuation |δ − δ̄| of the recorded periods, the speed is not periodic when
+    d_last > tol·a (the last periods do not repeat) or when d_last > 1e-8·a and d_last > d_mid,
+    p_mid = n_periods // 2 (the period-to-period change grows instead of decaying as a
+    transient does: parametric growth), or when a value is not finite (diverged).
+    ``change`` = d_last / a.
+    """
+    ns = dte_t.shape[0]
+    fin = np.all(np.isfinite(dte_t.reshape(ns, -1)), axis=1) & np.all(np.isfinite(diff), axis=1)
+    with np.errstate(invalid="ignore", over="ignore"):
+        fluct = np.abs(dte_t - dte_t.mean(axis=1, keepdims=True)).max(axis=(1, 2))
+        scale = np.where(fluct > 0, fluct, np.abs(dte_t).max(axis=(1, 2)))
+    last = diff[:, -1]
+    mid = diff[:, max(1, diff.shape[1] // 2)]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        change = np.where(scale > 0, last / scale, np.where(last > 0, np.inf, 0.0))
+    grows = (change > 1e-8) & (last > mid) & (diff.shape[1] > 2)
+    periodic = fin & (change <= tol) & ~grows
+    why = []
+    for s in range(ns):
+        if not fin[s]:
+            why.append("time integration diverged (non-finite values): no steady state")
+        elif not periodic[s]:
+            why.append(f"time integration not periodic: the last two common periods differ by "
+                       f"{change[s]:.3g} of the DTE fluctuation (tolerance {tol:g})"
+                       + (f", growing ×{last[s] / mid[s]:.3g} since period "
+                          f"{max(1, diff.shape[1] // 2)} (parametric growth)" if grows[s]
+                          and mid[s] > 0 else "")
+                       + ": no steady state")
+        else:
+            why.append("")
+    return periodic, np.where(fin, change, np.inf), tuple(why)
 
 
 def _tables(meshes, omega_m, dt, n_c):
@@ -235,6 +295,7 @@ def _coefficients(dt):
     return a0, a1, a2, a3, a4, a5
 
 
+@np.errstate(over="ignore", invalid="ignore")  # a diverging speed is flagged, not a warning
 def _run_modal(system, basis, meshes, omega_m, outputs, dt, n_c, n_periods, record_periods,
                cms=None):
     from .harmonic_balance import _output_stack
@@ -285,6 +346,9 @@ def _run_modal(system, basis, meshes, omega_m, outputs, dt, n_c, n_periods, reco
         px, pv, pa = (a_inv * (c1 + c2 * cd[None])
                       for c1, c2 in ((a0, a1), (a2, a4), (a3, a5)))
     one = nm == 1
+    period = int(n_c[0])
+    prev = np.zeros((s_count, period, nm))                      # DTE one common period back
+    diff = np.zeros((s_count, n_periods))                       # max |δ(t) − δ(t − T)| per period
     for step in range(1, steps + 1):
         j = step % n_c                                          # (S,)
         dkj = dk[rows, j]
@@ -303,14 +367,20 @@ def _run_modal(system, basis, meshes, omega_m, outputs, dt, n_c, n_periods, reco
         acc_new = a0 * (x_new - x) - a2 * v - a3 * acc
         v = v + dt[:, None] * ((1.0 - GAMMA) * acc + GAMMA * acc_new)
         x, acc = x_new, acc_new
+        dte_now = x @ b
+        p, i_p = divmod(step - 1, period)
+        if p:
+            diff[:, p] = np.maximum(diff[:, p], np.abs(dte_now - prev[:, i_p]).max(axis=1))
+        prev[:, i_p] = dte_now
         if step > start:
             i = step - start - 1
             t_rec[:, i] = step * dt
-            dte_t[:, i] = x @ b
+            dte_t[:, i] = dte_now
             out_t[:, i] = x @ aphi.T + v @ bphi.T
-    return t_rec, dte_t, out_t
+    return t_rec, dte_t, out_t, diff
 
 
+@np.errstate(over="ignore", invalid="ignore")
 def _run_full(system, basis, meshes, omega_m, outputs, dt, n_c, n_periods, record_periods,
               shaft_speeds=None):
     from .harmonic_balance import _output_stack
@@ -343,6 +413,9 @@ def _run_full(system, basis, meshes, omega_m, outputs, dt, n_c, n_periods, recor
     vs = np.zeros_like(qs)
     t_rec = np.zeros(n_rec)
     eye = np.eye(nm)
+    period = int(n_c)
+    prev = np.zeros((period, nm))
+    diff = np.zeros(n_periods)
     for step in range(1, steps + 1):
         j = step % int(n_c)
         rhs = dtr @ e[j] + mm @ (a0 * x + a2 * v + a3 * acc) + c @ (a1 * x + a4 * v + a5 * acc)
@@ -352,6 +425,11 @@ def _run_full(system, basis, meshes, omega_m, outputs, dt, n_c, n_periods, recor
         acc_new = a0 * (x_new - x) - a2 * v - a3 * acc
         v = v + dt * ((1.0 - GAMMA) * acc + GAMMA * acc_new)
         x, acc = x_new, acc_new
+        dte_now = d @ x
+        p, i_p = divmod(step - 1, period)
+        if p:
+            diff[p] = max(diff[p], float(np.abs(dte_now - prev[i_p]).max()))
+        prev[i_p] = dte_now
         if step > start:
             i = step - start - 1
             qs[i], vs[i], t_rec[i] = x, v, step * dt
@@ -363,4 +441,4 @@ def _run_full(system, basis, meshes, omega_m, outputs, dt, n_c, n_periods, recor
         vs = vs - (nb @ np.linalg.solve(nb.T @ mn, mn.T @ vs.T)).T
     dte_t = qs @ dtr
     out_t = np.asarray((a @ qs.T).T + (bv @ vs.T).T)
-    return t_rec[None], dte_t[None], out_t[None]
+    return t_rec[None], dte_t[None], out_t[None], diff[None]

@@ -78,7 +78,7 @@ def solve_spectral(
     static_load: np.ndarray | None = None,
     tol: float = 1e-12,
     max_iter: int = 200,
-    stability: str = "screen",
+    stability: str = "monodromy",
     on_unstable: str = "nan",
 ) -> Response:
     """Response by the spectral iteration, with the direct reduced solve as fallback.

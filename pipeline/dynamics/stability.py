@@ -1,53 +1,47 @@
 """Parametric instability of the linear time-periodic mesh system (design.md §5.3, notes §2.6).
 
+* :func:`check_stability` (mode ``"monodromy"``, the default of every solver): Floquet
+  monodromy of the reduced modal system at every speed (fourth-order Magnus, static residual,
+  gyroscopic terms at that speed; :mod:`pipeline.dynamics.monodromy`), unstable when
+  max |μ| > 1 + tol, with the margin max Re(s)/(2π fe_1) per speed. It finds every tongue the
+  kept modes produce, of any order (the second Mathieu tongue near fe ≈ f_j from a pure first
+  harmonic included), at a cost comparable to the harmonic-balance solve.
 * :func:`stability_screen` — first-order screen on the modes of the mean system: with the
   modal stiffness fluctuation δk_h b_j² = ε_h ρ_j ω_j² (ε_h = |K_h|/k̄, ρ_j the mesh
   strain-energy ratio) the principal tongue near h·fe ≈ 2 f_j exists when ε_h ρ_j > 4ζ_j and
   spans h·fe ∈ 2 f_j [1 ∓ √((ε_h ρ_j/4)² − ζ_j²)] (Mathieu first order, notes §3.1 B1). Sum
   combination tongues near h·fe ≈ f_i + f_j use the same formula with ρ → √(ρ_i ρ_j),
   ζ → √(ζ_i ζ_j) and 2 f_j → f_i + f_j (a heuristic generalisation, hence only a screen). The
-  band is widened by ``margin`` and always confirmed by Floquet.
+  band is widened by ``margin``. Only first-order tongues: mode ``"screen"`` misses the
+  higher-order ones; it remains as the fallback where the mesh frequencies have no common
+  period, and as the names of the tongues.
 * :func:`floquet_multipliers` — monodromy matrix of the modal equations over one common period
-  (DOP853, rtol 1e-11), the eigenvalues are the Floquet multipliers; the system is unstable
-  when max |μ| > 1 + tol.
-* :func:`unstable_speeds` / :func:`mark_unstable` — flag speeds (boolean array + reason) so that
-  a harmonic-balance result there is never presented as a steady state.
-"""
+  (DOP853, rtol 1e-11), the eigenvalues are the Floquet multipliers (mode ``"floquet"`` at every
+  speed, ``"screen"`` where the screen flags; the reference of the Magnus monodromy in the
+  tests, ~50× slower).
+* :func:`unstable_speeds` / :func:`mark_unstable` — flag speeds (boolean array + reason, and
+  the margin) so that a result there is never presented as a steady state."""
 
 from __future__ import annotations
 
 import dataclasses
 from collections.abc import Mapping, Sequence
-from fractions import Fraction
 
 import numpy as np
+import scipy.sparse as sp
 from scipy.integrate import solve_ivp
 
-from .lattice import as_speed_mesh
+from .lattice import as_speed_mesh, common_period
 from .model import MeshExcitation, ModalBasis, modal_basis
+from .monodromy import floquet_margin
 
-__all__ = ["ParametricInstability", "common_period", "floquet_multipliers", "mark_unstable",
-           "stability_screen", "unstable_speeds"]
+__all__ = ["MODES", "ParametricInstability", "StabilityCheck", "check_stability",
+           "common_period", "floquet_multipliers", "mark_unstable", "stability_screen",
+           "unstable_speeds"]
 
 
 class ParametricInstability(RuntimeError):
     """The linear time-periodic system has no stable steady state at some speed points."""
-
-
-def common_period(mesh_frequencies: np.ndarray, max_denominator: int = 1000,
-                  rtol: float = 1e-9) -> float:
-    """Common period T [s] of mesh frequencies fe_m [Hz] (one speed point): T = q/fe_0 with
-    fe_m/fe_0 = p_m/q rational; ValueError when a ratio is not rational within ``rtol`` and
-    denominator ``max_denominator``."""
-    fe = np.atleast_1d(np.asarray(mesh_frequencies, float))
-    q = 1
-    for r in fe[1:] / fe[0]:
-        fr = Fraction(float(r)).limit_denominator(max_denominator)
-        if abs(float(fr) - r) > rtol * r:
-            raise ValueError(f"mesh frequency ratio {r!r} is not rational (denominator ≤ "
-                             f"{max_denominator}): no common period")
-        q = q * fr.denominator // np.gcd(q, fr.denominator)
-    return q / fe[0]
 
 
 def _damping(basis: ModalBasis, modes: np.ndarray, shaft_speeds: Mapping[str, float] | None):
@@ -144,26 +138,70 @@ def stability_screen(basis: ModalBasis, meshes: Sequence[MeshExcitation],
     return flags, cands
 
 
-def unstable_speeds(basis: ModalBasis, meshes: Sequence[MeshExcitation],
-                    mesh_frequencies: np.ndarray, mode: str = "screen",
-                    shaft_speeds: Mapping[str, np.ndarray] | None = None, tol: float = 1e-6,
-                    floquet_modes: int = 12) -> tuple[np.ndarray, list[str]]:
-    """Flag parametrically unstable speeds: (unstable (n_speed,) bool, reason per speed).
+@dataclasses.dataclass(frozen=True, eq=False)
+class StabilityCheck:
+    """Outcome of a stability check over the speeds of one call.
 
-    mode : "screen" (Floquet only where the screen flags a tongue) or "floquet" (every speed)
-    tol : a speed is unstable when max |μ| > 1 + tol [1]
-    floquet_modes : modes in the monodromy: the screen's candidates plus the highest-ρ modes up
-        to this count (all modes when the basis is smaller)
-    The reason names the multiplier and the tongue (mesh, harmonic h, modes i, j), or says the
-    speed could not be confirmed (incommensurate mesh frequencies: kept flagged).
+    unstable : (n_speed,) bool; reasons : per speed ("" when stable)
+    margin : (n_speed,) largest Floquet growth rate max Re(s)/(2π fe_1) [1] (NaN where no
+        monodromy was formed); modes : modes of the monodromy (mode "monodromy")
     """
+
+    unstable: np.ndarray
+    reasons: tuple[str, ...]
+    margin: np.ndarray
+    modes: np.ndarray
+
+
+MODES = ("monodromy", "screen", "floquet")
+
+
+def check_stability(basis: ModalBasis, meshes: Sequence[MeshExcitation],
+                    mesh_frequencies: np.ndarray, mode: str = "monodromy",
+                    shaft_speeds: Mapping[str, np.ndarray] | None = None, tol: float = 1e-6,
+                    floquet_modes: int = 12, mesh_vectors=None) -> StabilityCheck:
+    """Flag parametrically unstable speeds and give the margin per speed.
+
+    mode : "monodromy" (default: Magnus monodromy of the reduced modal system at every speed,
+        :func:`pipeline.dynamics.monodromy.floquet_margin`, with the static residual and the
+        gyroscopic terms at each speed; speeds whose mesh frequencies have no common period
+        fall back to the screen), "screen" (the first-order screen, DOP853 Floquet only where
+        it flags a tongue; misses higher-order tongues) or "floquet" (DOP853 at every speed)
+    tol : a speed is unstable when max |μ| > 1 + tol [1]
+    floquet_modes : modes of the DOP853 monodromy ("screen", "floquet"): the screen's
+        candidates plus the highest-ρ modes up to this count
+    mesh_vectors : D (n_mesh × n_dof) for the residual flexibility (mode "monodromy"; default:
+        the meshes' vectors)
+    """
+    if mode not in MODES:
+        raise ValueError(f"stability mode must be one of {MODES}, got {mode!r}")
     fe = as_speed_mesh(mesh_frequencies, len(meshes))
+    ns = fe.shape[0]
     flags, cands = stability_screen(basis, meshes, fe)
-    check = np.ones(fe.shape[0], bool) if mode == "floquet" else flags
-    if mode not in ("screen", "floquet"):
-        raise ValueError(f"mode must be 'screen' or 'floquet', got {mode!r}")
-    unstable = np.zeros(fe.shape[0], bool)
-    reasons = [""] * fe.shape[0]
+    unstable = np.zeros(ns, bool)
+    reasons = [""] * ns
+    margin = np.full(ns, np.nan)
+    kept = np.zeros(0, int)
+    if mode == "monodromy":
+        d = (np.array([me.vector for me in meshes]) if mesh_vectors is None
+             else mesh_vectors)
+        fm = floquet_margin(basis, meshes, d, fe, shaft_speeds)
+        kept = fm.modes
+        margin = fm.growth_rate
+        for s in range(ns):
+            if fm.note[s]:
+                if flags[s]:
+                    unstable[s] = True
+                    reasons[s] = (f"screen flags tongue(s) (mesh, h, i, j) {cands[s]} and "
+                                  f"{fm.note[s]}")
+            elif not fm.multiplier[s] <= 1.0 + tol:
+                unstable[s] = True
+                reasons[s] = (f"parametric instability: max |Floquet multiplier| = "
+                              f"{fm.multiplier[s]:.6g} over the common period, growth rate "
+                              f"Re(s)/(2π fe_1) = {fm.growth_rate[s]:.4g} (Magnus monodromy of "
+                              f"{kept.size} modes)")
+        return StabilityCheck(unstable, tuple(reasons), margin, kept)
+    check = np.ones(ns, bool) if mode == "floquet" else flags
     rank = np.argsort(-basis.energy_ratio.max(axis=1)) if basis.n_modes else np.zeros(0, int)
     for s in np.flatnonzero(check):
         picked = sorted({k for c in cands[s] for k in c[2:]})
@@ -180,24 +218,46 @@ def unstable_speeds(basis: ModalBasis, meshes: Sequence[MeshExcitation],
             reasons[s] = f"screen flags tongue(s) {cands[s]} and Floquet is not possible: {err}"
             continue
         mx = float(np.abs(mu).max())
+        margin[s] = np.log(mx) / (2.0 * np.pi * fe[s, 0] * common_period(fe[s]))
         if mx > 1.0 + tol:
             unstable[s] = True
             reasons[s] = (f"parametric instability: max |Floquet multiplier| = {mx:.6f}"
                           + (f" (screen tongue(s) (mesh, h, i, j) {cands[s]})" if cands[s]
                              else ""))
-    return unstable, reasons
+    return StabilityCheck(unstable, tuple(reasons), margin, kept)
+
+
+def unstable_speeds(basis: ModalBasis, meshes: Sequence[MeshExcitation],
+                    mesh_frequencies: np.ndarray, mode: str = "monodromy",
+                    shaft_speeds: Mapping[str, np.ndarray] | None = None, tol: float = 1e-6,
+                    floquet_modes: int = 12) -> tuple[np.ndarray, list[str]]:
+    """Flag parametrically unstable speeds: (unstable (n_speed,) bool, reason per speed); see
+    :func:`check_stability`. The reason names the multiplier (and the screen's tongue: mesh,
+    harmonic h, modes i, j), or says the speed could not be confirmed (kept flagged)."""
+    chk = check_stability(basis, meshes, mesh_frequencies, mode, shaft_speeds, tol,
+                          floquet_modes)
+    return chk.unstable, list(chk.reasons)
 
 
 def mark_unstable(resp, system, meshes: Sequence[MeshExcitation], basis: ModalBasis | None,
-                  mode: str = "screen", on_unstable: str = "nan",
+                  mode: str = "monodromy", on_unstable: str = "nan",
                   shaft_speeds: Mapping[str, np.ndarray] | None = None):
-    """Return ``resp`` with ``stable``/``stability_reason`` filled in; on_unstable = "nan"
+    """Return ``resp`` with ``stable``/``stability_reason``/``stability_margin`` filled in
+    (:func:`check_stability`; speeds the solver already flagged, e.g. a Newmark integration
+    that did not become periodic, stay flagged with both reasons); on_unstable = "nan"
     (amplitudes at unstable speeds replaced by NaN), "raise" (ParametricInstability) or
     "keep"."""
+    if on_unstable not in ("nan", "keep", "raise"):
+        raise ValueError(f"on_unstable must be 'nan', 'raise' or 'keep', got {on_unstable!r}")
     if basis is None:
         basis = modal_basis(system)
-    unstable, reasons = unstable_speeds(basis, meshes, resp.mesh_frequencies, mode,
-                                        shaft_speeds)
+    chk = check_stability(basis, meshes, resp.mesh_frequencies, mode, shaft_speeds,
+                          mesh_vectors=sp.csr_matrix(system.mesh_vectors))
+    before = ~np.asarray(resp.stable, bool)
+    unstable = chk.unstable | before
+    reasons = tuple("; ".join(x for x in (old if bad else "", new) if x)
+                    for old, new, bad in zip(resp.stability_reason, chk.reasons, before,
+                                             strict=True))
     if on_unstable == "raise" and unstable.any():
         bad = np.flatnonzero(unstable)
         raise ParametricInstability(f"unstable at speed index(es) {bad.tolist()}: "
@@ -212,7 +272,5 @@ def mark_unstable(resp, system, meshes: Sequence[MeshExcitation], basis: ModalBa
             v = v.copy()
             v[unstable] = np.nan
             outs[k] = v
-    elif on_unstable not in ("nan", "keep", "raise"):
-        raise ValueError(f"on_unstable must be 'nan', 'raise' or 'keep', got {on_unstable!r}")
     return dataclasses.replace(resp, dte=dte, mesh_force=mf, outputs=outs, stable=~unstable,
-                               stability_reason=tuple(reasons))
+                               stability_reason=reasons, stability_margin=chk.margin)

@@ -1,0 +1,296 @@
+"""Parametric stability at every speed: Floquet monodromy of the reduced modal system.
+
+The free vibrations of the linear time-periodic mesh system (design.md §5.2 with F = 0) in the
+modes of the mean system kept for stability, η (m,),
+
+    η̈ + C_m(Ω) η̇ + (Λ + b E(t) bᵀ) η = 0,   C_m(Ω) = Φᵀ C Φ + Σ_s Ω_s Φᵀ G_s Φ,
+
+b = Φᵀ Dᵀ (m × n_mesh). The modes left out act quasi-statically through the residual mesh
+flexibility r = D K̄⁺ Dᵀ − Σ_kept b_j b_jᵀ/ω_j² (n_mesh × n_mesh, the modal basis' static residual
+plus the left-out modes above the kept ones): the parametric mesh force f = δk(t)(bᵀη − r f)
+gives the effective fluctuation E(t) = (I + diag δk(t) r)⁻¹ diag δk(t) (one mesh:
+δk/(1 + r δk), the fluctuation in series with the residual flexibility), δk_m(t) =
+Re Σ_{n≥1} K_{m,n} e^{i n 2π fe_m t}.
+
+With z = (η, η̇), ż = A(t) z, the monodromy Ψ = Z(T) over the common period T of the meshes has
+the Floquet multipliers μ as eigenvalues; the Floquet exponents are s = ln μ / T. The
+stability margin reported per speed is the largest growth rate
+
+    g = max Re(s) / (2π fe_1) = ln max|μ| / (2π fe_1 T)   [1]
+
+(fe_1 the first mesh's frequency): g < 0 free vibrations decay (a lightly damped mode j far
+from any tongue gives g ≈ −ζ_j ω_j/(2π fe_1)); g > 0 they grow as e^{g 2π fe_1 t} and the
+speed has no steady state. The speed is unstable when max|μ| > 1 + tol.
+
+Ψ is computed by the fourth-order Magnus integrator with two Gauss–Legendre points
+(Iserles & Nørsett 1999; Blanes, Casas, Oteo & Ros 2009, eq. 3.6) on n equal steps h:
+
+    Ω_k = h/2 (A₁ + A₂) + (√3/12) h² [A₂, A₁],  A_i = A(t_k + c_i h), c_{1,2} = 1/2 ∓ √3/6,
+    Ψ = exp(Ω_{n−1}) ⋯ exp(Ω_0),
+
+exact for the constant part; the matrix exponentials of all steps are batched and the product
+is formed by pairwise reduction. When the system is undamped and not gyroscopic, A(t) is
+Hamiltonian and so is Ω_k: Ψ is symplectic to round-off (stable multipliers stay on the unit
+circle). Steps per period of the fastest mesh: enough for the highest significant stiffness
+harmonic (``steps_per_harmonic``) and for the highest kept mode (``steps_per_cycle``).
+
+Modes kept (:func:`stability_modes`): a first-order tongue of modes i, j at h·fe ≈ f_i + f_j
+needs ε_h √(ρ_i ρ_j)/4 > √(ζ_i ζ_j) (ε_h = |K_h|/k̄, ρ the mesh strain-energy ratio; notes
+§2.6), i.e. s_i s_j > 1 with the strength s_j = ε ρ_j/(4 ζ_j), ε = Σ_h ε_h (the peak relative
+fluctuation, an upper bound for any harmonic); higher-order tongues need more. Mode j is kept
+when s_j s_max ≥ ``strength`` (default 1e-2: a factor 10 below the threshold of a combination
+with the strongest mode), together with the modes coupled to a kept one by damping or
+gyroscopic terms comparable to their frequency spacing, |C_jk(Ω)| ≥ 0.05 |ω_j − ω_k|.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+
+from .lattice import as_speed_mesh, common_period
+from .model import MeshExcitation, ModalBasis
+
+__all__ = ["FloquetMargin", "floquet_margin", "residual_flexibility", "stability_modes"]
+
+MAGNUS_C = 0.5 + np.array([-1.0, 1.0]) * np.sqrt(3.0) / 6.0
+
+
+@dataclass(frozen=True, eq=False)
+class FloquetMargin:
+    """Floquet monodromy results per speed.
+
+    growth_rate : g = ln max|μ| / (2π fe_1 T) (n_speed,) [1] (+inf when the monodromy
+        overflows; NaN when the mesh frequencies have no common period)
+    multiplier : max |μ| over the common period T (n_speed,) [1]
+    period : T (n_speed,) [s]; steps : Magnus steps per common period (n_speed,) [1]
+    modes : indices of the kept modes in the basis (m,)
+    note : per speed, why no monodromy could be formed ("" otherwise)
+    """
+
+    growth_rate: np.ndarray
+    multiplier: np.ndarray
+    period: np.ndarray
+    steps: np.ndarray
+    modes: np.ndarray
+    note: tuple[str, ...]
+
+
+def _zeta(basis: ModalBasis) -> np.ndarray:
+    if basis.damping_matrix is None:
+        return np.asarray(basis.damping_ratios, float)
+    return np.diag(basis.damping_matrix) / (2.0 * basis.omega)
+
+
+def _modal_c(basis: ModalBasis, speeds: Mapping[str, float] | None) -> np.ndarray:
+    """C_m(Ω) = Φᵀ C Φ + Σ_s Ω_s Φᵀ G_s Φ (m × m) [1/s]."""
+    c = (np.diag(2.0 * basis.damping_ratios * basis.omega) if basis.damping_matrix is None
+         else np.array(basis.damping_matrix, float))
+    for name, om in (speeds or {}).items():
+        if name in basis.gyroscopic and om:
+            c = c + float(om) * basis.gyroscopic[name]
+    return c
+
+
+def stability_modes(basis: ModalBasis, meshes: Sequence[MeshExcitation],
+                    shaft_speeds: Mapping[str, np.ndarray] | None = None,
+                    strength: float = 0.1, max_modes: int = 24) -> np.ndarray:
+    """Indices of the modes kept in the monodromy (see the module docstring), sorted.
+
+    strength : keep mode j when s_j s_max ≥ strength [1]; max_modes : cap (the strongest
+    first; the two strongest are always kept). ``shaft_speeds`` Ω_s [rad/s] (any shape): the
+    largest |Ω_s| sets the gyroscopic coupling of the neighbour rule.
+    """
+    if basis.n_modes == 0:
+        return np.zeros(0, int)
+    eps = np.array([np.abs(me.stiffness_lines[1:]).sum() / me.mean_stiffness for me in meshes])
+    zeta = np.maximum(_zeta(basis), 1e-6)
+    s = (basis.energy_ratio * eps[None]).max(axis=1) / (4.0 * zeta)
+    order = np.argsort(-s, kind="stable")
+    keep = set(order[:2].tolist())
+    keep |= set(np.flatnonzero(s * s.max() >= strength).tolist())
+    top = {k: float(np.max(np.abs(v))) for k, v in (shaft_speeds or {}).items()
+           if np.size(v)}
+    c = np.abs(_modal_c(basis, None))
+    for name, om in top.items():
+        if name in basis.gyroscopic:
+            c = c + om * np.abs(basis.gyroscopic[name])
+    om = basis.omega
+    for j in list(keep):
+        near = c[j] >= 0.05 * np.abs(om - om[j])
+        keep |= set(np.flatnonzero(near).tolist())
+    kept = [k for k in order if k in keep][:max_modes]
+    return np.array(sorted(kept), int)
+
+
+def residual_flexibility(basis: ModalBasis, system_mesh_vectors, modes: np.ndarray
+                         ) -> np.ndarray:
+    """r = D (basis residual) + Σ_{left out, above the kept} b_j b_jᵀ/ω_j² (n_mesh²) [m/N]."""
+    d = system_mesh_vectors
+    r = np.asarray(d @ basis.residual, float)
+    r = 0.5 * (r + r.T)
+    if modes.size < basis.n_modes:
+        above = np.setdiff1d(np.flatnonzero(basis.omega > basis.omega[modes].max(initial=0.0)),
+                             modes)
+        b = basis.mesh_modal[above]
+        r = r + (b / basis.omega[above, None] ** 2).T @ b
+    return r
+
+
+def _fluctuation(lines: Sequence[np.ndarray], fe: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """δk_m(t) for speeds fe (S, M) [Hz] at times t (S, K) [s] → (S, K, M) [N/m]."""
+    out = np.zeros(t.shape + (len(lines),))
+    for m, ln in enumerate(lines):
+        if ln.size:
+            n = np.arange(1, ln.size + 1)
+            ph = np.exp(1j * 2.0 * np.pi * fe[:, m, None, None] * t[..., None] * n)
+            out[..., m] = np.real(ph @ ln)
+    return out
+
+
+def _product(p: np.ndarray) -> np.ndarray:
+    """P_{n−1} ⋯ P_1 P_0 of p (S, n, d, d) in time order along axis 1 → (S, d, d)."""
+    while p.shape[1] > 1:
+        if p.shape[1] % 2:
+            p = np.concatenate([p[:, 1:-1:2] @ p[:, 0:-1:2], p[:, -1:]], axis=1)
+        else:
+            p = p[:, 1::2] @ p[:, 0::2]
+    return p[:, 0]
+
+
+def _significant_order(lines: np.ndarray, rel: float = 1e-4) -> int:
+    a = np.abs(lines)
+    if a.size == 0 or a.max() == 0:
+        return 0
+    return int(np.flatnonzero(a >= rel * a.max())[-1]) + 1
+
+
+def _monodromy(basis: ModalBasis, modes: np.ndarray, r: np.ndarray,
+               lines: Sequence[np.ndarray], fe: np.ndarray, period: np.ndarray, n: int,
+               cs: np.ndarray) -> np.ndarray:
+    """Magnus-4 monodromy (s, 2m, 2m) of speeds fe (s, M) [Hz], common periods (s,) [s], n
+    steps, modal damping + gyroscopic matrices cs (s, m, m) [1/s] of the kept ``modes``."""
+    m = modes.size
+    nm = fe.shape[1]
+    lam = basis.omega[modes] ** 2
+    b = basis.mesh_modal[modes]                                           # (m, M)
+    ns = fe.shape[0]
+    h = period / n                                                        # (s,)
+    t = (np.arange(n)[None, :, None] + MAGNUS_C[None, None]) * h[:, None, None]  # (s, n, 2)
+    dk = _fluctuation(lines, fe, t.reshape(ns, -1))                       # (s, 2n, M)
+    if nm == 1:
+        e = (dk / (1.0 + r[0, 0] * dk))[..., None]                       # (s, 2n, 1, 1)
+    else:
+        lhs = np.eye(nm) + dk[..., :, None] * r[None, None]
+        e = np.linalg.solve(lhs, dk[..., :, None] * np.eye(nm))
+    kt = np.einsum("im,skmn,jn->skij", b, e, b) + np.diag(lam)            # (s, 2n, m, m)
+    kt = kt.reshape(ns, n, 2, m, m)
+    hh = h[:, None, None, None]
+    om = np.empty((ns, n, 2 * m, 2 * m))
+    # h/2 (A1 + A2) = [[0, h I], [−h/2 (K1 + K2), −h C]]
+    om[..., :m, :m] = 0.0
+    om[..., :m, m:] = hh * np.eye(m)
+    om[..., m:, :m] = -0.5 * hh * (kt[:, :, 0] + kt[:, :, 1])
+    om[..., m:, m:] = -hh * cs[:, None]
+    # [A2, A1] = [A0, B1 − B2] = [[Y, 0], [−C Y, −Y]], Y = K2 − K1 (B_i = [[0, 0], [−K_i, 0]])
+    y = kt[:, :, 1] - kt[:, :, 0]
+    w = np.sqrt(3.0) / 12.0 * hh**2
+    om[..., :m, :m] += w * y
+    om[..., m:, :m] -= w * (cs[:, None] @ y)
+    om[..., m:, m:] -= w * y
+    with np.errstate(over="ignore", invalid="ignore"):
+        return _product(sla.expm(om))
+
+
+def floquet_margin(basis: ModalBasis, meshes: Sequence[MeshExcitation], system_mesh_vectors,
+                   mesh_frequencies: np.ndarray,
+                   shaft_speeds: Mapping[str, np.ndarray] | None = None,
+                   modes: Sequence[int] | None = None, band: float = 3.0,
+                   steps_per_harmonic: int = 4, steps_per_cycle: float = 2.0,
+                   min_steps: int = 24, residual: bool = True,
+                   budget_bytes: float = 1e8) -> FloquetMargin:
+    """Floquet multipliers of the reduced modal system at every speed (module docstring).
+
+    basis : modal basis of the mean system (damping ratios or projected damping matrix,
+        projected gyroscopic matrices, static residual)
+    meshes : one :class:`MeshExcitation` per mesh (only the stiffness lines are used)
+    system_mesh_vectors : D (n_mesh × n_dof), for the residual flexibility
+    mesh_frequencies : fe_m (n_speed, n_mesh) [Hz]
+    shaft_speeds : Ω_s [rad/s] per shaft, each (n_speed,): gyroscopic terms at each speed
+    modes : candidate modes (default :func:`stability_modes`)
+    band : at each speed the candidates with f_j ≤ band × H fe_fast are kept in the state
+        (H the highest significant stiffness order, |K_n| ≥ 1e-4 of the largest line, in
+        orders of the fastest mesh fe_fast); higher ones join the residual flexibility. A mode
+        above the band has tongues only of order > 2·band (principal) or > band (combination
+        with a low mode), of width ∝ (ε ρ)^order: with band 3 and ε ρ ≤ 0.4 they close for
+        ζ ≳ 1e-3. With no mode left the speed is quasi-static: the margin is the slowest decay
+        of the mean system, max_j(−ζ_j ω_j)/(2π fe_1) [1]
+    steps_per_harmonic, steps_per_cycle, min_steps : Magnus steps per period of the fastest
+        mesh ≥ steps_per_harmonic × H, ≥ steps_per_cycle × f_top/fe_fast (f_top the highest
+        kept mode) and ≥ min_steps [1]
+    residual : include the residual flexibility r (False: plain modal truncation, as
+        :func:`pipeline.dynamics.stability.floquet_multipliers`)
+    budget_bytes : memory for the batched step exponentials (speeds are chunked) [B]
+    """
+    fe = as_speed_mesh(mesh_frequencies, len(meshes))
+    ns, nm = fe.shape
+    cand = (stability_modes(basis, meshes, shaft_speeds) if modes is None
+            else np.asarray(modes, int))
+    growth = np.full(ns, np.nan)
+    mult = np.full(ns, np.nan)
+    period = np.full(ns, np.nan)
+    steps = np.zeros(ns, int)
+    note = [""] * ns
+    lines = [np.asarray(me.stiffness_lines[1:], complex) for me in meshes]
+    ok = np.zeros(ns, bool)
+    for i in range(ns):
+        try:
+            period[i] = common_period(fe[i])
+            ok[i] = True
+        except ValueError as err:
+            note[i] = f"no Floquet monodromy: {err}"
+    fast = fe.max(axis=1)
+    order = np.zeros(ns)
+    for k, ln in enumerate(lines):
+        order = np.maximum(order, _significant_order(ln) * fe[:, k] / fast)
+    f_c = basis.frequencies[cand]
+    keys: dict[tuple, list[int]] = {}
+    for i in np.flatnonzero(ok):
+        kept = tuple(cand[f_c <= band * order[i] * fast[i]].tolist())
+        top = basis.frequencies[list(kept)].max() if kept else 0.0
+        per_fast = max(min_steps, int(np.ceil(steps_per_harmonic * order[i])),
+                       int(np.ceil(steps_per_cycle * top / fast[i])))
+        steps[i] = int(np.rint(period[i] * fast[i])) * per_fast
+        keys.setdefault((kept, int(steps[i])), []).append(i)
+    slow = (float(np.max(-_zeta(basis) * basis.omega)) if basis.n_modes else -np.inf)
+    used: set[int] = set()
+    for (kept, n), members in keys.items():
+        idx = np.asarray(members)
+        if not kept:
+            steps[idx] = 0
+            growth[idx] = slow / (2.0 * np.pi * fe[idx, 0])
+            mult[idx] = np.exp(slow * period[idx])
+            continue
+        km = np.asarray(kept)
+        used |= set(kept)
+        r = (residual_flexibility(basis, system_mesh_vectors, km) if residual
+             else np.zeros((nm, nm)))
+        d = 2 * km.size
+        per = max(1, int(budget_bytes // (n * d * d * 8 * 6)))
+        for start in range(0, idx.size, per):
+            sel = idx[start:start + per]
+            cs = np.stack([_modal_c(basis, {k: float(np.asarray(v).ravel()[i])
+                                            for k, v in (shaft_speeds or {}).items()}
+                                    )[np.ix_(km, km)] for i in sel])
+            psi = _monodromy(basis, km, r, lines, fe[sel], period[sel], n, cs)
+            fin = np.all(np.isfinite(psi), axis=(1, 2))
+            mu = np.full(sel.size, np.inf)
+            if fin.any():
+                mu[fin] = np.abs(np.linalg.eigvals(psi[fin])).max(axis=1)
+            mult[sel] = mu
+            with np.errstate(divide="ignore"):
+                growth[sel] = np.log(mu) / (2.0 * np.pi * fe[sel, 0] * period[sel])
+    return FloquetMargin(growth, mult, period, steps, np.array(sorted(used), int), tuple(note))
