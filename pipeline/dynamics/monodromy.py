@@ -210,7 +210,7 @@ def floquet_margin(basis: ModalBasis, meshes: Sequence[MeshExcitation], system_m
                    shaft_speeds: Mapping[str, np.ndarray] | None = None,
                    modes: Sequence[int] | None = None, band: float = 3.0,
                    steps_per_harmonic: int = 4, steps_per_cycle: float = 2.0,
-                   min_steps: int = 24, residual: bool = True,
+                   min_steps: int = 32, residual: bool = True,
                    budget_bytes: float = 1e8) -> FloquetMargin:
     """Floquet multipliers of the reduced modal system at every speed (module docstring).
 
