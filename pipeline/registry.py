@@ -81,6 +81,10 @@ RESULTS: dict[str, ResultName] = {
         "m", "dynamic transmission error (line amplitude)", True
     ),
     "mesh_force": ResultName("N", "dynamic mesh force (line amplitude)", True),
+    "stability_margin": ResultName(
+        "1", "largest Floquet growth rate max Re(s)/(2 pi fe) of the free vibrations, fe of the "
+        "first mesh (> 0: parametrically unstable, no steady state; < 0: they decay)"
+    ),
 }
 
 

@@ -192,11 +192,11 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
         parts.append(solve(chunk))
         LOG.info("block %s: %d/%d speeds done (%.1f s)", block.name, chunk[-1] + 1, speeds.size,
                  time.perf_counter() - started)
-    # parametric stability of every speed (ε_h ρ_j > 4ζ_j screen, Floquet where flagged), for
-    # every solver; with reduction direct, on the physical damping the solve used
+    # parametric stability of every speed (Floquet monodromy of the reduced modal system, with
+    # the margin per speed), for every solver; with reduction direct, on the physical damping
     stability_basis = basis if reduction != "direct" else _basis(matrices, 0.0, max_frequency)
     resp = mark_unstable(concatenate_responses(parts), matrices, meshes, stability_basis,
-                         mode="screen", on_unstable="nan", shaft_speeds=shaft_speeds)
+                         mode="monodromy", on_unstable="nan", shaft_speeds=shaft_speeds)
     unstable = int(np.count_nonzero(~np.asarray(resp.stable)))
     if unstable:
         LOG.warning("block %s: %d of %d speeds are parametrically unstable (flagged; no steady "
@@ -236,6 +236,8 @@ def response_dataset(resp, speeds, model, names) -> xr.Dataset:
                     "unstable (amplitudes not valid)"}),
         "stability_reason": ("speed", np.array(resp.stability_reason, dtype=str),
                              {**one, "long_name": "why a speed was flagged"}),
+        "stability_margin": ("speed", np.asarray(resp.stability_margin, float),
+                             registry.attrs("stability_margin")),
     }
     coords = {
         "speed": ("speed", speeds, registry.attrs("speed")),

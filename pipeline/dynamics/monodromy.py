@@ -20,7 +20,9 @@ stability margin reported per speed is the largest growth rate
 
 (fe_1 the first mesh's frequency): g < 0 free vibrations decay (a lightly damped mode j far
 from any tongue gives g ≈ −ζ_j ω_j/(2π fe_1)); g > 0 they grow as e^{g 2π fe_1 t} and the
-speed has no steady state. The speed is unstable when max|μ| > 1 + tol.
+speed has no steady state. The speed is unstable when max|μ| > 1 + tol. The modes left out of
+the monodromy are weakly coupled to the meshes: their exponents are taken as the mean-system
+decay rates −ζ_j ω_j, so that μ and g estimate the whole system's, whatever the selection.
 
 Ψ is computed by the fourth-order Magnus integrator with two Gauss–Legendre points
 (Iserles & Nørsett 1999; Blanes, Casas, Oteo & Ros 2009, eq. 3.6) on n equal steps h:
@@ -40,7 +42,8 @@ needs ε_h √(ρ_i ρ_j)/4 > √(ζ_i ζ_j) (ε_h = |K_h|/k̄, ρ the mesh stra
 fluctuation, an upper bound for any harmonic); higher-order tongues need more. Mode j is kept
 when s_j s_max ≥ ``strength`` (default 1e-2: a factor 10 below the threshold of a combination
 with the strongest mode), together with the modes coupled to a kept one by damping or
-gyroscopic terms comparable to their frequency spacing, |C_jk(Ω)| ≥ 0.05 |ω_j − ω_k|.
+gyroscopic terms comparable to their frequency spacing, |C_jk(Ω)| ≥ 0.2 |ω_j − ω_k| (the
+modal amplitude a coupling C_jk mixes into mode j is ≈ |C_jk|/(2|ω_j − ω_k|), here ≥ 10 %).
 """
 
 from __future__ import annotations
@@ -65,9 +68,10 @@ class FloquetMargin:
 
     growth_rate : g = ln max|μ| / (2π fe_1 T) (n_speed,) [1] (+inf when the monodromy
         overflows; NaN when the mesh frequencies have no common period)
-    multiplier : max |μ| over the common period T (n_speed,) [1]
+    multiplier : max |μ| over the common period T (n_speed,) [1]: the monodromy's, or
+        e^{−ζ_j ω_j T} of a left-out mode when larger
     period : T (n_speed,) [s]; steps : Magnus steps per common period (n_speed,) [1]
-    modes : indices of the kept modes in the basis (m,)
+    modes : indices of the modes in the monodromy at one speed at least (m,)
     note : per speed, why no monodromy could be formed ("" otherwise)
     """
 
@@ -120,7 +124,7 @@ def stability_modes(basis: ModalBasis, meshes: Sequence[MeshExcitation],
             c = c + om * np.abs(basis.gyroscopic[name])
     om = basis.omega
     for j in list(keep):
-        near = c[j] >= 0.05 * np.abs(om - om[j])
+        near = c[j] >= 0.2 * np.abs(om - om[j])
         keep |= set(np.flatnonzero(near).tolist())
     kept = [k for k in order if k in keep][:max_modes]
     return np.array(sorted(kept), int)
@@ -171,8 +175,9 @@ def _significant_order(lines: np.ndarray, rel: float = 1e-4) -> int:
 def _monodromy(basis: ModalBasis, modes: np.ndarray, r: np.ndarray,
                lines: Sequence[np.ndarray], fe: np.ndarray, period: np.ndarray, n: int,
                cs: np.ndarray) -> np.ndarray:
-    """Magnus-4 monodromy (s, 2m, 2m) of speeds fe (s, M) [Hz], common periods (s,) [s], n
-    steps, modal damping + gyroscopic matrices cs (s, m, m) [1/s] of the kept ``modes``."""
+    """Magnus-4 monodromy (s, 2m, 2m), in the scaled state (ω_j η_j, η̇_j), of speeds fe (s, M)
+    [Hz], common periods (s,) [s], n steps, modal damping + gyroscopic matrices cs (s, m, m)
+    [1/s] of the kept ``modes``."""
     m = modes.size
     nm = fe.shape[1]
     lam = basis.omega[modes] ** 2
@@ -201,6 +206,10 @@ def _monodromy(basis: ModalBasis, modes: np.ndarray, r: np.ndarray,
     om[..., :m, :m] += w * y
     om[..., m:, :m] -= w * (cs[:, None] @ y)
     om[..., m:, m:] -= w * y
+    # similarity S = diag(ω_j, 1) (state (ω_j η_j, η̇_j)): same multipliers, ‖Ω‖ ~ h ω_top
+    # instead of h ω_top² — no squarings in the exponentials, and a better-conditioned product
+    om[..., :m, :] *= np.sqrt(lam)[:, None]
+    om[..., :, :m] /= np.sqrt(lam)[None, :]
     with np.errstate(over="ignore", invalid="ignore"):
         return _product(sla.expm(om))
 
@@ -227,7 +236,7 @@ def floquet_margin(basis: ModalBasis, meshes: Sequence[MeshExcitation], system_m
         above the band has tongues only of order > 2·band (principal) or > band (combination
         with a low mode), of width ∝ (ε ρ)^order: with band 3 and ε ρ ≤ 0.4 they close for
         ζ ≳ 1e-3. With no mode left the speed is quasi-static: the margin is the slowest decay
-        of the mean system, max_j(−ζ_j ω_j)/(2π fe_1) [1]
+        of the mean system, max_j(−ζ_j ω_j)/(2π fe_1) [1] (no steps)
     steps_per_harmonic, steps_per_cycle, min_steps : Magnus steps per period of the fastest
         mesh ≥ steps_per_harmonic × H, ≥ steps_per_cycle × f_top/fe_fast (f_top the highest
         kept mode) and ≥ min_steps [1]
@@ -265,14 +274,16 @@ def floquet_margin(basis: ModalBasis, meshes: Sequence[MeshExcitation], system_m
                        int(np.ceil(steps_per_cycle * top / fast[i])))
         steps[i] = int(np.rint(period[i] * fast[i])) * per_fast
         keys.setdefault((kept, int(steps[i])), []).append(i)
-    slow = (float(np.max(-_zeta(basis) * basis.omega)) if basis.n_modes else -np.inf)
+    decay = -_zeta(basis) * basis.omega                                   # mean system [1/s]
     used: set[int] = set()
     for (kept, n), members in keys.items():
         idx = np.asarray(members)
+        out = np.setdiff1d(np.arange(basis.n_modes), kept)
+        slow = float(decay[out].max(initial=-np.inf))
+        growth[idx] = slow / (2.0 * np.pi * fe[idx, 0])
+        mult[idx] = np.exp(slow * period[idx])
         if not kept:
             steps[idx] = 0
-            growth[idx] = slow / (2.0 * np.pi * fe[idx, 0])
-            mult[idx] = np.exp(slow * period[idx])
             continue
         km = np.asarray(kept)
         used |= set(kept)
@@ -290,7 +301,7 @@ def floquet_margin(basis: ModalBasis, meshes: Sequence[MeshExcitation], system_m
             mu = np.full(sel.size, np.inf)
             if fin.any():
                 mu[fin] = np.abs(np.linalg.eigvals(psi[fin])).max(axis=1)
-            mult[sel] = mu
+            mult[sel] = np.maximum(mult[sel], mu)
             with np.errstate(divide="ignore"):
-                growth[sel] = np.log(mu) / (2.0 * np.pi * fe[sel, 0] * period[sel])
+                growth[sel] = np.log(mult[sel]) / (2.0 * np.pi * fe[sel, 0] * period[sel])
     return FloquetMargin(growth, mult, period, steps, np.array(sorted(used), int), tuple(note))

@@ -177,7 +177,6 @@ def check_stability(basis: ModalBasis, meshes: Sequence[MeshExcitation],
         raise ValueError(f"stability mode must be one of {MODES}, got {mode!r}")
     fe = as_speed_mesh(mesh_frequencies, len(meshes))
     ns = fe.shape[0]
-    flags, cands = stability_screen(basis, meshes, fe)
     unstable = np.zeros(ns, bool)
     reasons = [""] * ns
     margin = np.full(ns, np.nan)
@@ -188,6 +187,12 @@ def check_stability(basis: ModalBasis, meshes: Sequence[MeshExcitation],
         fm = floquet_margin(basis, meshes, d, fe, shaft_speeds)
         kept = fm.modes
         margin = fm.growth_rate
+        lost = np.flatnonzero([bool(x) for x in fm.note])
+        flags, cands = np.zeros(ns, bool), [[] for _ in range(ns)]
+        if lost.size:                         # no common period: the screen decides there
+            flags[lost], sub = stability_screen(basis, meshes, fe[lost])
+            for i, c in zip(lost, sub, strict=True):
+                cands[i] = c
         for s in range(ns):
             if fm.note[s]:
                 if flags[s]:
@@ -201,6 +206,7 @@ def check_stability(basis: ModalBasis, meshes: Sequence[MeshExcitation],
                               f"Re(s)/(2π fe_1) = {fm.growth_rate[s]:.4g} (Magnus monodromy of "
                               f"{kept.size} modes)")
         return StabilityCheck(unstable, tuple(reasons), margin, kept)
+    flags, cands = stability_screen(basis, meshes, fe)
     check = np.ones(ns, bool) if mode == "floquet" else flags
     rank = np.argsort(-basis.energy_ratio.max(axis=1)) if basis.n_modes else np.zeros(0, int)
     for s in np.flatnonzero(check):
