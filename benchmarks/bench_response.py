@@ -76,7 +76,8 @@ def main() -> None:
     t = time.perf_counter()
     r = hbm(system, meshes, fe, outputs, **kw)
     dt = time.perf_counter() - t
-    print(f"  same sweep with the stability screen (+ Floquet where flagged): {dt:.2f} s, "
+    print(f"  same sweep with the stability check (Magnus monodromy at every speed): "
+          f"{dt:.2f} s, "
           f"{int((~r.stable).sum())} unstable speed(s)")
     t = time.perf_counter()
     hbm(system, meshes, fe[:20], outputs, harmonics=6, method="direct", stability="none")

@@ -56,6 +56,9 @@ def test_quasi_static_limit(study):
     mean = ds["bearing_load"].values[0, :, :, _line(ds, [0, 0])].real
     static = model["mean_bearing_load"].values
     np.testing.assert_allclose(mean, static, atol=1e-6 * np.abs(static).max())
+    # stable, with a decaying free vibration (quasi-static: no mode in the monodromy band)
+    assert ds["stable"].values.all() and ds["stability_margin"].attrs["units"] == "1"
+    assert np.all(ds["stability_margin"].values < 0)
 
 
 @pytest.fixture(scope="module")
@@ -137,6 +140,10 @@ def test_harmonic_balance_agrees_with_newmark_on_the_default_study(study):
         piece["modal"]["max_frequency"] = 25000.0 if method == "harmonic_balance" else 1e9
         results[method] = compute_response(piece, model)
     hb, nm = results["harmonic_balance"], results["newmark"]
+    # both periodic and stable; the same stability check (margin per speed) for both solvers
+    assert hb["stable"].values.all() and nm["stable"].values.all()
+    np.testing.assert_allclose(nm["stability_margin"].values, hb["stability_margin"].values,
+                               rtol=1e-6)
     orders = [[n, 0] for n in (1, 2, 3)] + [[0, n] for n in (1, 2, 3)]
     for name, pick in (("dynamic_transmission_error", lambda ds: ds.values),
                        ("bearing_load", lambda ds: ds.sel(bearing="B5").values[:, :3])):

@@ -7,7 +7,8 @@ lattice           multi-mesh frequency lattice and physical-line grouping
 harmonic_balance  default solver: harmonic balance reduced to the mesh deflections
 newmark           reference solver: Newmark average acceleration with Woodbury updates
 spectral          spectral iterative method (Perret-Liaudet 1996) with direct fallback
-stability         parametric-instability screen and Floquet multipliers
+stability         parametric stability at every speed (margin), screen, DOP853 Floquet
+monodromy         Magnus Floquet monodromy of the reduced modal system
 convergence       convergence checks (harmonics, modal truncation)
 """
 
@@ -30,10 +31,12 @@ from .model import (
     mesh_frequencies,
     modal_basis,
 )
+from .monodromy import floquet_margin
 from .newmark import solve_newmark
 from .spectral import solve_spectral
 from .stability import (
     ParametricInstability,
+    check_stability,
     floquet_multipliers,
     stability_screen,
     unstable_speeds,
@@ -42,7 +45,8 @@ from .stability import (
 __all__ = [
     "DEFAULT_HARMONICS", "ConvergenceReport", "LinearSystem", "MeshExcitation", "ModalBasis",
     "OutputOperator", "ParametricInstability", "Response", "SolverTrouble", "bearing_output",
-    "check_convergence", "displacement_output", "floquet_multipliers", "linear_system",
+    "check_convergence", "check_stability", "displacement_output", "floquet_margin",
+    "floquet_multipliers", "linear_system",
     "mesh_excitations", "mesh_frequencies", "modal_basis", "solve_harmonic_balance",
     "solve_newmark", "solve_spectral", "stability_screen", "unstable_speeds",
 ]

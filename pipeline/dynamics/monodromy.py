@@ -180,7 +180,7 @@ def _monodromy(basis: ModalBasis, modes: np.ndarray, r: np.ndarray,
     [1/s] of the kept ``modes``."""
     m = modes.size
     nm = fe.shape[1]
-    lam = basis.omega[modes] ** 2
+    w = basis.omega[modes]
     b = basis.mesh_modal[modes]                                           # (m, M)
     ns = fe.shape[0]
     h = period / n                                                        # (s,)
@@ -191,25 +191,21 @@ def _monodromy(basis: ModalBasis, modes: np.ndarray, r: np.ndarray,
     else:
         lhs = np.eye(nm) + dk[..., :, None] * r[None, None]
         e = np.linalg.solve(lhs, dk[..., :, None] * np.eye(nm))
-    kt = np.einsum("im,skmn,jn->skij", b, e, b) + np.diag(lam)            # (s, 2n, m, m)
-    kt = kt.reshape(ns, n, 2, m, m)
+    # K(t) W⁻¹ at the Gauss points, W = diag(ω_j): under the similarity S = diag(W, I) (state
+    # (ω_j η_j, η̇_j)) A(t) = [[0, W], [−K(t) W⁻¹, −C]] — the same multipliers, ‖h A‖ ~ h ω_top
+    # instead of h ω_top² (no squarings in the exponentials, a better-conditioned product)
+    kw = (np.einsum("im,skmn,jn->skij", b, e, b) + np.diag(w**2)) / w     # (s, 2n, m, m)
+    kw = kw.reshape(ns, n, 2, m, m)
     hh = h[:, None, None, None]
-    om = np.empty((ns, n, 2 * m, 2 * m))
-    # h/2 (A1 + A2) = [[0, h I], [−h/2 (K1 + K2), −h C]]
-    om[..., :m, :m] = 0.0
-    om[..., :m, m:] = hh * np.eye(m)
-    om[..., m:, :m] = -0.5 * hh * (kt[:, :, 0] + kt[:, :, 1])
-    om[..., m:, m:] = -hh * cs[:, None]
-    # [A2, A1] = [A0, B1 − B2] = [[Y, 0], [−C Y, −Y]], Y = K2 − K1 (B_i = [[0, 0], [−K_i, 0]])
-    y = kt[:, :, 1] - kt[:, :, 0]
-    w = np.sqrt(3.0) / 12.0 * hh**2
-    om[..., :m, :m] += w * y
-    om[..., m:, :m] -= w * (cs[:, None] @ y)
-    om[..., m:, m:] -= w * y
-    # similarity S = diag(ω_j, 1) (state (ω_j η_j, η̇_j)): same multipliers, ‖Ω‖ ~ h ω_top
-    # instead of h ω_top² — no squarings in the exponentials, and a better-conditioned product
-    om[..., :m, :] *= np.sqrt(lam)[:, None]
-    om[..., :, :m] /= np.sqrt(lam)[None, :]
+    om = np.zeros((ns, n, 2 * m, 2 * m))
+    # Ω = h/2 (A₁ + A₂) + (√3/12) h² [A₂, A₁]; A₁ − A₂ = [[0, 0], [Y, 0]], Y = (K₂ − K₁) W⁻¹,
+    # so [A₂, A₁] = [A₀, A₁ − A₂] = [[W Y, 0], [−C Y, −Y W]]
+    y = kw[:, :, 1] - kw[:, :, 0]
+    c = np.sqrt(3.0) / 12.0 * hh**2
+    om[..., :m, :m] = c * (w[:, None] * y)
+    om[..., :m, m:] = hh * np.diag(w)
+    om[..., m:, :m] = -0.5 * hh * (kw[:, :, 0] + kw[:, :, 1]) - c * (cs[:, None] @ y)
+    om[..., m:, m:] = -hh * cs[:, None] - c * (y * w[None, :])
     with np.errstate(over="ignore", invalid="ignore"):
         return _product(sla.expm(om))
 
@@ -218,7 +214,7 @@ def floquet_margin(basis: ModalBasis, meshes: Sequence[MeshExcitation], system_m
                    mesh_frequencies: np.ndarray,
                    shaft_speeds: Mapping[str, np.ndarray] | None = None,
                    modes: Sequence[int] | None = None, band: float = 3.0,
-                   steps_per_harmonic: int = 4, steps_per_cycle: float = 2.0,
+                   steps_per_harmonic: int = 3, steps_per_cycle: float = 2.0,
                    min_steps: int = 32, residual: bool = True,
                    budget_bytes: float = 1e8) -> FloquetMargin:
     """Floquet multipliers of the reduced modal system at every speed (module docstring).
@@ -229,7 +225,7 @@ def floquet_margin(basis: ModalBasis, meshes: Sequence[MeshExcitation], system_m
     system_mesh_vectors : D (n_mesh × n_dof), for the residual flexibility
     mesh_frequencies : fe_m (n_speed, n_mesh) [Hz]
     shaft_speeds : Ω_s [rad/s] per shaft, each (n_speed,): gyroscopic terms at each speed
-    modes : candidate modes (default :func:`stability_modes`)
+    modes : candidate modes (default :func:`stability_modes` at each speed's shaft speeds)
     band : at each speed the candidates with f_j ≤ band × H fe_fast are kept in the state
         (H the highest significant stiffness order, |K_n| ≥ 1e-4 of the largest line, in
         orders of the fastest mesh fe_fast); higher ones join the residual flexibility. A mode
@@ -246,8 +242,7 @@ def floquet_margin(basis: ModalBasis, meshes: Sequence[MeshExcitation], system_m
     """
     fe = as_speed_mesh(mesh_frequencies, len(meshes))
     ns, nm = fe.shape
-    cand = (stability_modes(basis, meshes, shaft_speeds) if modes is None
-            else np.asarray(modes, int))
+    given = None if modes is None else np.asarray(modes, int)
     growth = np.full(ns, np.nan)
     mult = np.full(ns, np.nan)
     period = np.full(ns, np.nan)
@@ -262,15 +257,16 @@ def floquet_margin(basis: ModalBasis, meshes: Sequence[MeshExcitation], system_m
         except ValueError as err:
             note[i] = f"no Floquet monodromy: {err}"
     fast = fe.max(axis=1)
-    order = np.zeros(ns)
+    h_sig = np.zeros(ns)                              # highest significant order, fastest mesh
     for k, ln in enumerate(lines):
-        order = np.maximum(order, _significant_order(ln) * fe[:, k] / fast)
-    f_c = basis.frequencies[cand]
+        h_sig = np.maximum(h_sig, _significant_order(ln) * fe[:, k] / fast)
     keys: dict[tuple, list[int]] = {}
     for i in np.flatnonzero(ok):
-        kept = tuple(cand[f_c <= band * order[i] * fast[i]].tolist())
+        cand = given if given is not None else stability_modes(
+            basis, meshes, {k: np.asarray(v).ravel()[i] for k, v in (shaft_speeds or {}).items()})
+        kept = tuple(cand[basis.frequencies[cand] <= band * h_sig[i] * fast[i]].tolist())
         top = basis.frequencies[list(kept)].max() if kept else 0.0
-        per_fast = max(min_steps, int(np.ceil(steps_per_harmonic * order[i])),
+        per_fast = max(min_steps, int(np.ceil(steps_per_harmonic * h_sig[i])),
                        int(np.ceil(steps_per_cycle * top / fast[i])))
         steps[i] = int(np.rint(period[i] * fast[i])) * per_fast
         keys.setdefault((kept, int(steps[i])), []).append(i)
