@@ -232,11 +232,13 @@ def response_dataset(resp, speeds, model, names) -> xr.Dataset:
                              {"units": "m", "long_name": "housing-frame position of the "
                               "bearing node"}),
         "stable": ("speed", np.asarray(resp.stable, dtype=np.int8),
-                   {**one, "long_name": "1: stable periodic steady state; 0: parametrically "
-                    "unstable (amplitudes not valid)"}),
+                   {**one, "long_name": "1: stable periodic steady state; 0: none (parametrically "
+                    "unstable, or a time integration that did not become periodic; amplitudes "
+                    "not valid)"}),
         "stability_reason": ("speed", np.array(resp.stability_reason, dtype=str),
                              {**one, "long_name": "why a speed was flagged"}),
-        "stability_margin": ("speed", np.asarray(resp.stability_margin, float),
+        "stability_margin": ("speed", np.full(n_speed, np.nan) if resp.stability_margin is None
+                             else np.asarray(resp.stability_margin, float),
                              registry.attrs("stability_margin")),
     }
     coords = {

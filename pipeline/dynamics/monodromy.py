@@ -25,25 +25,34 @@ the monodromy are weakly coupled to the meshes: their exponents are taken as the
 decay rates −ζ_j ω_j, so that μ and g estimate the whole system's, whatever the selection.
 
 Ψ is computed by the fourth-order Magnus integrator with two Gauss–Legendre points
-(Iserles & Nørsett 1999; Blanes, Casas, Oteo & Ros 2009, eq. 3.6) on n equal steps h:
+(Iserles & Nørsett, Phil. Trans. R. Soc. A 357 (1999) 983; Blanes, Casas, Oteo & Ros, Phys.
+Rep. 470 (2009) 151) on n equal steps h:
 
     Ω_k = h/2 (A₁ + A₂) + (√3/12) h² [A₂, A₁],  A_i = A(t_k + c_i h), c_{1,2} = 1/2 ∓ √3/6,
     Ψ = exp(Ω_{n−1}) ⋯ exp(Ω_0),
 
-exact for the constant part; the matrix exponentials of all steps are batched and the product
-is formed by pairwise reduction. When the system is undamped and not gyroscopic, A(t) is
+exact for the constant part; A₁ − A₂ has only its lower-left block, so the commutator is
+[[W Y, 0], [−C Y, −Y W]] with Y the difference of K W⁻¹ at the two points. The state is
+scaled to (ω_j η_j, η̇_j) (a similarity: the same multipliers) so that ‖Ω_k‖ ~ h ω_top and the
+exponentials need no squaring; they are batched over steps and speeds and the product is
+formed by pairwise reduction. When the system is undamped and not gyroscopic, A(t) is
 Hamiltonian and so is Ω_k: Ψ is symplectic to round-off (stable multipliers stay on the unit
 circle). Steps per period of the fastest mesh: enough for the highest significant stiffness
-harmonic (``steps_per_harmonic``) and for the highest kept mode (``steps_per_cycle``).
+harmonic (``steps_per_harmonic``) and for the highest kept mode (``steps_per_cycle``). Error
+against DOP853 (tests): fourth order, 7e-6 in max|μ| at 32 steps per fastest-mesh period on a
+strongly unstable speed, 4e-9 on the 60-DoF benchmark with 3 steps per harmonic.
 
 Modes kept (:func:`stability_modes`): a first-order tongue of modes i, j at h·fe ≈ f_i + f_j
 needs ε_h √(ρ_i ρ_j)/4 > √(ζ_i ζ_j) (ε_h = |K_h|/k̄, ρ the mesh strain-energy ratio; notes
 §2.6), i.e. s_i s_j > 1 with the strength s_j = ε ρ_j/(4 ζ_j), ε = Σ_h ε_h (the peak relative
 fluctuation, an upper bound for any harmonic); higher-order tongues need more. Mode j is kept
-when s_j s_max ≥ ``strength`` (default 1e-2: a factor 10 below the threshold of a combination
+when s_j s_max ≥ ``strength`` (default 0.1: a factor 10 below the threshold of a combination
 with the strongest mode), together with the modes coupled to a kept one by damping or
-gyroscopic terms comparable to their frequency spacing, |C_jk(Ω)| ≥ 0.2 |ω_j − ω_k| (the
-modal amplitude a coupling C_jk mixes into mode j is ≈ |C_jk|/(2|ω_j − ω_k|), here ≥ 10 %).
+gyroscopic terms at that speed comparable to their frequency spacing, |C_jk(Ω)| ≥
+0.2 |ω_j − ω_k| (the modal amplitude a coupling C_jk mixes into mode j is
+≈ |C_jk|/(2|ω_j − ω_k|), here ≥ 10 %); at most 24. At each speed only the candidates below
+``band`` × the highest significant stiffness order × fe enter the state (see
+:func:`floquet_margin`); speeds with the same modes and steps are computed together.
 """
 
 from __future__ import annotations
@@ -67,7 +76,8 @@ class FloquetMargin:
     """Floquet monodromy results per speed.
 
     growth_rate : g = ln max|μ| / (2π fe_1 T) (n_speed,) [1] (+inf when the monodromy
-        overflows; NaN when the mesh frequencies have no common period)
+        overflows; NaN when the mesh frequencies have no common period, or a mesh is at rest —
+        multiplier 0 there: no parametric excitation)
     multiplier : max |μ| over the common period T (n_speed,) [1]: the monodromy's, or
         e^{−ζ_j ω_j T} of a left-out mode when larger
     period : T (n_speed,) [s]; steps : Magnus steps per common period (n_speed,) [1]
@@ -251,12 +261,15 @@ def floquet_margin(basis: ModalBasis, meshes: Sequence[MeshExcitation], system_m
     lines = [np.asarray(me.stiffness_lines[1:], complex) for me in meshes]
     ok = np.zeros(ns, bool)
     for i in range(ns):
+        if not np.all(fe[i] > 0):                     # at rest: time invariant, stable
+            mult[i] = 0.0
+            continue
         try:
             period[i] = common_period(fe[i])
             ok[i] = True
         except ValueError as err:
             note[i] = f"no Floquet monodromy: {err}"
-    fast = fe.max(axis=1)
+    fast = np.where(fe.max(axis=1) > 0, fe.max(axis=1), 1.0)
     h_sig = np.zeros(ns)                              # highest significant order, fastest mesh
     for k, ln in enumerate(lines):
         h_sig = np.maximum(h_sig, _significant_order(ln) * fe[:, k] / fast)

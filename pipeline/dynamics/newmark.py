@@ -231,14 +231,34 @@ def solve_newmark(
                     fe, dte, mf, res, periodic, why, f"newmark/{space}", harmonics, diag)
 
 
+def _watched(n_periods: int, shape: tuple) -> tuple[set, dict]:
+    """Common periods whose DTE the integration keeps for :func:`periodicity` (the pair ending
+    at p_mid = n_periods // 2 and the last pair) and their buffers (S, n_c, M)."""
+    mid = max(1, n_periods // 2)
+    watch = {mid - 1, mid, n_periods - 2, n_periods - 1}
+    return watch, {p: np.zeros(shape) for p in watch}
+
+
+def _period_changes(buf: dict, n_periods: int) -> np.ndarray:
+    """d_p = max |δ(t) − δ(t − T)| over period p, for p_mid and the last period (others 0)
+    (S, n_periods) [m]."""
+    first = next(iter(buf.values()))
+    diff = np.zeros((first.shape[0], n_periods))
+    for p in {max(1, n_periods // 2), n_periods - 1}:
+        with np.errstate(invalid="ignore", over="ignore"):
+            diff[:, p] = np.abs(buf[p] - buf[p - 1]).max(axis=(1, 2))
+    return diff
+
+
 def periodicity(dte_t: np.ndarray, diff: np.ndarray, tol: float
                 ) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
     """Is the integration a periodic steady state? (periodic (S,) bool, change (S,) [1],
     reasons).
 
     dte_t : DTE samples of the recorded common periods (S, K, M) [m]; diff : d_p, the largest
-    |δ(t) − δ(t − T)| over common period p (S, n_periods) [m] (d_0 = 0). With a the largest
-    DTE fluctuation |δ − δ̄| of the recorded periods, the speed is not periodic when
+    |δ(t) − δ(t − T)| over common period p (S, n_periods) [m], filled at p_mid and the last.
+    With a the largest DTE fluctuation |δ − δ̄| of the recorded periods, the speed is not
+    periodic when
     d_last > tol·a (the last periods do not repeat) or when d_last > 1e-8·a and d_last > d_mid,
     p_mid = n_periods // 2 (the period-to-period change grows instead of decaying as a
     transient does: parametric growth), or when a value is not finite (diverged).
@@ -347,8 +367,7 @@ def _run_modal(system, basis, meshes, omega_m, outputs, dt, n_c, n_periods, reco
                       for c1, c2 in ((a0, a1), (a2, a4), (a3, a5)))
     one = nm == 1
     period = int(n_c[0])
-    prev = np.zeros((s_count, period, nm))                      # DTE one common period back
-    diff = np.zeros((s_count, n_periods))                       # max |δ(t) − δ(t − T)| per period
+    watch, buf = _watched(n_periods, (s_count, period, nm))
     for step in range(1, steps + 1):
         j = step % n_c                                          # (S,)
         dkj = dk[rows, j]
@@ -367,17 +386,15 @@ def _run_modal(system, basis, meshes, omega_m, outputs, dt, n_c, n_periods, reco
         acc_new = a0 * (x_new - x) - a2 * v - a3 * acc
         v = v + dt[:, None] * ((1.0 - GAMMA) * acc + GAMMA * acc_new)
         x, acc = x_new, acc_new
-        dte_now = x @ b
         p, i_p = divmod(step - 1, period)
-        if p:
-            diff[:, p] = np.maximum(diff[:, p], np.abs(dte_now - prev[:, i_p]).max(axis=1))
-        prev[:, i_p] = dte_now
+        if p in watch:
+            buf[p][:, i_p] = x @ b
         if step > start:
             i = step - start - 1
             t_rec[:, i] = step * dt
-            dte_t[:, i] = dte_now
+            dte_t[:, i] = x @ b
             out_t[:, i] = x @ aphi.T + v @ bphi.T
-    return t_rec, dte_t, out_t, diff
+    return t_rec, dte_t, out_t, _period_changes(buf, n_periods)
 
 
 @np.errstate(over="ignore", invalid="ignore")
@@ -414,8 +431,7 @@ def _run_full(system, basis, meshes, omega_m, outputs, dt, n_c, n_periods, recor
     t_rec = np.zeros(n_rec)
     eye = np.eye(nm)
     period = int(n_c)
-    prev = np.zeros((period, nm))
-    diff = np.zeros(n_periods)
+    watch, buf = _watched(n_periods, (1, period, nm))
     for step in range(1, steps + 1):
         j = step % int(n_c)
         rhs = dtr @ e[j] + mm @ (a0 * x + a2 * v + a3 * acc) + c @ (a1 * x + a4 * v + a5 * acc)
@@ -425,11 +441,9 @@ def _run_full(system, basis, meshes, omega_m, outputs, dt, n_c, n_periods, recor
         acc_new = a0 * (x_new - x) - a2 * v - a3 * acc
         v = v + dt * ((1.0 - GAMMA) * acc + GAMMA * acc_new)
         x, acc = x_new, acc_new
-        dte_now = d @ x
         p, i_p = divmod(step - 1, period)
-        if p:
-            diff[p] = max(diff[p], float(np.abs(dte_now - prev[i_p]).max()))
-        prev[i_p] = dte_now
+        if p in watch:
+            buf[p][0, i_p] = d @ x
         if step > start:
             i = step - start - 1
             qs[i], vs[i], t_rec[i] = x, v, step * dt
@@ -441,4 +455,4 @@ def _run_full(system, basis, meshes, omega_m, outputs, dt, n_c, n_periods, recor
         vs = vs - (nb @ np.linalg.solve(nb.T @ mn, mn.T @ vs.T)).T
     dte_t = qs @ dtr
     out_t = np.asarray((a @ qs.T).T + (bv @ vs.T).T)
-    return t_rec[None], dte_t[None], out_t[None], diff[None]
+    return t_rec[None], dte_t[None], out_t[None], _period_changes(buf, n_periods)
