@@ -85,6 +85,7 @@ def part1(dop853: bool) -> None:
 
 def part2() -> None:
     from pipeline import config as cfg
+    from pipeline.dynamics import harmonic_balance as hb
     from pipeline.model import compute_model
     from pipeline.response import compute_response
     from pipeline.ste import compute_ste
@@ -98,8 +99,8 @@ def part2() -> None:
     model_ds = compute_model(case.config, lines, 955.0, case.name)
     piece = cfg.response_slice(case, "955", case.speed_blocks[-1].name)
     piece["block"] = {**piece["block"], "num": 32}
-    spent = []
-    original = stab.check_stability
+    spent, solved = [], []
+    original, solver = stab.check_stability, hb.solve_harmonic_balance
 
     def timed(*args, **kwargs):
         start = time.perf_counter()
@@ -107,20 +108,28 @@ def part2() -> None:
         spent.append((time.perf_counter() - start, out.modes.size))
         return out
 
-    stab.check_stability = timed
+    def timed_solve(*args, **kwargs):
+        start = time.perf_counter()
+        out = solver(*args, **kwargs)
+        solved.append(time.perf_counter() - start)
+        return out
+
+    stab.check_stability, hb.solve_harmonic_balance = timed, timed_solve
     try:
         start = time.perf_counter()
         ds = compute_response(piece, model_ds)
         total = time.perf_counter() - start
     finally:
-        stab.check_stability = original
+        stab.check_stability, hb.solve_harmonic_balance = original, solver
     t_st, modes = spent[-1]
     n = ds.sizes["speed"]
+    t_hb = sum(solved)
     print(f"[2] response stage, default study (realistic, 955 N*m, {n} speeds): total "
-          f"{total:.2f} s, stability check {t_st:.2f} s = {1e3 * t_st / n:.0f} ms/speed "
-          f"({modes} modes, 65 spur periods per common period); the rest (model, modes, "
-          f"solve, dataset) {total - t_st:.2f} s; margin {ds['stability_margin'].min().item():.3g}"
-          f" to {ds['stability_margin'].max().item():.3g}")
+          f"{total:.2f} s; harmonic balance (gyroscopic) {t_hb:.2f} s = "
+          f"{1e3 * t_hb / n:.0f} ms/speed; stability check {t_st:.2f} s = "
+          f"{1e3 * t_st / n:.0f} ms/speed ({modes} modes, 65 spur periods per common period); "
+          f"ratio {t_st / t_hb:.2f}; margin {ds['stability_margin'].min().item():.3g} to "
+          f"{ds['stability_margin'].max().item():.3g}")
 
 
 def part3() -> None:
