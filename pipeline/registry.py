@@ -105,6 +105,10 @@ RESULTS: dict[str, ResultName] = {
     "contact_loss": ResultName(
         "1", "1: the mesh force reaches zero within the period (tooth separation, linear "
         "model not valid); 0: contact kept"),
+    "stability_margin": ResultName(
+        "1", "largest Floquet growth rate max Re(s)/(2 pi fe) of the free vibrations, fe of the "
+        "first mesh (> 0: parametrically unstable, no steady state; < 0: they decay)"
+    ),
 }
 
 #: what every bearing load of the pipeline is (written in the response files, the export and

@@ -245,10 +245,10 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
         parts.append(solve(chunk))
         LOG.info("block %s: %d/%d speeds done (%.1f s)", block.name, chunk[-1] + 1, speeds.size,
                  time.perf_counter() - started)
-    # parametric stability of every speed (ε_h ρ_j > 4ζ_j screen, Floquet where flagged), for
-    # every solver, on the physical damping the solve used (the same for both reductions)
+    # parametric stability of every speed (Floquet monodromy of the reduced modal system, with
+    # the margin per speed), for every solver, on the physical damping the solve used
     resp = mark_unstable(concatenate_responses(parts), matrices, meshes, basis,
-                         mode="screen", on_unstable="nan", shaft_speeds=shaft_speeds)
+                         mode="monodromy", on_unstable="nan", shaft_speeds=shaft_speeds)
     unstable = int(np.count_nonzero(~np.asarray(resp.stable)))
     if unstable:
         LOG.warning("block %s: %d of %d speeds are parametrically unstable (flagged; no steady "
@@ -330,8 +330,9 @@ def response_dataset(resp, speeds, model, names, contact) -> xr.Dataset:
                              {"units": "m", "long_name": "housing-frame position of the "
                               "bearing node"}),
         "stable": ("speed", np.asarray(resp.stable, dtype=np.int8),
-                   {**one, "long_name": "1: stable periodic steady state; 0: parametrically "
-                    "unstable (amplitudes not valid)"}),
+                   {**one, "long_name": "1: stable periodic steady state; 0: none (parametrically "
+                    "unstable, or a time integration that did not become periodic; amplitudes "
+                    "not valid)"}),
         "stability_reason": ("speed", np.array(resp.stability_reason, dtype=str),
                              {**one, "long_name": "why a speed was flagged"}),
         "minimum_mesh_force": (("speed", "mesh"), _valid(contact.minimum, resp.stable),
@@ -340,6 +341,9 @@ def response_dataset(resp, speeds, model, names, contact) -> xr.Dataset:
                            registry.attrs("contact_margin")),
         "contact_loss": (("speed", "mesh"), (contact.loss & np.asarray(resp.stable, bool)[:, None])
                          .astype(np.int8), registry.attrs("contact_loss")),
+        "stability_margin": ("speed", np.full(n_speed, np.nan) if resp.stability_margin is None
+                             else np.asarray(resp.stability_margin, float),
+                             registry.attrs("stability_margin")),
     }
     coords = {
         "speed": ("speed", speeds, registry.attrs("speed")),

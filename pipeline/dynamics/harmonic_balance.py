@@ -108,6 +108,9 @@ class Response:
     diagnostics : solver-specific figures (iterations, fallbacks, steps, ...)
     shaft_orders : representative shaft orders j_s of each line (n_line, n_shaft) [1]
     shafts : names of the shaft dimensions (n_shaft,); shaft_harmonics : J
+    stability_margin : (n_speed,) largest Floquet growth rate max Re(s)/(2π fe_1) [1] of the
+        free vibrations (> 0: unstable; see :mod:`pipeline.dynamics.monodromy`); NaN where not
+        computed, None when no stability check ran
     """
 
     frequencies: np.ndarray
@@ -125,6 +128,8 @@ class Response:
     shaft_orders: np.ndarray | None = None
     shafts: tuple[str, ...] = ()
     shaft_harmonics: int = 0
+
+    stability_margin: np.ndarray | None = None
 
     def __post_init__(self):
         if self.shaft_orders is None:
@@ -805,7 +810,7 @@ def solve_harmonic_balance(
     method: str = "modal",
     shaft_speeds: Mapping[str, np.ndarray] | None = None,
     static_load: np.ndarray | None = None,
-    stability: str = "screen",
+    stability: str = "monodromy",
     on_unstable: str = "nan",
     shaft_harmonics: int | None = None,
 ) -> Response:
@@ -826,8 +831,10 @@ def solve_harmonic_balance(
     shaft_speeds : Ω_s [rad/s] per shaft name, each (n_speed,), for the gyroscopic terms
     static_load : applied load F (n_dof,) [N, N·m]; adds Δ = K̄⁺(F − Σ W_m D_mᵀ) to the 0 Hz
         line of the outputs (design.md §5.2; the mean bearing loads then balance F)
-    stability : "screen" (ε_h ρ_j > 4ζ_j screen, Floquet at flagged speeds), "floquet" (Floquet
-        at every speed) or "none"
+    stability : "monodromy" (default: Magnus Floquet monodromy of the reduced modal system at
+        every speed, :func:`pipeline.dynamics.stability.check_stability`), "screen"
+        (first-order screen, DOP853 Floquet at flagged speeds; misses higher-order tongues),
+        "floquet" (DOP853 at every speed) or "none"
     on_unstable : "nan" (amplitudes at unstable speeds set to NaN), "raise" or "keep"
     shaft_harmonics : J, shaft orders |j_s| ≤ J kept around every mesh line for excitations
         with ``mesh_periods`` > 1 (pitch errors, runout: sidebands n·fe_m + j·f_s); None
@@ -836,7 +843,8 @@ def solve_harmonic_balance(
 
     Returns
     -------
-    :class:`Response`; unstable speeds have ``stable`` False and a reason.
+    :class:`Response`; unstable speeds have ``stable`` False and a reason; the margin per
+    speed is ``stability_margin``.
     """
     fe, prob, basis, static = prepare(system, meshes, mesh_frequencies, harmonics, basis,
                                       method, shaft_harmonics)
@@ -862,7 +870,7 @@ def finish_response(system, meshes: Sequence[MeshExcitation], prob: ReducedProbl
                     on_unstable: str, shaft_speeds) -> Response:
     """The lines of a solved lattice (:func:`assemble_response`) with the static offset of
     ``static_load`` on the 0 Hz line, then the stability check ``stability`` ("none",
-    "screen" or "floquet", see :func:`solve_harmonic_balance`)."""
+    "monodromy", "screen" or "floquet", see :func:`solve_harmonic_balance`)."""
     rigid = basis.rigid if basis is not None else None
     offset = _static_offset(system, meshes, static_load, outputs, rigid)
     resp = assemble_response(prob, y, y_out, fe, outputs, label, offset, diagnostics, meshes)
