@@ -164,15 +164,17 @@ def test_speed_chunks_give_the_same_response(study, monkeypatch):
 def test_harmonic_balance_agrees_with_newmark_on_the_default_study(study):
     """Second solver: the default solver (reduced harmonic balance, modal with residual) and
     the Newmark reference (average acceleration, Richardson-extrapolated) agree within 1 % on
-    the DTE and B5 load lines of the first three harmonics of both meshes, at four speeds, one
-    of them (4627 rpm) on the resonance 2·fe1 = 4.78 kHz named in the critical-speed table
-    (torsional mode of the input shaft, ρ = 0.70). Errors are relative to the largest of these
+    the DTE and B5 load lines of the first three harmonics of both meshes, at two speeds: on
+    the resonance 2·fe1 = 4.78 kHz named in the critical-speed table (4627 rpm, torsional mode
+    of the input shaft, ρ = 0.70) and at the nominal 6000 rpm (two speeds only: with the
+    physical damping Newmark's transients are longer and this test dominated the suite).
+    Errors are relative to the largest of these
     lines of the same output; gyroscopic terms off in both (Newmark does not model them); the
     balance keeps its default 6 harmonics per mesh. Newmark runs on every mode (it has no
     residual correction, and the bearing loads need the quasi-static part of the high modes)."""
     case = study.case("realistic")
     _, model = _model(case, "955")
-    speeds = [4627.0, 5000.0, 5800.0, 6000.0]
+    speeds = [4627.0, 6000.0]
     results = {}
     for method in ("harmonic_balance", "newmark"):
         piece = cfg.response_slice(case, "955", "nominal")
