@@ -912,11 +912,19 @@ MODEL_KEYS = ("materials", "shafts", "gears", "disks", "bearings", "couplings", 
               "damping")
 
 
+#: the fit band's top speed is the sweep's top speed rounded up to a multiple of this [rpm]:
+#: refining or extending a sweep within it refits no damping (and so reruns no model stage)
+DAMPING_BAND_STEP_RPM = 1000.0
+
+
 def damping_band(config: Mapping) -> dict:
     """What the model stage's modal-ratio fit needs to place its band
-    (:func:`pipeline.damping.fit_band`): the top input speed of the sweep [rpm], the
-    response's mesh harmonics and ``modal.max_frequency`` (None when not given)."""
+    (:func:`pipeline.damping.fit_band`): the top input speed of the sweep rounded up to a
+    multiple of :data:`DAMPING_BAND_STEP_RPM` [rpm] (the fit is a property of the structure;
+    the band only has to cover the sweep's mesh lines, with margin), the response's mesh
+    harmonics and ``modal.max_frequency`` (None when not given)."""
     top = max(max(speed_block(b).speeds_rpm) for b in config["operating"]["speeds_rpm"])
+    top = DAMPING_BAND_STEP_RPM * math.ceil(top / DAMPING_BAND_STEP_RPM)
     return {"top_speed_rpm": float(top), "harmonics": int(config["solver"]["harmonics"]),
             "max_frequency": config.get("modal", {}).get("max_frequency")}
 

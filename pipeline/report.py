@@ -253,8 +253,9 @@ def validity_section(name: str, torques: list[str], blocks: list[dict], results:
             rows.append(row)
     out = ["<h3>Validity of the linear steady state</h3>",
            "<p>Stable speeds: parametric stability decided at every speed; margin: the largest "
-           "Floquet growth measure of the sweep (below the threshold is stable). Contact "
-           "margin: the smallest min F(t)/W of the dynamic mesh force over a period within the "
+           "Floquet growth rate max Re(s)/(2π fe₁) over the sweep (negative: free vibrations "
+           "decay; positive: parametrically unstable). Contact margin: the smallest min F(t)/W "
+           "of the dynamic mesh force over a period within the "
            "sweep (1 = no fluctuation, 0 = the teeth separate and the linear model no longer "
            "holds). Bearing loads are blocked forces on a rigid housing.</p>",
            _table(["torque [N·m]", "mesh", "stable speeds", "stability margin",
