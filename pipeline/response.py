@@ -54,6 +54,17 @@ from pipeline import registry
 from pipeline.cli import run_stage, stage_parser
 from pipeline.config import speed_block
 from pipeline.dynamics.contact import minimum_over_period
+from pipeline.dynamics.harmonic_balance import solve_harmonic_balance
+from pipeline.dynamics.model import (
+    MeshExcitation,
+    OutputOperator,
+    clocked,
+    distribute,
+    modal_basis,
+)
+from pipeline.dynamics.newmark import solve_newmark
+from pipeline.dynamics.spectral import solve_spectral
+from pipeline.dynamics.stability import mark_unstable
 from pipeline.fem import assembly, static
 from pipeline.io import read_dataset
 from pipeline.model import COMPONENTS, stored_drive_train
@@ -126,7 +137,6 @@ def mesh_lines(model_ds: xr.Dataset, model, matrices, mesh_config: dict) -> list
     clocked by ``meshes.<name>.clocking_deg`` (:func:`pipeline.dynamics.model.clocked`), with
     the mesh damping c_m; a mesh distributed over the face width (``meshes.<name>.slices``)
     then shares them out to its slice rows (:func:`pipeline.dynamics.model.distribute`)."""
-    from pipeline.dynamics.model import MeshExcitation, clocked, distribute
 
     orders = model_ds["order"].values
     teeth = model_ds["pinion_teeth"].values
@@ -162,21 +172,9 @@ def _spread(lines: np.ndarray, periods: int) -> np.ndarray:
     return out
 
 
-def _basis(matrices, max_frequency: float | None):
-    """Modal basis of the mean system with the projected physical damping Φᵀ C Φ."""
-    from pipeline.dynamics.model import modal_basis
-
-    return modal_basis(matrices, max_frequency=max_frequency, damping_ratio=None)
-
-
 def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
     """The ``response`` stage for one config slice (see :func:`pipeline.config.response_slice`)
     and its model-stage result."""
-    from pipeline.dynamics.harmonic_balance import solve_harmonic_balance
-    from pipeline.dynamics.model import OutputOperator
-    from pipeline.dynamics.newmark import solve_newmark
-    from pipeline.dynamics.spectral import solve_spectral
-    from pipeline.dynamics.stability import mark_unstable
 
     started = time.perf_counter()
     names = model_ds["mesh"].values.tolist()
@@ -214,7 +212,8 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
         max_frequency = 2.0 * harmonics * fe.max()  # notes §2.3: 1.5–2 × the top line
     method = solver["method"]
     reduction = solver.get("reduction", "modal")
-    basis = _basis(matrices, max_frequency)
+    # modes of the mean system with the projected physical damping (the model file's C)
+    basis = modal_basis(matrices, max_frequency=max_frequency, damping_ratio=None)
     LOG.info("block %s: %d speeds %.6g–%.6g rpm, fe = %s Hz at the top, %d modes up to %.6g Hz,"
              " %s (%s), %d harmonics", block.name, speeds.size, speeds.min(), speeds.max(),
              np.array2string(fe[-1], precision=6), basis.n_modes,
