@@ -306,7 +306,7 @@ properties:
           minimum: 1
           maximum: 50
           default: 1
-          description: "Slices of the finite-element mesh element across the face width (Gauss points, each with its share of the mesh stiffness, damping and stiffness/STE lines; pipeline/fem/README.md): 1 = the single-point element k̄ DᵀD; ≥ 2 adds the tilting stiffness k̄ b²/12, the moving load centroid and the moment excitation at the mesh orders, and lets lead crowning, helix slope and misalignment (analytic excitation) load the face unevenly, 1."
+          description: "Slices of the finite-element mesh element across the face width (Gauss points, each with its share of the mesh stiffness, damping and stiffness/STE lines; pipeline/fem/README.md): 1 = the single-point element k̄ DᵀD; ≥ 2 adds the tilting stiffness and the moment excitation at the mesh orders. With the analytic excitation of a spur or helical pair each slice gets its own stiffness and STE lines from the tooth contact's thin slices (helix sweep: the moving load centroid; lead crowning, helix slope and misalignment load the face unevenly; pipeline/excitation/face.py); bevel pairs and the table and synthetic excitations share the mesh's lines uniformly (k̄ b²/12, lead terms as separations), 1."
         misalignment:
           type: number
           description: "Synthetic and table excitation, slices ≥ 2: misalignment f_ma of the mesh element, separation difference between the +a₁ (driver axis vector; bevel: heel) and the −a₁ face end along the line of action, m (default 0). With the analytic excitation use excitation.misalignment."

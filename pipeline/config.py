@@ -855,6 +855,52 @@ def shaft_torques(cfg: Mapping, input_torque: float, case: str | None = None) ->
     return torques
 
 
+def shaft_spin_senses(cfg: Mapping, case: str | None = None) -> dict[str, int]:
+    """Sign (+1/−1) of each shaft's spin about its own axis vector when the input turns in
+    ``operating.rotation``, from the rolling kinematics of the meshes (no finite elements).
+
+    Parallel cylindrical axes (external mesh): the pitch cylinders roll without slip, so the
+    spins about a common axis direction are opposite: sense₂ = −sense₁ sign(a₁·a₂). Bevel
+    pair: the pitch cones roll about their common generator, so the relative angular velocity
+    ω₁ − ω₂ lies along it, between the apex-to-gear directions u₁, u₂; with ωᵢ = Ωᵢ uᵢ that
+    needs Ω₁ and Ω₂ of opposite signs about the uᵢ: sense₂ = −sense₁ sign(a₁·u₁) sign(a₂·u₂).
+    (The model stage gets the same signs from the mesh vectors, ``BuiltModel.drive_sense``;
+    the two derivations are compared in tests/test_spin_senses.py.)
+    """
+    op = cfg["operating"]
+    senses = {op["input"]["shaft"]: 1 if op.get("rotation", "positive") == "positive" else -1}
+    pending = dict(cfg["meshes"])
+    while pending:
+        ready = [n for n, m in pending.items() if cfg["gears"][m["driver"]]["shaft"] in senses]
+        if not ready:
+            shaft_torques(cfg, 1.0, case=case)   # raises the ConfigError naming the mesh
+            break
+        for name in ready:
+            mesh = pending.pop(name)
+            g1, g2 = cfg["gears"][mesh["driver"]], cfg["gears"][mesh["driven"]]
+            a1 = unit_vector(cfg["shafts"][g1["shaft"]]["axis"], f"shafts.{g1['shaft']}.axis")
+            a2 = unit_vector(cfg["shafts"][g2["shaft"]]["axis"], f"shafts.{g2['shaft']}.axis")
+            if mesh_is_bevel(cfg, mesh):
+                apex, _ = bevel_apex(cfg, g1, g2)
+                u1 = station_position(cfg, g1["shaft"], g1["station"]) - apex
+                u2 = station_position(cfg, g2["shaft"], g2["station"]) - apex
+                sign = -np.sign(a1 @ u1) * np.sign(a2 @ u2)
+            else:
+                sign = -np.sign(a1 @ a2)
+            senses[g2["shaft"]] = int(senses[g1["shaft"]] * sign)
+    return senses
+
+
+def helix_sense(cfg: Mapping, mesh: Mapping, case: str | None = None) -> int:
+    """``GearPairSpec.helix_sense`` of a mesh (see there): the driver's hand (+1 right, −1
+    left; +1 for straight teeth) times the sign of the driver shaft's spin about its axis
+    vector (:func:`shaft_spin_senses`), so that the analytic model's face coordinate runs along
+    +a₁, as the lead slope, the misalignment and the mesh element's slices do."""
+    g1 = cfg["gears"][mesh["driver"]]
+    hand = {"right": 1, "left": -1}.get(g1.get("hand", "none"), 1)
+    return int(hand * shaft_spin_senses(cfg, case)[g1["shaft"]])
+
+
 def mesh_torque_ratios(cfg: Mapping, case: str | None = None) -> dict[str, float]:
     """Driver torque per unit input torque for each mesh, 1."""
     per_unit = shaft_torques(cfg, 1.0, case=case)
@@ -891,6 +937,8 @@ def ste_slice(case: Case, mesh: str, torque_label: str) -> dict:
         "driver_torque": torque * ratio,
         "ste_settings": copy.deepcopy(cfg["ste"]),
     }
+    if mesh_cfg["excitation"]["method"] == "analytic" and not mesh_is_bevel(cfg, mesh_cfg):
+        piece["helix_sense"] = helix_sense(cfg, mesh_cfg, case.name)
     if mesh_is_bevel(cfg, mesh_cfg):
         piece["shaft_angle_deg"] = math.degrees(
             bevel_shaft_angle(cfg, gears["driver"], gears["driven"])

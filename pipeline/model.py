@@ -18,10 +18,13 @@ stiffnesses k̄ of the ``stiffness`` stage at this torque. The stage then
 - a mesh with ``meshes.<name>.slices`` S ≥ 2 is distributed over the face width
   (:mod:`pipeline.fem.distributed_mesh`: S Gauss slices, the share w_s of k̄ each, slice
   separations from the lead crowning and helix slope of both gears and the misalignment,
-  weighted mean removed): the static load adds Σ k̄ w_s e_s D_sᵀ, the file holds the slice
-  rows (``mesh_row`` dimension) with their static loads and each mesh's load centroid, and
-  slices whose static load is negative (opened contact: the linear element is not valid
-  there) are counted in ``mesh_open_slices`` and logged as a warning;
+  weighted mean removed; for an analytic cylindrical pair the rows' shares, separations and
+  their own stiffness and STE lines come from the tooth contact's thin slices instead,
+  :func:`face_contact`, :mod:`pipeline.excitation.face`): the static load adds
+  Σ k̄ w_s e_s D_sᵀ, the file holds the slice rows (``mesh_row`` dimension) with their
+  static loads and each mesh's load centroid, and slices whose static load is negative
+  (opened contact: the linear element is not valid there) are counted in
+  ``mesh_open_slices`` and logged as a warning;
 - writes everything the modes and response stages need (design.md §4) to
   ``results/{case}/model/T{torque}.nc``.
 
@@ -47,10 +50,11 @@ from pipeline import config as cfg
 from pipeline import damping as physical
 from pipeline import registry
 from pipeline.cli import run_stage, stage_parser
+from pipeline.excitation.face import FaceRows, face_rows
 from pipeline.fem import assembly, static
 from pipeline.fem.bearing import bearing_matrix
 from pipeline.fem.disk import annulus_inertia
-from pipeline.fem.distributed_mesh import open_slices
+from pipeline.fem.distributed_mesh import face_slices, open_slices
 from pipeline.gears import geometry
 from pipeline.io import read_dataset
 
@@ -159,7 +163,8 @@ def _terms(entry: dict) -> np.ndarray:
 
 
 def build_drive_train(config: dict, mean_stiffness: dict[str, float],
-                      case: str | None = None) -> BuiltModel:
+                      case: str | None = None,
+                      contact: dict[str, tuple] | None = None) -> BuiltModel:
     """The drive train of a merged case configuration (user units: deg, rpm) in SI.
 
     Parameters
@@ -168,6 +173,10 @@ def build_drive_train(config: dict, mean_stiffness: dict[str, float],
         A validated case configuration (:class:`pipeline.config.Case` ``config``).
     mean_stiffness : dict mesh name → k̄ [N/m]
         Mean mesh stiffness along each mesh's STE direction at this torque.
+    contact : dict mesh name → (shares (S,), gaps (S,) [m]), optional
+        Slice stiffness shares and static separations of the distributed meshes whose rows
+        come from the tooth contact (:func:`face_contact`); they replace the uniform shares
+        and the lead gaps of those meshes.
     """
     builder = assembly.DriveTrainBuilder()
     stations = _stations(config)
@@ -229,7 +238,7 @@ def build_drive_train(config: dict, mean_stiffness: dict[str, float],
             mesh = pending.pop(mesh_name)
             geo = _add_mesh(builder, config, mesh_name, mesh, sense, mean_stiffness[mesh_name],
                             mesh.get("damping_ratio", mesh_ratio),
-                            shaft_angles.get(mesh_name))
+                            shaft_angles.get(mesh_name), (contact or {}).get(mesh_name))
             geometries[mesh_name] = geo
             driver_shaft = config["gears"][mesh["driver"]]["shaft"]
             driven_shaft = config["gears"][mesh["driven"]]["shaft"]
@@ -252,11 +261,14 @@ def lead_terms(mesh: dict) -> tuple[float, float, float]:
     return float(crown), float(slope), float(fma)
 
 
-def _add_mesh(builder, config, name, mesh, sense, stiffness, damping_ratio, shaft_angle):
+def _add_mesh(builder, config, name, mesh, sense, stiffness, damping_ratio, shaft_angle,
+              contact=None):
     g1, g2 = config["gears"][mesh["driver"]], config["gears"][mesh["driven"]]
     count = int(mesh.get("slices", 1))
     distributed = dict(slices=count, face_width=min(g1["face_width"], g2["face_width"]),
                        lead=lead_terms(mesh)) if count > 1 else {}
+    if contact is not None:
+        distributed.update(lead=(0.0, 0.0, 0.0), contact=contact)
     driver = (g1["shaft"], g1["station"])
     driven = (g2["shaft"], g2["station"])
     drive_sense = sense[g1["shaft"]]
@@ -394,9 +406,59 @@ def _triplets(prefix: str, matrix: sp.spmatrix, units: str, long_name: str) -> d
     }
 
 
+def face_contact(config: dict, stiffness: dict[str, xr.Dataset]) -> dict[str, FaceRows]:
+    """Rows from the tooth contact (:func:`pipeline.excitation.face.face_rows`) of every
+    distributed mesh (``meshes.<name>.slices`` ≥ 2) whose stiffness file has the thin-slice
+    data (``face_stiffness``, ``face_load``: analytic cylindrical pairs)."""
+    out = {}
+    for name, mesh in config["meshes"].items():
+        ds = stiffness[name]
+        count = int(mesh.get("slices", 1))
+        if count < 2 or "face_stiffness" not in ds:
+            continue
+        width = min(config["gears"][mesh[r]]["face_width"] for r in ("driver", "driven"))
+        _, weights = face_slices(width, count)
+        try:
+            out[name] = face_rows(width, ds["face_position"].values, weights,
+                                  ds["face_stiffness"].values, ds["face_load"].values,
+                                  ds["ste"].values)
+        except ValueError as exc:
+            raise cfg.ConfigError(f"meshes.{name}.slices", count, str(exc)) from exc
+    return out
+
+
+def _contact_variables(model: assembly.DriveTrain, matrices: assembly.SystemMatrices,
+                       face: dict[str, FaceRows], stiffness: dict[str, xr.Dataset],
+                       orders: np.ndarray) -> dict:
+    """Row lines of the meshes whose rows come from the tooth contact (zeros elsewhere)."""
+    owner = np.asarray(matrices.row_mesh, int)
+    k = np.zeros((owner.size, orders.size), complex)
+    s = np.zeros_like(k)
+    load = np.zeros(owner.size)
+    for i, m in enumerate(model.meshes):
+        if m.name not in face:
+            continue
+        rows = np.flatnonzero(owner == i)
+        periods = int(stiffness[m.name].attrs.get("mesh_periods", 1))
+        got, k_lines, s_lines = face[m.name].lines(periods)
+        index = np.searchsorted(orders, got)
+        k[np.ix_(rows, index)] = k_lines
+        s[np.ix_(rows, index)] = s_lines
+        load[rows] = face[m.name].load.mean(axis=1)
+    flag = np.array([m.name in face for m in model.meshes], dtype=np.int8)
+    return {
+        "mesh_row_stiffness_harmonic": (("mesh_row", "order"), k,
+                                        registry.attrs("mesh_row_stiffness_harmonic")),
+        "mesh_row_ste_harmonic": (("mesh_row", "order"), s,
+                                  registry.attrs("mesh_row_ste_harmonic")),
+        "mesh_row_contact_load": ("mesh_row", load, registry.attrs("mesh_row_contact_load")),
+        "mesh_face_resolved": ("mesh", flag, registry.attrs("mesh_face_resolved")),
+    }
+
+
 def model_dataset(built: BuiltModel, matrices: assembly.SystemMatrices,
                   solution: StaticSolution, stiffness: dict[str, xr.Dataset],
-                  input_torque: float) -> xr.Dataset:
+                  input_torque: float, face: dict[str, FaceRows] | None = None) -> xr.Dataset:
     """The ``model`` stage result (encoding documented in ``config/README.md``)."""
     model = built.model
     dofs = matrices.dofs
@@ -491,6 +553,7 @@ def model_dataset(built: BuiltModel, matrices: assembly.SystemMatrices,
     data["mean_mesh_force"] = ("mesh", solution.mesh_force, {"units": "N", "long_name":
                                "mean mesh force k D q along the STE direction"})
     data.update(_row_variables(model, matrices, solution))
+    data.update(_contact_variables(model, matrices, face or {}, stiffness, orders))
     data["mean_bearing_load"] = (("bearing", "component"), solution.bearing_load,
                                  {"units": "N or N*m", "long_name": "mean load of the shaft on "
                                   "the housing at the bearing (Fx Fy Fz N, Mx My Mz N*m)"})
@@ -571,7 +634,14 @@ def compute_model(case_config: dict, stiffness: dict[str, xr.Dataset], input_tor
     result. ``band``: the modal-ratio fit's band (:func:`pipeline.config.damping_band`; taken
     from ``case_config`` when it is a whole case configuration)."""
     mean = {name: float(ds["mean_mesh_stiffness"]) for name, ds in stiffness.items()}
-    built = build_drive_train(case_config, mean, case)
+    face = face_contact(case_config, stiffness)
+    built = build_drive_train(case_config, mean, case,
+                              {n: (rows.shares, rows.gaps) for n, rows in face.items()})
+    for name, rows in face.items():
+        LOG.info("mesh %s: %d slice rows from the tooth contact, mean stiffness shares %s, "
+                 "static separations %s m", name, rows.shares.size,
+                 np.array2string(rows.shares, precision=4),
+                 np.array2string(rows.gaps, precision=3))
     damping = case_config.get("damping", {})
     physical.check_damping(case_config, case)
     matrices = assembly.assemble(built.model)
@@ -596,7 +666,7 @@ def compute_model(case_config: dict, stiffness: dict[str, xr.Dataset], input_tor
     leak = physical.check_internal(damped, matrices.damping)
     if fit is not None:
         LOG.info("damping: %s", fit.summary())
-    ds = model_dataset(built, matrices, solution, stiffness, input_torque)
+    ds = model_dataset(built, matrices, solution, stiffness, input_torque, face)
     data, coords, attrs = physical.damping_variables(damped, beta, alpha, fit, leak)
     return ds.assign_coords(coords).assign(data).assign_attrs(attrs)
 
@@ -605,9 +675,18 @@ def stored_drive_train(config: dict, model_ds: xr.Dataset, case: str | None = No
                        ) -> BuiltModel:
     """The drive train of a model-stage result, rebuilt from the configuration with the
     file's mean mesh stiffnesses and group damping (:func:`pipeline.damping.apply_stored`)."""
-    mean = dict(zip(model_ds["mesh"].values.tolist(),
-                    model_ds["mean_mesh_stiffness"].values.tolist(), strict=True))
-    built = build_drive_train(config, mean, case)
+    names = model_ds["mesh"].values.tolist()
+    mean = dict(zip(names, model_ds["mean_mesh_stiffness"].values.tolist(), strict=True))
+    contact = {}
+    if "mesh_face_resolved" in model_ds:
+        owner = model_ds["mesh_row_mesh"].values
+        k_rows = model_ds["mesh_row_stiffness"].values
+        gaps = model_ds["mesh_row_gap"].values
+        for i, name in enumerate(names):
+            if model_ds["mesh_face_resolved"].values[i]:
+                rows = owner == i
+                contact[name] = (k_rows[rows] / k_rows[rows].sum(), gaps[rows])
+    built = build_drive_train(config, mean, case, contact)
     return dataclasses.replace(built, model=physical.apply_stored(built.model, model_ds))
 
 

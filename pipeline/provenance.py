@@ -29,15 +29,15 @@ STAGE_MODULES: dict[str, tuple[str, ...]] = {
     "ste:analytic": ("ste.py", *_WRITE, "gears"),
     "stiffness": ("stiffness.py", "fourier.py", "excitation/lines.py", *_WRITE),
     "model": ("model.py", "damping.py", "fem", "modal", "gears/geometry.py", "config.py",
-              *_WRITE),
+              "excitation/face.py", "fourier.py", *_WRITE),
     "model_figure": ("plots/drivetrain.py", *_WRITE),
     "response": ("response.py", "model.py", "damping.py", "dynamics", "fem", "modal",
-                 "gears/geometry.py", "config.py", *_WRITE),
+                 "gears/geometry.py", "config.py", "excitation/face.py", "fourier.py", *_WRITE),
     "spectra": ("spectra.py", "export.py", *_WRITE),
     "report": ("report.py", "plots", "spectra.py", "export.py", "workflow.py", "provenance.py",
                "config.py", *_WRITE),
     "modes": ("modes.py", "model.py", "damping.py", "modal", "fem", "gears/geometry.py",
-              "config.py", *_WRITE),
+              "config.py", "excitation/face.py", "fourier.py", *_WRITE),
     "ste_figure": ("plots/ste.py", *_WRITE),
 }
 

@@ -50,6 +50,17 @@ RESULTS: dict[str, ResultName] = {
     "ste_peak_to_peak": ResultName("m", "peak-to-peak loaded static transmission error"),
     "mean_ste": ResultName("m", "mean loaded static transmission error"),
     "mesh_stiffness": ResultName("N/m", "mesh stiffness dT/(r dSTE) (eq. 4-6)"),
+    "mesh_row_stiffness_harmonic": ResultName(
+        "N/m", "stiffness line amplitude of the mesh row (slice) from the tooth contact's face "
+        "distribution (one-sided, peak)", True),
+    "mesh_row_ste_harmonic": ResultName(
+        "m", "STE line amplitude of the mesh row (slice): the mesh STE plus the row's "
+        "effective separation from the tooth contact (one-sided, peak)", True),
+    "mesh_row_contact_load": ResultName(
+        "N", "mean tooth-contact load of the mesh row on rigid supports"),
+    "mesh_face_resolved": ResultName(
+        "1", "the mesh rows carry their own stiffness and STE lines from the tooth contact "
+        "(1) or uniform shares of the mesh's lines (0)"),
     "mesh_stiffness_harmonic": ResultName(
         "N/m", "mesh stiffness line amplitude by mesh order (one-sided, peak)", True
     ),
@@ -75,6 +86,12 @@ RESULTS: dict[str, ResultName] = {
     "tooth_pair_load": ResultName("N", "load of each tooth pair along the STE direction"),
     "tooth_pair_in_contact": ResultName("1", "tooth pair carries load (1) or not (0)"),
     "tooth_pair_index": ResultName("1", "tooth pair number k (pinion tooth k mod z1)"),
+    "face_load": ResultName("N", "load of each thin slice of the face (all tooth pairs) along "
+                            "the STE direction"),
+    "face_stiffness": ResultName("N/m", "tangent mesh stiffness of each thin slice of the face "
+                                 "(slice form of eq. 5: its load increment over the STE's)"),
+    "face_position": ResultName("m", "face position of the thin slice centre from mid face, "
+                                "along the driver axis vector"),
     # --- later stages (design.md §4) ---------------------------------------------------
     "natural_frequency": ResultName("Hz", "natural frequency"),
     "damping_ratio": ResultName("1", "modal damping ratio"),

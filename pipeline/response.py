@@ -144,7 +144,7 @@ def mesh_lines(model_ds: xr.Dataset, model, matrices, mesh_config: dict) -> list
     owner = (np.arange(vectors.shape[0]) if matrices.row_mesh is None
              else np.asarray(matrices.row_mesh, int))
     first = [int(np.flatnonzero(owner == m)[0]) for m in range(len(model.meshes))]
-    meshes = []
+    meshes, contact = [], {}
     for i, name in enumerate(model_ds["mesh"].values.tolist()):
         k_lines, p_k = revolution_lines(orders, model_ds["mesh_stiffness_harmonic"].values[i],
                                         int(teeth[i]), name)
@@ -162,7 +162,31 @@ def mesh_lines(model_ds: xr.Dataset, model, matrices, mesh_config: dict) -> list
                             mesh_periods=periods, shaft=shaft, damping=model.meshes[i].damping)
         angle = float(mesh_config.get(name, {}).get("clocking_deg", 0.0))
         meshes.append(clocked(me, np.radians(angle), int(teeth[i])) if angle else me)
-    return distribute(matrices, meshes)
+        if "mesh_face_resolved" in model_ds and model_ds["mesh_face_resolved"].values[i]:
+            contact[i] = _contact_lines(model_ds, np.flatnonzero(owner == i), me,
+                                        np.radians(angle), int(teeth[i]))
+    return distribute(matrices, meshes, contact)
+
+
+def _contact_lines(model_ds: xr.Dataset, rows: np.ndarray, me, angle: float, teeth: int):
+    """(K, S, W) of the rows of a mesh whose rows come from the tooth contact (model file
+    ``mesh_row_*``), indexed and clocked as the mesh's own lines ``me``."""
+    orders = model_ds["order"].values
+    out = []
+    for var in ("mesh_row_stiffness_harmonic", "mesh_row_ste_harmonic"):
+        table = []
+        for r in rows:
+            lines, periods = revolution_lines(orders, model_ds[var].values[r], teeth, me.name)
+            if periods != me.mesh_periods:
+                lines = _spread(lines, me.mesh_periods) if periods == 1 else lines
+            lines[0] = lines[0].real
+            table.append(lines)
+        size = max(x.size for x in table)
+        table = np.array([np.pad(x, (0, size - x.size)) for x in table])
+        if angle:
+            table = table * np.exp(1j * np.arange(size) * teeth * angle / me.mesh_periods)
+        out.append(table)
+    return out[0], out[1], model_ds["mesh_row_contact_load"].values[rows]
 
 
 def _spread(lines: np.ndarray, periods: int) -> np.ndarray:

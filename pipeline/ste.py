@@ -152,6 +152,7 @@ def analytic_pair(piece: dict):
         shaft_angle=math.radians(piece["shaft_angle_deg"]) if bevel else None,
         micro=(_micro(modifications.get("driver")), _micro(modifications.get("driven"))),
         misalignment=excitation.get("misalignment", 0.0),
+        helix_sense=int(piece.get("helix_sense", 1)),
     )
     options = STEOptions(slices=excitation.get("slices", 20),
                          coupling_length=excitation.get("coupling_length"),
@@ -184,10 +185,26 @@ def analytic_ste(piece: dict, geom: MeshGeometry, torques):
         "tooth_pair_index": (("pinion_angle", "tooth_pair"), result.pair_index.astype(np.int32),
                              registry.attrs("tooth_pair_index")),
     }
+    if face_resolved(piece):
+        extra["face_load"] = (("driver_torque", "pinion_angle", "face_position"),
+                              result.face_load, registry.attrs("face_load"))
+        extra["face_position"] = ("face_position", result.face_positions,
+                                  registry.attrs("face_position"))
     info = {f"model_{k}": float(v) for k, v in result.info.items()
             if isinstance(v, int | float | np.floating | np.integer)}
     extra.update(iso_reference(pair, result.info))
     return angles, result.ste, periods, extra, info
+
+
+def face_resolved(piece: dict) -> bool:
+    """True when the stage writes the load of every thin slice of the face (``face_load``):
+    an analytic cylindrical pair whose mesh element is distributed over the face width
+    (``meshes.<name>.slices`` ≥ 2), so that the stiffness stage can give each slice row its
+    own stiffness and STE lines (helix phase, lead modifications, misalignment). Bevel pairs
+    keep uniform shares: the virtual cylindrical pair has no cone geometry along the face."""
+    mesh = piece["mesh_config"]
+    return (mesh["excitation"]["method"] == "analytic" and int(mesh.get("slices", 1)) > 1
+            and piece["gears"]["driver"]["kind"] != "spiral_bevel")
 
 
 def iso_reference(pair, info: dict) -> dict:

@@ -6,7 +6,10 @@ tangent mesh stiffness along the STE measuring direction is the central differen
     k(T₁, θ₁) = [T₁(1 + s) − T₁(1 − s)] / ( r [STE(T₁(1 + s), θ₁) − STE(T₁(1 − s), θ₁)] )
 
 (eq. 5, read as the finite-difference form of eq. 4 with r = r_b1, or of eq. 6 with r = rm₁
-for bevel pairs). The stage also keeps the loaded STE at T₁, and expresses both as Fourier
+for bevel pairs). The stage also keeps the loaded STE at T₁ (and, when the ste stage wrote
+the analytic model's thin-slice loads, the slice form of eq. 5, ``face_stiffness``
+k_j = ΔW_j/ΔSTE, with ``face_load`` W_j at T₁, for the distributed mesh element,
+:mod:`pipeline.excitation.face`), and expresses both as Fourier
 series in mesh order (:mod:`pipeline.fourier`) so that speed enters only at the response
 stage: at input speed N the mesh frequency is fe = z₁ N₁ / 60 with N₁ the driver's speed.
 
@@ -125,9 +128,21 @@ def compute_stiffness(ste_ds: xr.Dataset) -> xr.Dataset:
         LOG.info("mesh %s: mean stiffness / ISO 6336-1 c_gamma_alpha b = %.3f (ISO gives the order "
                  "of magnitude, not the arbiter)", ste_ds.attrs.get("mesh"),
                  stiffness.mean() / float(ste_ds["iso_mesh_stiffness"]))
+    coords = {}
+    if "face_load" in ste_ds:
+        face = ste_ds["face_load"].values
+        with np.errstate(divide="ignore", invalid="ignore"):
+            k_face = (face[2] - face[0]) / (ste[2] - ste[0])[:, None]
+        data["face_stiffness"] = (("pinion_angle", "face_position"), k_face,
+                                  registry.attrs("face_stiffness"))
+        data["face_load"] = (("pinion_angle", "face_position"), face[1],
+                             registry.attrs("face_load"))
+        coords["face_position"] = ("face_position", ste_ds["face_position"].values,
+                                   registry.attrs("face_position"))
     ds = xr.Dataset(
         data,
         coords={
+            **coords,
             "pinion_angle": ("pinion_angle", ste_ds["pinion_angle"].values,
                              registry.attrs("pinion_angle")),
             "order": ("order", orders, registry.attrs("order")),

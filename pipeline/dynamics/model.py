@@ -259,7 +259,8 @@ def _first_rows(system) -> np.ndarray:
                     int)
 
 
-def distribute(system, meshes: Sequence[MeshExcitation]) -> list[MeshExcitation]:
+def distribute(system, meshes: Sequence[MeshExcitation],
+               contact: Mapping[int, tuple] | None = None) -> list[MeshExcitation]:
     """The mesh rows of ``system.mesh_vectors`` from one :class:`MeshExcitation` per *mesh*
     (``meshes``, in mesh order; their lines may span several mesh periods, be clocked, carry
     the mesh damping c_m).
@@ -271,9 +272,12 @@ def distribute(system, meshes: Sequence[MeshExcitation]) -> list[MeshExcitation]
     (every line i, whole mesh or shaft order), S_r = λ_r S_m + e_r at the mean (the row's
     initial separation ``system.row_gap``), S_r = λ_r S_m at i ≥ 1, c_r = s_r c_m,
     W_r = s_r λ_r W_m (W_m given or the mean of k_m δ_s,m, without the separations), all on
-    mesh dimension m with the mesh's ``mesh_periods``, ``shaft`` and frequency. The rows'
-    lines are thus uniform shares: per-slice STE and stiffness from the tooth-contact model
-    are not used.
+    mesh dimension m with the mesh's ``mesh_periods``, ``shaft`` and frequency: uniform
+    shares. A mesh m in ``contact`` gives its rows their own lines instead, ``contact[m]`` =
+    (K (R, N), S (R, N), W (R,)) in the mesh's line indexing (from the tooth contact's face
+    distribution, :mod:`pipeline.excitation.face`: helix phase, lead terms, misalignment),
+    used as they are (no lever, no ``row_gap``: the separations are in S), with
+    c_r = (K_{r,0}/K_{m,0}) c_m; K_{r,0} must be the row's k̄_r.
     """
     d = sp.csr_matrix(system.mesh_vectors)
     owner = getattr(system, "row_mesh", None)
@@ -292,6 +296,9 @@ def distribute(system, meshes: Sequence[MeshExcitation]) -> list[MeshExcitation]
     for m, me in enumerate(meshes):
         k, s = me.stiffness_lines, me.ste_lines
         rows = np.flatnonzero(owner == m)
+        if contact is not None and m in contact:
+            out.extend(_contact_rows(me, d, rows, kbar, contact[m], m))
+            continue
         w_mesh = me.load()
         for j, r in enumerate(rows):
             w = kbar[r] / k[0].real
@@ -302,6 +309,24 @@ def distribute(system, meshes: Sequence[MeshExcitation]) -> list[MeshExcitation]
                 mean_load=w * levers[r] * w_mesh,
                 name=f"{me.name}[{j}]" if rows.size > 1 else me.name,
                 damping=w * float(me.damping), dimension=m))
+    return out
+
+
+def _contact_rows(me: MeshExcitation, d, rows, kbar, lines, m) -> list[MeshExcitation]:
+    """The rows of mesh ``m`` with their own lines (see :func:`distribute`)."""
+    k_rows, s_rows, loads = (np.asarray(x) for x in lines)
+    if k_rows.shape[0] != rows.size or s_rows.shape[0] != rows.size or loads.size != rows.size:
+        raise ValueError(f"mesh {me.name!r}: row lines for {k_rows.shape[0]} rows, the system "
+                         f"has {rows.size}")
+    out = []
+    for j, r in enumerate(rows):
+        if abs(k_rows[j, 0].real - kbar[r]) > 1e-9 * kbar[r]:
+            raise ValueError(f"mesh {me.name!r} row {j}: mean line {k_rows[j, 0].real} N/m "
+                             f"differs from the row stiffness {kbar[r]} N/m of the system")
+        out.append(dataclasses.replace(
+            me, vector=d[r].toarray().ravel(), stiffness_lines=k_rows[j], ste_lines=s_rows[j],
+            mean_load=float(loads[j]), name=f"{me.name}[{j}]",
+            damping=kbar[r] / me.mean_stiffness * float(me.damping), dimension=m))
     return out
 
 

@@ -423,15 +423,16 @@ class DriveTrainBuilder:
         self._meshes.append(Mesh((n1, n2), np.asarray(vector, float).reshape(12),
                                  float(stiffness), float(damping), name, slices))
 
-    def _slices(self, geo, n1, n2, slices, face_width, lead):
+    def _slices(self, geo, n1, n2, slices, face_width, lead, contact=None):
         """Slices of a distributed mesh (None: single point); ``lead`` = (crowning, slope,
-        misalignment) [m]."""
+        misalignment) [m]; ``contact`` = (shares, gaps) of the tooth contact or None."""
         if slices is None:
             return None
         if face_width is None:
             raise ValueError("a mesh distributed over the face width needs face_width")
+        shares, gaps = (None, None) if contact is None else contact
         return distributed_mesh(geo, self._nodes[n1].position, self._nodes[n2].position,
-                                face_width, slices, *lead)
+                                face_width, slices, *lead, shares=shares, gaps=gaps)
 
     def _mesh_damping(self, n1, n2, geo, stiffness, damping, damping_ratio):
         if damping_ratio is None:
@@ -446,7 +447,7 @@ class DriveTrainBuilder:
                              transverse_pressure_angle, base_helix_angle=0.0, drive_sense=1,
                              flank="drive", hand=None, axial_offset=0.0, damping=0.0,
                              damping_ratio=None, name="", slices=None, face_width=None,
-                             lead=(0.0, 0.0, 0.0)) -> MeshGeometry:
+                             lead=(0.0, 0.0, 0.0), contact=None) -> MeshGeometry:
         """External spur/helical mesh between (shaft, station) of driver and driven gear.
 
         Geometry arguments as :func:`pipeline.fem.mesh_vector.cylindrical_mesh` (radii [m],
@@ -454,7 +455,8 @@ class DriveTrainBuilder:
         with c_m = 2ζ_m √(k̄ m_eq) from the polar inertias of the disks at the two nodes.
         ``slices`` S (None: the single-point element) distributes the mesh over
         ``face_width`` b [m] with the lead terms ``lead`` = (C_β,1 + C_β,2, f_Hβ,1 + f_Hβ,2,
-        f_ma) [m] (:func:`pipeline.fem.distributed_mesh.distributed_mesh`).
+        f_ma) [m] (:func:`pipeline.fem.distributed_mesh.distributed_mesh`), or with the slice
+        stiffness shares and gaps of the tooth contact, ``contact`` = (shares, gaps).
         Add the gear-body disks first. Returns the mesh geometry.
         """
         n1, n2 = self.node(*driver), self.node(*driven)
@@ -464,7 +466,7 @@ class DriveTrainBuilder:
                                drive_sense, flank, hand, axial_offset)
         c = self._mesh_damping(n1, n2, geo, stiffness, damping, damping_ratio)
         self._meshes.append(Mesh((n1, n2), geo.vector, float(stiffness), c, name,
-                                 self._slices(geo, n1, n2, slices, face_width, lead)))
+                                 self._slices(geo, n1, n2, slices, face_width, lead, contact)))
         return geo
 
     def add_bevel_mesh(self, driver, driven, stiffness, teeth_1, teeth_2, mean_cone_distance,

@@ -81,6 +81,8 @@ class MeshSlices:
     gaps : e_s (S,) initial separations (zero weighted mean) [m]
     face : f, unit vector of the face direction [1]
     face_width : b [m]
+    stiffness_shares : None for the uniform shares w_s/c; else the rows' own shares of k̄
+        (S,), Σ = 1, from the tooth contact (:mod:`pipeline.excitation.face`) [1]
     """
 
     positions: np.ndarray
@@ -90,6 +92,7 @@ class MeshSlices:
     gaps: np.ndarray
     face: np.ndarray
     face_width: float
+    stiffness_shares: np.ndarray | None = None
 
     @property
     def count(self) -> int:
@@ -97,7 +100,10 @@ class MeshSlices:
 
     @property
     def shares(self) -> np.ndarray:
-        """Stiffness shares w_s / Σ w_s λ_s² (S,) [1]: slice stiffness = k̄ × share."""
+        """Stiffness shares (S,) [1], slice stiffness = k̄ × share: w_s / Σ w_s λ_s² (uniform),
+        or ``stiffness_shares`` when the tooth contact gave them."""
+        if self.stiffness_shares is not None:
+            return self.stiffness_shares
         return self.weights / float(self.weights @ self.levers**2)
 
 
@@ -147,20 +153,42 @@ def lead_gaps(positions: ArrayLike, weights: ArrayLike, face_width: float,
 
 def distributed_mesh(geometry: MeshGeometry, center_1: ArrayLike, center_2: ArrayLike,
                      face_width: float, count: int, crowning: float = 0.0, slope: float = 0.0,
-                     misalignment: float = 0.0) -> MeshSlices:
+                     misalignment: float = 0.0, shares: ArrayLike | None = None,
+                     gaps: ArrayLike | None = None) -> MeshSlices:
     """The slices of a mesh of :mod:`pipeline.fem.mesh_vector` geometry (face direction
     ``geometry.face``), S = ``count`` Gauss points over ``face_width`` [m]; lead terms [m] as
-    :func:`lead_gaps`."""
+    :func:`lead_gaps`. ``shares`` (S,) [1] and ``gaps`` (S,) [m] from the tooth contact
+    (:class:`pipeline.excitation.face.FaceRows`, cylindrical meshes) replace the uniform
+    shares and the lead gaps (the tooth contact already holds the lead terms, so these must
+    then be zero): shares Σ = 1, positive; Σ_s share_s gap_s = 0."""
     if geometry.face is None:
         raise ValueError("the mesh geometry has no face direction")
     xi, w = face_slices(face_width, count)
     vec = slice_vectors(geometry.point, geometry.direction, geometry.face, xi, center_1,
                         center_2)
-    gaps = lead_gaps(xi, w, face_width, crowning, slope, misalignment)
     if geometry.axis_1 is None:
         raise ValueError("the mesh geometry has no driver axis")
     levers = (vec[:, 3:6] @ geometry.axis_1) / geometry.lever_1 if count > 1 else np.ones(1)
-    return MeshSlices(xi, w, levers, vec, gaps, unit(geometry.face), float(face_width))
+    if shares is None:
+        if gaps is not None:
+            raise ValueError("slice gaps from the tooth contact come with their shares")
+        return MeshSlices(xi, w, levers, vec,
+                          lead_gaps(xi, w, face_width, crowning, slope, misalignment),
+                          unit(geometry.face), float(face_width))
+    shares = np.asarray(shares, float).ravel()
+    gaps = np.zeros(count) if gaps is None else np.asarray(gaps, float).ravel()
+    if shares.size != count or gaps.size != count:
+        raise ValueError(f"{shares.size} shares and {gaps.size} gaps for {count} slices")
+    if np.any(~(shares > 0)) or abs(shares.sum() - 1.0) > 1e-9:
+        raise ValueError(f"slice stiffness shares must be positive and sum to 1, got {shares}")
+    if np.any(np.abs(levers - 1.0) > 1e-9):
+        raise ValueError("tooth-contact slice shares are for cylindrical meshes (λ_s = 1)")
+    if crowning or slope or misalignment:
+        raise ValueError("with tooth-contact shares the lead terms are in the gaps already")
+    if abs(shares @ gaps) > 1e-9 * np.abs(gaps).max() + 1e-15:   # 1e-15 m: round-off
+        raise ValueError("tooth-contact slice gaps must have zero stiffness-weighted mean")
+    return MeshSlices(xi, w, levers, vec, gaps, unit(geometry.face), float(face_width),
+                      shares)
 
 
 def tilt_axis(slices: MeshSlices, direction: ArrayLike) -> np.ndarray:

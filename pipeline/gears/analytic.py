@@ -72,7 +72,8 @@ def cylindrical_ste(pair: GearPairSpec, geom: CylindricalPairGeometry, torques, 
     Returns
     -------
     dict of arrays: ste (n_T, n_θ), unloaded (n_θ), pair_load (n_T, n_θ, P), pair_index
-    (n_θ, P), in_contact, contact_width (n_T, n_θ, P); loads along the transverse LOA [N].
+    (n_θ, P), in_contact, contact_width (n_T, n_θ, P), face_load (n_T, n_θ, S) and
+    face_positions (S,) [m]; loads along the transverse LOA [N].
     """
     torques = np.atleast_1d(np.asarray(torques, dtype=float))
     angles = np.atleast_1d(np.asarray(angles, dtype=float))
@@ -102,7 +103,8 @@ def cylindrical_ste(pair: GearPairSpec, geom: CylindricalPairGeometry, torques, 
     n_cyc = np.floor(u / p_bt)
     phase = u - n_cyc * p_bt
     pair_index = (n_cyc[:, None] + slots[None, :]).astype(int)
-    xi = xi_i + phase[:, None, None] - slots[None, :, None] * p_bt + y[None, None, :] * tan_bb
+    sweep = pair.helix_sense * y * tan_bb
+    xi = xi_i + phase[:, None, None] - slots[None, :, None] * p_bt + sweep[None, None, :]
     # fraction of each slice's contact-line segment inside the path of contact [ξ_A, ξ_E]
     half = 0.5 * dy * tan_bb
     if half > 0:
@@ -183,6 +185,7 @@ def cylindrical_ste(pair: GearPairSpec, geom: CylindricalPairGeometry, torques, 
         "pair_load": load.sum(axis=-1), "pair_index": pair_index,
         "in_contact": loaded.any(axis=-1),
         "contact_width": (loaded * width[None]).sum(axis=-1),
+        "face_load": load.sum(axis=2), "face_positions": y,
     }
 
 
@@ -228,7 +231,7 @@ def loaded_ste(pair: GearPairSpec, pinion_torques, pinion_angles,
                               error_angle_scale=1.0 / scale)
         c = np.cos(virt.transverse_pressure_angle)
         ste, unloaded = out["ste"] / c, out["unloaded"] / c
-        pair_load = out["pair_load"] * c
+        pair_load, face_load = out["pair_load"] * c, out["face_load"] * c
         ref = virt.mean_radius_1
         info = {**_info(geom), "virtual_teeth": virt.virtual_teeth,
                 "ste_direction": "tangent to the mean pitch circle at rm1 (eq. 3)",
@@ -237,6 +240,7 @@ def loaded_ste(pair: GearPairSpec, pinion_torques, pinion_angles,
         geom = cylindrical_pair_geometry(pair)
         out = cylindrical_ste(pair, geom, torques, angles, options)
         ste, unloaded, pair_load = out["ste"], out["unloaded"], out["pair_load"]
+        face_load = out["face_load"]
         ref = geom.pinion.base_radius
         info = {**_info(geom), "ste_direction": "transverse line of action (eq. 2)",
                 "normal_load_factor": 1.0 / np.cos(geom.base_helix_angle)}
@@ -244,7 +248,8 @@ def loaded_ste(pair: GearPairSpec, pinion_torques, pinion_angles,
         torques=torques, angles=angles, ste=ste, unloaded_ste=unloaded, pair_load=pair_load,
         pair_index=out["pair_index"], in_contact=out["in_contact"],
         contact_width=out["contact_width"], reference_radius=float(ref),
-        span=angle_span(pair), kind=pair.kind, info=info)
+        span=angle_span(pair), kind=pair.kind, info=info, face_load=face_load,
+        face_positions=out["face_positions"])
 
 
 def _info(geom: CylindricalPairGeometry) -> dict:

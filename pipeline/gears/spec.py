@@ -143,6 +143,14 @@ class GearPairSpec:
     error_teeth : (z₁, z₂) real tooth numbers that ``micro[i].pitch_errors`` index and that set
         the runout's wheel/pinion angle ratio (None: ``teeth``; the virtual cylindrical pair of
         a spiral bevel keeps the bevel's own)
+    helix_sense : +1 or −1, the face end towards which the contact lines sweep as the pinion
+        turns: the section at face position y meets the mesh cycle at the roll position
+        ξ + helix_sense · y tan β_b (:mod:`pipeline.gears.slices`). With y along the
+        pinion's axis vector a₁ it is the hand (+1 right, −1 left) times the sign of the
+        pinion's spin about a₁ (a right-hand helix advances along a₁ as it turns positively
+        about a₁, so the section at +y is ahead in the rotation); it matters only together
+        with a lead slope or misalignment (which are given along the same y) and for the
+        face distribution of the load, never for the STE of a symmetric pair
     """
 
     teeth: tuple[float, float]
@@ -165,8 +173,11 @@ class GearPairSpec:
         default_factory=lambda: (NO_MODIFICATION, NO_MODIFICATION))
     misalignment: float = 0.0
     error_teeth: tuple[int, int] | None = None
+    helix_sense: int = 1
 
     def __post_init__(self):
+        if self.helix_sense not in (1, -1):
+            raise ValueError(f"helix_sense must be +1 or -1, got {self.helix_sense!r}")
         if self.kind not in KINDS:
             raise ValueError(f"kind must be one of {KINDS}, got {self.kind!r}")
         for name in ("teeth", "profile_shift", "addendum_coefficient", "dedendum_coefficient",
@@ -279,6 +290,10 @@ class LoadedSTE:
     kind : gear kind
     info : dict of scalars (contact ratios, base pitch, ...; ``normal_load_factor``: tooth
         normal load per unit of ``pair_load``, 1/cos β_b, or 1/(cos α_vt cos β_vb) for bevel)
+    face_load : (n_T, n_θ, S) N, load of each thin slice of the face (all tooth pairs), along
+        the same direction as ``pair_load`` (sums to it over the slices)
+    face_positions : (S,) m, slice centres y (0 at mid face, along the pinion axis vector;
+        bevel: along the pitch generator of the virtual pair, towards the heel)
     """
 
     torques: np.ndarray
@@ -293,6 +308,8 @@ class LoadedSTE:
     span: float
     kind: str
     info: dict
+    face_load: np.ndarray | None = None
+    face_positions: np.ndarray | None = None
 
     @property
     def peak_to_peak(self) -> np.ndarray:

@@ -117,3 +117,30 @@ def test_spur_limit_and_iso_magnitude():
     iso = mesh_stiffness(single_stiffness(23, 61, helix_angle=spec.helix_angle),
                          g.transverse_contact_ratio) * spec.face_width
     assert k_mean == pytest.approx(iso, rel=0.25)
+
+
+def test_helix_sense_mirrors_the_face():
+    """Kind: invariant (symmetry y → −y). Reversing the sweep of the contact lines
+    (``helix_sense`` −1) is the mirror image of the face: with the misalignment reversed too
+    the STE is the same and the thin-slice loads are mirrored, to 1e-9; the slice loads sum
+    to the tooth-pair loads (1e-9 of T/r_b1); without lead terms the sweep sense changes
+    nothing. 23/61 teeth, β = 20°, b = 30 mm, 8 slices, 100 N·m."""
+    from dataclasses import replace
+
+    spec = replace(helical_pair(), misalignment=12e-6)
+    angles = default_angles(spec, 64)
+    opts = STEOptions(slices=8)
+    plus = loaded_ste(spec, [100.0], angles, opts)
+    minus = loaded_ste(replace(spec, helix_sense=-1, misalignment=-12e-6), [100.0], angles,
+                       opts)
+    scale = 100.0 / plus.reference_radius
+    np.testing.assert_allclose(minus.ste, plus.ste, rtol=1e-9)
+    np.testing.assert_allclose(minus.face_load[..., ::-1], plus.face_load, atol=1e-9 * scale)
+    np.testing.assert_allclose(plus.face_load.sum(-1), plus.pair_load.sum(-1),
+                               atol=1e-9 * scale)
+    aligned = replace(spec, misalignment=0.0)
+    a, b = (loaded_ste(replace(aligned, helix_sense=s), [100.0], angles, opts)
+            for s in (1, -1))
+    np.testing.assert_allclose(a.ste, b.ste, rtol=1e-9)
+    with pytest.raises(ValueError, match="helix_sense"):
+        replace(spec, helix_sense=0)
