@@ -53,6 +53,14 @@ def check_metadata(ds: xr.Dataset) -> None:
                                     f"registry says '{entry.units}'")
 
 
+def umask_mode(mode: int = 0o666) -> int:
+    """``mode`` less the process umask: the permissions ``open()`` would give a new file
+    (a temporary file from :func:`tempfile.mkstemp` is 0600 whatever the umask)."""
+    mask = os.umask(0)
+    os.umask(mask)
+    return mode & ~mask
+
+
 def write_dataset(
     ds: xr.Dataset,
     path: str | Path,
@@ -100,6 +108,7 @@ def write_dataset(
     os.close(handle)
     try:
         out.to_netcdf(tmp, engine="netcdf4", encoding=encoding, auto_complex=True)
+        os.chmod(tmp, umask_mode())   # mkstemp makes 0600; a result is shared like a CSV
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import os
+import stat
 
 import numpy as np
 import pytest
@@ -38,6 +40,19 @@ def test_complex_values_round_trip_with_provenance(tmp_path):
     assert info["config_hash"] == cfg.config_hash(piece)
     assert info["code_fingerprint"] == "abc" and info["stage"] == "stiffness"
     assert back["order"].attrs["units"] == "1"
+
+
+@pytest.mark.parametrize("mask, mode", [(0o022, 0o644), (0o002, 0o664), (0o077, 0o600)])
+def test_result_files_honour_the_umask(tmp_path, mask, mode):
+    """Kind: invariant (issue #13: NetCDF results were written 0600 by the atomic write while
+    CSV and PNG files got 0644). A result gets the permissions a plain ``open()`` would give
+    it under the user's umask."""
+    old = os.umask(mask)
+    try:
+        path = write_dataset(_dataset(), tmp_path / "x.nc", stage="stiffness", config_slice={})
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(path.stat().st_mode) == mode
 
 
 def test_variable_without_units_is_refused_and_nothing_written(tmp_path):
