@@ -922,7 +922,10 @@ def ste_slice(case: Case, mesh: str, torque_label: str) -> dict:
     content hash.
     """
     cfg = case.config
-    mesh_cfg = copy.deepcopy(cfg["meshes"][mesh])
+    # what the ste stage reads of the mesh: its gears, excitation and element slice count
+    # (clocking, damping, flank and the element's misalignment belong to later stages)
+    mesh_cfg = {k: copy.deepcopy(v) for k, v in cfg["meshes"][mesh].items()
+                if k in ("driver", "driven", "excitation", "slices")}
     gears = {role: copy.deepcopy(cfg["gears"][mesh_cfg[role]]) for role in ("driver", "driven")}
     materials = {role: copy.deepcopy(cfg["materials"][gears[role]["material"]])
                  for role in ("driver", "driven")}
@@ -995,7 +998,8 @@ def model_slice(case: Case, torque_label: str) -> dict:
     ``slices`` ≥ 2 carries its lead terms as ``lead``, :func:`mesh_lead_terms`)."""
     config = case.config
     piece = {key: copy.deepcopy(config.get(key, {})) for key in MODEL_KEYS}
-    piece["meshes"] = {name: {k: v for k, v in mesh.items() if k != "excitation"}
+    piece["meshes"] = {name: {k: v for k, v in mesh.items()
+                              if k not in ("excitation", "clocking_deg")}
                        for name, mesh in config["meshes"].items()}
     for name, mesh in config["meshes"].items():
         if mesh.get("slices", 1) > 1:
@@ -1010,25 +1014,28 @@ def model_slice(case: Case, torque_label: str) -> dict:
 
 
 def modes_slice(case: Case, torque_label: str) -> dict:
-    """Config slice of the ``modes`` stage: the model's, the modal settings, the sweep's
-    speed blocks (for the default frequency limit, the Campbell range and the critical-speed
-    window) and the number of mesh harmonics of the response."""
-    piece = model_slice(case, torque_label)
-    piece["modal"] = copy.deepcopy(case.config["modal"])
-    piece["speeds_rpm"] = copy.deepcopy(case.config["operating"]["speeds_rpm"])
-    piece["harmonics"] = case.config["solver"]["harmonics"]
-    return piece
+    """Config slice of the ``modes`` stage: the modal settings, the sweep's speed blocks (for
+    the default frequency limit, the Campbell range and the critical-speed window) and the
+    number of mesh harmonics of the response; the model comes from the model file alone, so
+    an edit of the train reruns this stage only through a changed model file."""
+    return {"case": case.name, "torque": torque_label,
+            "modal": copy.deepcopy(case.config["modal"]),
+            "speeds_rpm": copy.deepcopy(case.config["operating"]["speeds_rpm"]),
+            "harmonics": case.config["solver"]["harmonics"]}
 
 
 def response_slice(case: Case, torque_label: str, block: str) -> dict:
-    """Config slice of the ``response`` stage: the model's, one speed block, the solver and
-    modal settings."""
-    piece = model_slice(case, torque_label)
+    """Config slice of the ``response`` stage: one speed block, the solver and modal
+    settings and the mesh clocking angles (``meshes.<name>.clocking_deg``, which change no
+    matrix); the model comes from the model file alone."""
     blocks = {b["name"]: b for b in case.config["operating"]["speeds_rpm"]}
-    piece["block"] = copy.deepcopy(blocks[block])
-    piece["solver"] = copy.deepcopy(case.config["solver"])
-    piece["modal"] = {k: v for k, v in case.config["modal"].items() if k == "max_frequency"}
-    return piece
+    return {"case": case.name, "torque": torque_label,
+            "block": copy.deepcopy(blocks[block]),
+            "solver": copy.deepcopy(case.config["solver"]),
+            "modal": {k: v for k, v in case.config["modal"].items() if k == "max_frequency"},
+            "clocking_deg": {name: float(mesh["clocking_deg"])
+                             for name, mesh in case.config["meshes"].items()
+                             if mesh.get("clocking_deg", 0.0)}}
 
 
 def spectra_slice(case: Case, torque_label: str, block: str) -> dict:

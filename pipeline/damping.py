@@ -20,9 +20,9 @@ never on an inertial ground, so that the bearing loads balance the inertia of th
 - ``damping.rayleigh_mass`` α: refused (α M acts on the inertial ground: a force that no
   bearing carries, so the bearing loads would not balance the inertia of the train).
 
-The model stage stores the coefficients per group; the modes and response stages apply them
-to the drive train they rebuild (:func:`apply_stored`), so that every stage and both
-response reductions use the same damping matrix.
+The model stage stores the coefficients per group, and the damped drive train itself in the
+model file (:func:`pipeline.model.stored_drive_train`), so that every stage and both response
+reductions use the same damping matrix.
 """
 
 from __future__ import annotations
@@ -128,26 +128,6 @@ def damping_variables(model: assembly.DriveTrain, beta, alpha, fit: DampingFit |
                      damping_fit_spread_min=lo, damping_fit_spread_max=hi,
                      damping_fit_spread_rms=rms)
     return data, coords, attrs
-
-
-def apply_stored(model: assembly.DriveTrain, model_ds: xr.Dataset) -> assembly.DriveTrain:
-    """The rebuilt drive train with the group damping of the model file, checked against the
-    file's damping matrix (RuntimeError when the file does not belong to this model)."""
-    groups = damping_groups(model)
-    names = [g.name for g in groups]
-    if "damping_group" not in model_ds.coords or model_ds["damping_group"].values.tolist() \
-            != names:
-        raise RuntimeError(f"the model file's damping groups differ from the rebuilt model's "
-                           f"{names}: rerun the model stage")
-    damped = with_group_damping(model, groups, model_ds["damping_stiffness_coefficient"].values,
-                                model_ds["damping_mass_coefficient"].values)
-    stored = stored_matrix(model_ds, "damping")
-    rebuilt = assembly.damping_matrix(damped)
-    gap = abs(rebuilt - stored).max() if (rebuilt - stored).nnz else 0.0
-    if gap > 1e-9 * max(abs(stored).max() if stored.nnz else 0.0, 1e-300):
-        raise RuntimeError(f"the rebuilt damping matrix differs from the model file's by "
-                           f"{gap:.3e} (relative to its largest entry): rerun the model stage")
-    return damped
 
 
 def stored_matrix(model_ds: xr.Dataset, prefix: str):

@@ -51,7 +51,7 @@ from pipeline import damping as physical
 from pipeline import registry
 from pipeline.cli import run_stage, stage_parser
 from pipeline.excitation.face import FaceRows, face_rows
-from pipeline.fem import assembly, static
+from pipeline.fem import assembly, record, static
 from pipeline.fem.bearing import bearing_matrix
 from pipeline.fem.disk import annulus_inertia
 from pipeline.fem.distributed_mesh import face_slices, open_slices
@@ -583,7 +583,13 @@ def model_dataset(built: BuiltModel, matrices: assembly.SystemMatrices,
              "X_value (0-based global DoF indices, duplicates to be summed); the gyroscopic "
              "entries carry gyroscopic_shaft, the index of their shaft: "
              "C(Omega) = C + sum_s Omega_s G_s with Omega_s = shaft_speed_ratio_s Omega_input",
-             "drive_sense": json.dumps(built.drive_sense, sort_keys=True)}
+             "drive_sense": json.dumps(built.drive_sense, sort_keys=True),
+             "load_sense": int(built.load_sense),
+             "drive_train": record.dumps(model),
+             "mesh_geometry": record.dumps(dict(built.mesh_geometry)),
+             "model_encoding": "drive_train and mesh_geometry: exact JSON records of the "
+             "finite-element model (pipeline.fem.record); the later stages rebuild the model "
+             "from them and check it against the stored M, K and C"}
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
@@ -660,8 +666,7 @@ def compute_model(case_config: dict, stiffness: dict[str, xr.Dataset], input_tor
                                 per_rpm)
     damped, beta, alpha, fit = physical.physical_damping(built.model, matrices, damping, top,
                                                          case)
-    built = BuiltModel(damped, built.mesh_geometry, built.drive_sense, built.input_node,
-                       built.output_node)
+    built = dataclasses.replace(built, model=damped)
     matrices = assembly.assemble(damped)
     leak = physical.check_internal(damped, matrices.damping)
     if fit is not None:
@@ -671,23 +676,38 @@ def compute_model(case_config: dict, stiffness: dict[str, xr.Dataset], input_tor
     return ds.assign_coords(coords).assign(data).assign_attrs(attrs)
 
 
-def stored_drive_train(config: dict, model_ds: xr.Dataset, case: str | None = None
-                       ) -> BuiltModel:
-    """The drive train of a model-stage result, rebuilt from the configuration with the
-    file's mean mesh stiffnesses and group damping (:func:`pipeline.damping.apply_stored`)."""
-    names = model_ds["mesh"].values.tolist()
-    mean = dict(zip(names, model_ds["mean_mesh_stiffness"].values.tolist(), strict=True))
-    contact = {}
-    if "mesh_face_resolved" in model_ds:
-        owner = model_ds["mesh_row_mesh"].values
-        k_rows = model_ds["mesh_row_stiffness"].values
-        gaps = model_ds["mesh_row_gap"].values
-        for i, name in enumerate(names):
-            if model_ds["mesh_face_resolved"].values[i]:
-                rows = owner == i
-                contact[name] = (k_rows[rows] / k_rows[rows].sum(), gaps[rows])
-    built = build_drive_train(config, mean, case, contact)
-    return dataclasses.replace(built, model=physical.apply_stored(built.model, model_ds))
+def stored_drive_train(model_ds: xr.Dataset, source: str = "the model file") -> BuiltModel:
+    """The drive train of a model-stage result, from the file alone: the exact record of the
+    assembled model (attribute ``drive_train``, :mod:`pipeline.fem.record`, group damping
+    included), the mesh geometries, senses and input/output nodes; checked against the file's
+    M, K and C (:class:`StoredModelError` naming ``source`` and the matrix when they differ:
+    a file edited or written by another version)."""
+    for key in ("drive_train", "mesh_geometry", "drive_sense"):
+        if key not in model_ds.attrs:
+            raise StoredModelError(f"{source}: attribute {key!r} is missing (a model file of an "
+                                   "older pipeline version): rerun the model stage")
+    model = record.loads(model_ds.attrs["drive_train"])
+    built = BuiltModel(model, record.loads(model_ds.attrs["mesh_geometry"]),
+                       json.loads(model_ds.attrs["drive_sense"]), int(model_ds["input_node"]),
+                       int(model_ds["output_node"]), int(model_ds.attrs.get("load_sense", 1)))
+    if [m.name for m in model.meshes] != model_ds["mesh"].values.tolist():
+        raise StoredModelError(f"{source}: the meshes of the stored model differ from the "
+                               "file's mesh coordinate")
+    for name, assemble_one in (("mass", assembly.mass_matrix),
+                               ("stiffness", assembly.stiffness_matrix),
+                               ("damping", assembly.damping_matrix)):
+        stored = physical.stored_matrix(model_ds, name)
+        gap = abs(assemble_one(model) - stored)
+        scale = abs(stored).max() if stored.nnz else 0.0
+        if gap.nnz and gap.max() > 1e-12 * max(scale, 1e-300):
+            raise StoredModelError(f"{source}: the stored model does not reproduce the file's "
+                                   f"{name} matrix (largest difference {gap.max():.3e} of "
+                                   f"{scale:.3e}): rerun the model stage")
+    return built
+
+
+class StoredModelError(RuntimeError):
+    """A model file whose stored model is missing or does not match its matrices."""
 
 
 def main(argv: list[str] | None = None) -> int:

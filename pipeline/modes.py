@@ -1,9 +1,9 @@
 """Stage ``modes``: modes of the mean system, mode indicators, Campbell diagram, critical speeds.
 
-For one case at one torque, the drive train is rebuilt from the configuration with the mean
-mesh stiffnesses and group damping of the ``model`` stage
-(:func:`pipeline.model.stored_drive_train`, the model stage's own build function) and the
-modal core (:mod:`pipeline.modal`) gives
+For one case at one torque, the drive train is read from the ``model`` stage's file alone
+(:func:`pipeline.model.stored_drive_train`: the exact record of the assembled model, group
+damping included, checked against the stored matrices; the stage reads no train key of the
+configuration) and the modal core (:mod:`pipeline.modal`) gives
 
 - the modes of the mean system (K̄, M) up to ``modal.max_frequency`` (default: twice the
   highest mesh harmonic ``solver.harmonics`` · fe of the sweep, so that the response stage
@@ -68,7 +68,7 @@ def compute_modes(piece: dict, model_ds: xr.Dataset, figure: str | None = None) 
     (a PNG path), also draws the shapes of the (up to three) most critical modes."""
     from pipeline.modal.analysis import modal_analysis
 
-    built = stored_drive_train(piece["case_config"], model_ds, piece.get("case"))
+    built = stored_drive_train(model_ds)
     matrices = assembly.assemble(built.model)  # the model file's physical damping
     teeth = {name: int(z) for name, z in zip(model_ds["mesh"].values,
                                               model_ds["pinion_teeth"].values, strict=True)}

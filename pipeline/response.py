@@ -18,8 +18,9 @@ is solved for its periodic steady state at every speed of the block by the solve
 - ``spectral_iteration``: the spectral iterative method with a fallback to the direct
   reduced solve where it diverges.
 
-The drive train is rebuilt from the configuration with the model stage's mean stiffnesses and
-group damping (:func:`pipeline.model.stored_drive_train`) and its modes are computed here up to
+The drive train is read from the model stage's file alone (:func:`pipeline.model.
+stored_drive_train`, group damping included, checked against the stored matrices) and its
+modes are computed here up to
 ``modal.max_frequency`` (default: 2 × ``solver.harmonics`` × the highest mesh frequency of
 the block, the rule of the research notes §2.3, with the static residual correction); the
 fluctuations k_m and the loaded STE δ_s,m are
@@ -131,10 +132,11 @@ def revolution_lines(orders: np.ndarray, lines: np.ndarray, teeth: int,
     return out, periods
 
 
-def mesh_lines(model_ds: xr.Dataset, model, matrices, mesh_config: dict) -> list:
+def mesh_lines(model_ds: xr.Dataset, model, matrices, clocking_deg: dict) -> list:
     """:class:`~pipeline.dynamics.model.MeshExcitation` of every mesh row from the model
     file's lines of each mesh (:func:`revolution_lines`; shaft orders of the pinion's shaft),
-    clocked by ``meshes.<name>.clocking_deg`` (:func:`pipeline.dynamics.model.clocked`), with
+    clocked by ``clocking_deg`` {mesh: deg} (``meshes.<name>.clocking_deg``,
+    :func:`pipeline.dynamics.model.clocked`), with
     the mesh damping c_m; a mesh distributed over the face width (``meshes.<name>.slices``)
     then shares them out to its slice rows (:func:`pipeline.dynamics.model.distribute`)."""
 
@@ -160,7 +162,7 @@ def mesh_lines(model_ds: xr.Dataset, model, matrices, mesh_config: dict) -> list
         me = MeshExcitation(vectors[first[i]].toarray().ravel(), k_lines, s_lines,
                             float(model_ds["normal_load"].values[i]), name,
                             mesh_periods=periods, shaft=shaft, damping=model.meshes[i].damping)
-        angle = float(mesh_config.get(name, {}).get("clocking_deg", 0.0))
+        angle = float(clocking_deg.get(name, 0.0))
         meshes.append(clocked(me, np.radians(angle), int(teeth[i])) if angle else me)
         if "mesh_face_resolved" in model_ds and model_ds["mesh_face_resolved"].values[i]:
             contact[i] = _contact_lines(model_ds, np.flatnonzero(owner == i), me,
@@ -202,12 +204,12 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
 
     started = time.perf_counter()
     names = model_ds["mesh"].values.tolist()
-    built = stored_drive_train(piece["case_config"], model_ds, piece.get("case"))
+    built = stored_drive_train(model_ds)
     model = built.model
     matrices = assembly.assemble(model)  # the model file's physical damping
     if [m.name for m in model.meshes] != names:
         raise RuntimeError("mesh order of the rebuilt model differs from the model file")
-    meshes = mesh_lines(model_ds, model, matrices, piece["case_config"].get("meshes", {}))
+    meshes = mesh_lines(model_ds, model, matrices, piece.get("clocking_deg", {}))
     block = speed_block(piece["block"])
     speeds = np.asarray(block.speeds_rpm)
     ratio = dict(zip(model_ds["shaft"].values.tolist(),
@@ -227,7 +229,7 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
                OutputOperator("bearings_elastic", bk, None, unit="N or N*m")]
     basis_matrix = static.rigid_modes(matrices.stiffness, expected=None, model=model)
     load, _ = static.balanced_torque_load(model, basis_matrix, built.input_node,
-                                          built.input_torque(piece["input_torque"]),
+                                          built.input_torque(float(model_ds["input_torque"])),
                                           built.output_node)
     solver = piece["solver"]
     harmonics = solver["harmonics"]

@@ -67,10 +67,10 @@ def _piece(case, reduction, max_frequency=None):
 def _solve(piece, model_ds, basis_hook=None):
     """The response stage's system (pipeline.response.compute_response) solved with every DoF
     as an extra output. Returns (response, drive train, matrices, shaft speeds, static load)."""
-    built = stored_drive_train(piece["case_config"], model_ds, piece["case"])
+    built = stored_drive_train(model_ds)
     model = built.model
     matrices = assembly.assemble(model)
-    meshes = mesh_lines(model_ds, model, matrices, piece["case_config"].get("meshes", {}))
+    meshes = mesh_lines(model_ds, model, matrices, piece["clocking_deg"])
     speeds = np.asarray(SPEEDS)
     ratio = dict(zip(model_ds["shaft"].values.tolist(),
                      model_ds["shaft_speed_ratio"].values.tolist(), strict=True))
@@ -83,7 +83,7 @@ def _solve(piece, model_ds, basis_hook=None):
                displacement_output("q", np.arange(model.n_dof), model.n_dof)]
     rigid = static.rigid_modes(matrices.stiffness, expected=None, model=model)
     load, _ = static.balanced_torque_load(model, rigid, built.input_node,
-                                          built.input_torque(piece["input_torque"]),
+                                          built.input_torque(float(model_ds["input_torque"])),
                                           built.output_node)
     harmonics = piece["solver"]["harmonics"]
     top = piece["modal"].get("max_frequency") or 2.0 * harmonics * fe.max()
@@ -175,7 +175,6 @@ def test_modal_damping_on_the_supported_modes_breaks_the_balance(study):
                                    + np.diag(2.0 * 0.02 * basis.omega))
 
     piece = _piece(case, "modal", 1e9)
-    piece["case_config"] = {**piece["case_config"], "damping": config["damping"]}
     rel, share = _imbalance(*_solve(piece, undamped, basis_hook=old))
     assert rel[share >= FLOOR][:, 0].max() > 1e-2
     # without it, the same model balances (the control is about the damping only)
@@ -210,7 +209,8 @@ def test_the_stage_writes_both_bearing_load_forms_of_this_system(study, solved, 
 
 def test_model_file_carries_the_fitted_group_damping(study):
     """The model file: β_g, α_s ≥ 0 per group, the fit's ratios and spread, no ground leak;
-    its damping matrix is the rebuilt one (pipeline.damping.apply_stored checks it)."""
+    its damping matrix is that of the stored model (pipeline.model.stored_drive_train
+    checks it and refuses a file whose matrix was altered)."""
     case, _, model_ds = study
     assert model_ds.attrs["damping_ground_leak"] < 1e-12
     assert model_ds.attrs["damping_fit_target"] == 0.02
@@ -221,11 +221,10 @@ def test_model_file_carries_the_fitted_group_damping(study):
     kinds = model_ds["damping_group_kind"].values
     assert np.all(model_ds["damping_mass_coefficient"].values[kinds != "shaft"] == 0)
     broken = model_ds.copy()
-    broken["damping_stiffness_coefficient"] = broken["damping_stiffness_coefficient"] * 2.0
-    with pytest.raises(RuntimeError, match="rerun the model stage"):
-        stored_drive_train(case.config, broken, case.name)
-    assert sp.issparse(assembly.assemble(stored_drive_train(case.config, model_ds)
-                                         .model).damping)
+    broken["damping_value"] = broken["damping_value"] * 1.001
+    with pytest.raises(RuntimeError, match="damping matrix.*rerun the model stage"):
+        stored_drive_train(broken)
+    assert sp.issparse(assembly.assemble(stored_drive_train(model_ds).model).damping)
 
 
 def test_rayleigh_mass_is_refused(study):

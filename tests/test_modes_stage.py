@@ -95,11 +95,10 @@ def test_campbell_tracks_have_their_own_dimension(modes, optimal):
         track = int(ds["critical_track"][i])
         assert int(ds["critical_mode"][i]) in modes_of[:, track]
     # the damping comes from the model file: the model stage rebuilt with the strong damping
-    config = {**piece["case_config"], "damping": {**piece["case_config"]["damping"],
-                                                  "rayleigh_stiffness": 2e-5}}
-    damped_model = compute_model(config, optimal[1], 955.0, "optimal",
-                                 piece.get("damping_band"))
+    case = optimal[0]
+    config = {**case.config, "damping": {**case.config["damping"], "rayleigh_stiffness": 2e-5}}
+    damped_model = compute_model(config, optimal[1], 955.0, "optimal")
     assert np.all(damped_model["damping_stiffness_coefficient"].values >= 2e-5)
-    again = compute_modes({**piece, "case_config": config}, damped_model)
+    again = compute_modes(piece, damped_model)
     assert again.sizes["track"] <= again.sizes["mode"]
     assert np.all(np.isfinite(again["natural_frequency"].isel(speed=0).values))

@@ -97,6 +97,18 @@ def test_speed_change_reruns_only_the_response(copy_of_run):
     assert stages == {"response", "modes", "spectra", "export", "report"}
 
 
+def test_clocking_edit_reruns_neither_model_nor_modes(copy_of_run):
+    """Kind: invariant of the data flow (issue #12 item 1). A mesh clocking angle changes no
+    matrix: the modes and response stages read the model from the model file alone, so the
+    edit plans the response and what follows it, never ste, stiffness, model or modes."""
+    study = yaml.safe_load((copy_of_run / "study.yaml").read_text())
+    study["meshes"]["spur"]["clocking_deg"] = 3.0
+    write_yaml(study, copy_of_run / "study.yaml")
+    stages = {path.split("/")[1] if "/report/" in path else path.split("/")[2]
+              for path in planned(copy_of_run)}
+    assert stages == {"response", "spectra", "export", "report"}
+
+
 def test_logs_are_written(small_run):
     logs = list((small_run / "results").glob("*/logs/ste/*/*.log"))
     assert logs and "wrote" in logs[0].read_text()
