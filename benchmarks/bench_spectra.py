@@ -20,7 +20,7 @@ from pipeline.spectra import compute_spectra
 
 
 def response(n_speed: int = 60, harmonics: int = 4, n_bearing: int = 6) -> xr.Dataset:
-    """Synthetic response-stage dataset (design.md §4 form)."""
+    """Synthetic response-stage dataset (docs/conventions.md §5 form)."""
     rng = np.random.default_rng(0)
     ratio = 61 / 23
     pts = np.array([k for k in itertools.product(range(-harmonics, harmonics + 1), repeat=2)

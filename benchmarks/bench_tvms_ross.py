@@ -15,7 +15,7 @@ theme sets, hence the pin.) The script puts this checkout on ``sys.path``, so th
 run from source with the venv's numpy/scipy. Without ross (e.g. ``run_all.py``) it prints the
 project's side only.
 
-Pairs (gear-ste-notes §2.1 cases B–E), E = 206.8 GPa, ν = 0.3 on both gears, α_n = 20°, ISO 53
+Pairs (docs/validation.md §5 cases B–E), E = 206.8 GPa, ν = 0.3 on both gears, α_n = 20°, ISO 53
 rack h_aP* = 1, h_fP* = 1.25, ρ_fP* = 0.25/(1 − sin 20°) (ROSS's tip radius; the project's
 default 0.38 changes the stiffness by < 1e-4), bores as in tests/gears/test_stiffness_references.py
 (case B: r_int = 9.76 mm; others r_int = r_f/2, h_f = 2), 10 N·m on the pinion.

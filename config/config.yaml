@@ -1,5 +1,5 @@
 # Default study: the input stage of a medium-helicopter main gearbox (MGB), after section 5 of
-# Study and simulation of helicopter gearboxes noise (paper in shared/reference): 3 shafts,
+# Study and simulation of helicopter gearboxes noise (docs/README.md §1): 3 shafts,
 # 8 bearings (B1–B8), one spur pair and one spiral-bevel pair. Rationale and sources of the
 # numbers: config/README.md, section "The default study".
 #

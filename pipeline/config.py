@@ -865,7 +865,7 @@ def shaft_spin_senses(cfg: Mapping, case: str | None = None) -> dict[str, int]:
     ω₁ − ω₂ lies along it, between the apex-to-gear directions u₁, u₂; with ωᵢ = Ωᵢ uᵢ that
     needs Ω₁ and Ω₂ of opposite signs about the uᵢ: sense₂ = −sense₁ sign(a₁·u₁) sign(a₂·u₂).
     (The model stage gets the same signs from the mesh vectors, ``BuiltModel.drive_sense``;
-    the two derivations are compared in tests/test_spin_senses.py.)
+    the two derivations are compared in tests/test_face_stage.py.)
     """
     op = cfg["operating"]
     senses = {op["input"]["shaft"]: 1 if op.get("rotation", "positive") == "positive" else -1}

@@ -1,7 +1,7 @@
 """Line spectra of angle-periodic signals (one-sided complex peak amplitudes).
 
-Convention (design.md §4): a signal x sampled at N equally spaced pinion angles over a span of
-P mesh periods (end point excluded) is written
+Convention (docs/conventions.md §2): a signal x sampled at N equally spaced pinion angles over a
+span of P mesh periods (end point excluded) is written
 
     x(θ₁) = Re Σ_{n ≥ 0} X_n exp(i n z₁ θ₁ / P),      order_n = n / P  (mesh orders),
 

@@ -9,7 +9,7 @@ stiffnesses k̄ of the ``stiffness`` stage at this torque. The stage then
   (bearing and mesh damping c_m = 2ζ_m √(k̄ m_eq), ``damping.rayleigh_stiffness`` and the
   internal group damping fitted to ``damping.modal_ratio``: :mod:`pipeline.damping`; nothing
   acts on an inertial ground) and the gyroscopic matrices G_s per unit speed of each shaft
-  (design.md §5);
+  (docs/equations.md §3, §4);
 - finds the rigid kinematic mode (all shafts turning together through the meshes) as the
   null space of K̄ and reports any other zero-energy motion as a singular support;
 - solves the static problem K̄ q = F under the input torque balanced by the output reaction,
@@ -25,7 +25,7 @@ stiffnesses k̄ of the ``stiffness`` stage at this torque. The stage then
   static loads and each mesh's load centroid, and slices whose static load is negative
   (opened contact: the linear element is not valid there) are counted in
   ``mesh_open_slices`` and logged as a warning;
-- writes everything the modes and response stages need (design.md §4) to
+- writes everything the modes and response stages need (docs/architecture.md §1) to
   ``results/{case}/model/T{torque}.nc``.
 
 Gear bodies are rigid disks from the gear geometry unless mass and inertias are given: an

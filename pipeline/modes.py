@@ -9,7 +9,7 @@ modal core (:mod:`pipeline.modal`) gives
   highest mesh harmonic ``solver.harmonics`` · fe of the sweep, so that the response stage
   truncates with a known error) or ``modal.num_modes``, mass-normalised, with the rigid
   kinematic mode set apart;
-- per mode: the mesh strain-energy ratio ρ_j,m (design.md §5.4), strain-energy fractions of
+- per mode: the mesh strain-energy ratio ρ_j,m (docs/modes.md §2), strain-energy fractions of
   each shaft, bearing and mesh, kinetic-energy fractions, a label and the modal bearing loads;
 - the Campbell diagram over ``modal.campbell_speeds_rpm`` (complex modes with gyroscopic
   terms at each shaft's own speed and the damping of the model), tracked by MAC, with whirl;

@@ -1,7 +1,7 @@
 """Registry of result names: the units and long name of every variable the stages write.
 
-The names follow design.md §4. :func:`pipeline.io.write_dataset` refuses a registered variable
-whose units differ from the registry, and any variable or coordinate without units; the
+The names follow docs/conventions.md §5. :func:`pipeline.io.write_dataset` refuses a registered
+variable whose units differ from the registry, and any variable or coordinate without units; the
 tests open every file a run produced and check it against this table. ``config/README.md``
 lists the main ones.
 
@@ -92,7 +92,7 @@ RESULTS: dict[str, ResultName] = {
                                  "(slice form of eq. 5: its load increment over the STE's)"),
     "face_position": ResultName("m", "face position of the thin slice centre from mid face, "
                                 "along the driver axis vector"),
-    # --- later stages (design.md §4) ---------------------------------------------------
+    # --- later stages (docs/conventions.md §5) -----------------------------------------
     "natural_frequency": ResultName("Hz", "natural frequency"),
     "damping_ratio": ResultName("1", "modal damping ratio"),
     "mesh_energy_ratio": ResultName("1", "mesh strain-energy ratio of the mode"),

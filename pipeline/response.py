@@ -1,7 +1,7 @@
 """Stage ``response``: steady-state dynamic response and bearing loads over a speed block.
 
 For one case, one torque and one speed block, equation (10) of the paper in the form of
-design.md §5.2,
+docs/equations.md §1,
 
     M q̈ + C(Ω) q̇ + (K̄ + Σ_m δk_m(t) D_mᵀ D_m) q = F + Σ_m k_m(t) δ_s,m(t) D_mᵀ,
 
@@ -21,7 +21,7 @@ is solved for its periodic steady state at every speed of the block by the solve
 The drive train is rebuilt from the configuration with the model stage's mean stiffnesses and
 group damping (:func:`pipeline.model.stored_drive_train`) and its modes are computed here up to
 ``modal.max_frequency`` (default: 2 × ``solver.harmonics`` × the highest mesh frequency of
-the block, the rule of the research notes §2.3, with the static residual correction); the
+the block, the rule of docs/solvers.md §3, with the static residual correction); the
 fluctuations k_m and the loaded STE δ_s,m are
 the stiffness stage's Fourier lines stored in the model file, each pinion clocked by
 ``meshes.<name>.clocking_deg`` (mesh phasing). Damping: the physical damping
@@ -29,7 +29,7 @@ matrix of the model stage (bearings, meshes, and the internal group damping that
 ``damping.rayleigh_stiffness`` and ``damping.modal_ratio``, :mod:`pipeline.damping`), the same
 for both reductions (the modal one projects it); nothing acts on an inertial ground, so the
 bearing loads balance the inertia of the train. Bearing loads are written in both forms of
-design.md §5: ``bearing_load`` = K_B q + C_B q̇ (the total load on the housing) and
+docs/equations.md §6: ``bearing_load`` = K_B q + C_B q̇ (the total load on the housing) and
 ``bearing_load_elastic`` = K_B q. Gyroscopic terms act at each shaft's own speed. The
 static load F (input torque and output reaction) gives the mean (0 Hz) bearing loads.
 Parametrically unstable speeds are flagged (``stable`` = 0, amplitudes NaN), never
@@ -233,7 +233,7 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
     harmonics = solver["harmonics"]
     max_frequency = piece["modal"].get("max_frequency")
     if max_frequency is None:
-        max_frequency = 2.0 * harmonics * fe.max()  # notes §2.3: 1.5–2 × the top line
+        max_frequency = 2.0 * harmonics * fe.max()  # docs/solvers.md §3: 1.5–2 × the top line
     method = solver["method"]
     reduction = solver.get("reduction", "modal")
     # modes of the mean system with the projected physical damping (the model file's C)
@@ -322,7 +322,7 @@ def contact_check(resp, names, block: str):
 
 
 def response_dataset(resp, speeds, model, names, contact) -> xr.Dataset:
-    """The stage result in the layout of design.md §4 (``contact``: the
+    """The stage result in the layout of docs/conventions.md §5 (``contact``: the
     :class:`pipeline.dynamics.contact.ContactCheck` of the mesh forces)."""
     n_speed, n_line = resp.frequencies.shape
     n_bearing = len(model.bearings)

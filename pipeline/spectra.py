@@ -1,7 +1,7 @@
 """Line spectra of the response stage: merged lines, levels, order labels, time histories.
 
-Input (one case, torque and speed block, design.md §4): coordinates ``speed`` [rpm], ``line``,
-``mesh``, ``bearing``, ``component`` (Fx Fy Fz Mx My Mz, housing frame); variables
+Input (one case, torque and speed block, docs/conventions.md §5): coordinates ``speed`` [rpm],
+``line``, ``mesh``, ``bearing``, ``component`` (Fx Fy Fz Mx My Mz, housing frame); variables
 ``frequency`` (speed, line) [Hz], ``mesh_order`` (line, mesh) [1], optionally
 ``shaft_order`` (line, shaft) [1] (sidebands), ``mesh_frequency`` (speed, mesh) [Hz],
 the complex one-sided peak amplitudes ``bearing_load`` (speed, bearing, component, line)
@@ -354,7 +354,7 @@ def compute_spectra(
 
     Parameters
     ----------
-    response : response-stage dataset (design.md §4)
+    response : response-stage dataset (docs/conventions.md §5)
     rtol : relative tolerance of coincident line frequencies and of commensurability
     n_dominant : number of dominant lines per bearing/component (and per mesh)
     samples_per_cycle, max_samples : sampling of the reconstructed time histories

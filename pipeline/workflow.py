@@ -3,7 +3,7 @@
 The ``Snakefile`` and ``rules/*.smk`` hold no logic: every value they need comes from one
 function here, so that the path pattern and the config slices live in one tested place.
 
-Result paths (design.md §4), with the wildcards ``{case}``, ``{mesh}``, ``{torque}`` (the
+Result paths (docs/conventions.md §5), with the wildcards ``{case}``, ``{mesh}``, ``{torque}`` (the
 input torque label, :func:`pipeline.config.format_torque`) and ``{block}`` (a speed block)::
 
     results/{case}/ste/{mesh}/T{torque}.nc

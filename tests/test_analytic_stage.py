@@ -78,8 +78,8 @@ def test_pitch_error_gives_shaft_order_harmonics(study):
 
 
 def test_iso_stiffness_is_reported_beside_the_analytic_value(designed):
-    """ISO 6336-1 gives the order of magnitude (design.md §6): the analytic mean stiffness of
-    the spur pair lies within 0.5–1.2 × c_γα b, and both ISO values are in the file with
+    """ISO 6336-1 gives the order of magnitude (docs/validation.md §5): the analytic mean stiffness
+    of the spur pair lies within 0.5–1.2 × c_γα b, and both ISO values are in the file with
     c′ b < c_γα b (ε_α > 1)."""
     ste, _ = designed["spur"]
     result = compute_stiffness(ste)

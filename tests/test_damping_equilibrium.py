@@ -185,8 +185,9 @@ def test_modal_damping_on_the_supported_modes_breaks_the_balance(study):
 
 @pytest.mark.parametrize("reduction", ["direct", "modal"])
 def test_the_stage_writes_both_bearing_load_forms_of_this_system(study, solved, reduction):
-    """The response stage solves this very system (1e-9) and writes both forms of design.md §5:
-    bearing_load = K_B X + iω C_B X and bearing_load_elastic = K_B X (independently from X)."""
+    """The response stage solves this very system (1e-9) and writes both forms of
+    docs/equations.md §6: bearing_load = K_B X + iω C_B X and bearing_load_elastic = K_B X
+    (independently from X)."""
     case, _, model_ds = study
     ds = compute_response(_piece(case, reduction), model_ds)
     resp, model, *_ = solved[reduction]

@@ -89,7 +89,7 @@ def test_model_file_rows_loads_and_centroid(runs):
 
 
 def test_response_quasi_static_limit_and_moment_line(runs):
-    """Kind: invariant (design.md §5.2) and comparison with the point element. At 0.05 rpm the
+    """Kind: invariant (docs/equations.md §2) and comparison with the point element. At 0.05 rpm the
     stiffness-weighted DTE of the 5-slice meshes reproduces the loaded STE lines (1e-6) and the
     total mesh forces have the point element's mean; at 3000 rpm the misaligned spur mesh
     changes the moment lines of its bearing B4 at its mesh order by more than 1 % relative
@@ -137,7 +137,7 @@ def test_misalignment_key_is_checked():
 
 
 def test_modes_stage_sums_the_slice_energies(runs):
-    """Kind: invariant (strain energy is additive over the slices, design.md §5.4). With 5
+    """Kind: invariant (strain energy is additive over the slices, docs/modes.md §2). With 5
     slices per mesh the modes stage reports one energy ratio per mesh, ρ_j,m = Σ_s ρ_j,s, and
     the exact sum over all modes Σ_j ρ_j,m = Σ_s k̄_s D_s K̄⁺ D_sᵀ stays within 10 % of the point
     element's for the spur mesh (only the tilt stiffness is added); every mesh keeps a

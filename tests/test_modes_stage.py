@@ -45,7 +45,7 @@ def test_modes_cover_the_default_frequency_limit(modes):
 
 
 def test_mesh_energy_ratios_nearly_sum_to_one(modes):
-    """Identity (design.md §5.4): Σ_j ρ_j,m = k̄ D K̄⁺ Dᵀ = 1 for a train free in torsion; the
+    """Identity (docs/modes.md §2): Σ_j ρ_j,m = k̄ D K̄⁺ Dᵀ = 1 for a train free in torsion; the
     kept modes (up to the limit) carry all but a small residual (< 1e-2)."""
     _, ds, _ = modes
     sums = ds["mesh_ratio_sum"].values

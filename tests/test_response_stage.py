@@ -44,7 +44,7 @@ def _line(ds, orders, shaft_orders=None):
 
 
 def test_quasi_static_limit(study):
-    """Invariant (design.md §5.2): as speed → 0, D q reproduces the loaded STE lines of the
+    """Invariant (docs/equations.md §2): as speed → 0, D q reproduces the loaded STE lines of the
     stiffness stage and the 0 Hz bearing loads the model stage's static loads (1e-6)."""
     case = study.case("designed")
     stiffness, model = _model(case, "955")
@@ -203,7 +203,7 @@ def test_resonance_peak_sits_at_the_top_critical_speed(study):
     bearing load (within 1.5 %: the
     Campbell crossing is that of the mean system, and the stiffness fluctuation and damping
     shift the forced peak slightly; measured 0.9 % below), and the peak DTE/STE is of the order
-    of ρ/(2ζ) (design.md §5.4; factor 2)."""
+    of ρ/(2ζ) (docs/modes.md §2; factor 2)."""
     from pipeline.modes import compute_modes
 
     case = study.case("optimal")

@@ -1,4 +1,5 @@
-"""The synthetic STE chain: ste → stiffness recovers the input stiffness (design.md §5.2)."""
+"""The synthetic STE chain: ste → stiffness recovers the input stiffness
+(docs/excitation.md §3.1)."""
 
 from __future__ import annotations
 

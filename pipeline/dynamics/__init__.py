@@ -1,4 +1,4 @@
-"""Dynamic response of the geared drive train (design.md §5.2–5.4, gear-dynamics notes §2).
+"""Dynamic response of the geared drive train (docs/equations.md §1, docs/solvers.md §2).
 
 Modules
 -------

@@ -1,9 +1,9 @@
-"""Harmonic balance reduced to the mesh deflections (default solver, notes §2.4).
+"""Harmonic balance reduced to the mesh deflections (default solver, docs/solvers.md §2).
 
 With two-sided lattice coefficients q(t) = Σ_k X_k e^{i ω_k t},
 ω_k = 2π (Σ_m k_m fe_m + Σ_s j_s f_s) (mesh orders k_m, shaft orders j_s of the shafts whose
 rotation orders appear in an excitation, :mod:`pipeline.dynamics.lattice`), the balance of
-design.md §5.2 reads
+the equation of docs/equations.md §1 reads
 
     Z(ω_k) X_k + Σ_m D_mᵀ Σ_o g_{m,o} y_m(k − o) = Σ_m e_m(k) D_mᵀ ,  y_m(k) = D_m X_k,
 
@@ -31,8 +31,8 @@ K̄⁺Dᵀ − Σ_kept φ_j b_jᵀ/ω_j²) or from sparse direct solves of Z(ω)
 strong gyroscopic coupling). At ω = 0 (the mean, and commensurate lattice points summing to
 0 Hz) Z is singular because of the rigid kinematic mode; K̄⁺ (M-orthogonal to it) is used.
 
-Convergence controls (defaults): ``harmonics`` N = 6 per mesh (notes §2.4: N = 6 matches N = 14
-to 6–7 digits with 3 stiffness/STE lines); the box lattice |k_m| ≤ N; the modal basis as built
+Convergence controls (defaults): ``harmonics`` N = 6 per mesh (docs/solvers.md §2.3: N = 6 matches
+14 to 6–7 digits with 3 stiffness/STE lines); the box lattice |k_m| ≤ N; the modal basis as built
 by :func:`pipeline.dynamics.model.modal_basis` (all modes, residual correction on). Lines of the
 excitation above N are truncated. Check with
 :func:`pipeline.dynamics.convergence.check_convergence`.
@@ -83,7 +83,7 @@ class SolverTrouble(RuntimeError):
 
 @dataclass(frozen=True, eq=False)
 class Response:
-    """Steady-state periodic response as line spectra (design.md §4 convention).
+    """Steady-state periodic response as line spectra (docs/conventions.md §2).
 
     x(t) = Re Σ_l X_l e^{i 2π f_l t}, one-sided complex peak amplitudes, 0 Hz line = mean,
     t = 0 at pinion angle 0.
@@ -232,7 +232,7 @@ def reduced_problem(meshes: Sequence[MeshExcitation], ratios: np.ndarray,
                     harmonics: int, shaft_harmonics: int | None = None,
                     prune: bool = True,
                     dimensions: Sequence[int] | None = None) -> ReducedProblem:
-    """Build T, f and s of the reduced balance (notes §2.4) for mesh frequency ratios
+    """Build T, f and s of the reduced balance (docs/solvers.md §2) for mesh frequency ratios
     ``ratios`` = fe_m/fe_0 [1] (one per mesh dimension), N = ``harmonics`` and
     J = ``shaft_harmonics`` (shaft orders kept; None: all the excitation carries within
     |n| ≤ N, 0: none).
@@ -344,7 +344,7 @@ def _modal_dense_transfer(lam: np.ndarray, cm: np.ndarray, b: np.ndarray,
     """Q(ω) = (Λ − ω²I + iωC_m)⁻¹ b for many ω (n,) [rad/s] → (n, m, M).
 
     Complex modes of the first-order form A = [[0, I], [−Λ, −C_m]] (one eigendecomposition per
-    speed; notes §2.3 options a/b): (iωI − A)⁻¹ = V diag(1/(iω − λ)) V⁻¹, so
+    speed; docs/solvers.md §3): (iωI − A)⁻¹ = V diag(1/(iω − λ)) V⁻¹, so
     Q = V_top diag(1/(iω − λ)) (V⁻¹)_{:, m:} b. Used beyond 40 distinct |ω| (below, batched
     dense m × m solves are cheaper); checked against one dense solve at the largest |ω|; if the
     eigenvectors are too ill-conditioned (near-defective crossing, relative error > 1e-8) the
@@ -814,7 +814,7 @@ def solve_harmonic_balance(
     on_unstable: str = "nan",
     shaft_harmonics: int | None = None,
 ) -> Response:
-    """Steady-state periodic response by the reduced harmonic balance (notes §2.4).
+    """Steady-state periodic response by the reduced harmonic balance (docs/solvers.md §2).
 
     Parameters
     ----------
@@ -830,7 +830,7 @@ def solve_harmonic_balance(
     method : "modal" (default) or "direct" (sparse solves of Z(ω), physical C(Ω))
     shaft_speeds : Ω_s [rad/s] per shaft name, each (n_speed,), for the gyroscopic terms
     static_load : applied load F (n_dof,) [N, N·m]; adds Δ = K̄⁺(F − Σ W_m D_mᵀ) to the 0 Hz
-        line of the outputs (design.md §5.2; the mean bearing loads then balance F)
+        line of the outputs (docs/equations.md §2; the mean bearing loads then balance F)
     stability : "monodromy" (default: Magnus Floquet monodromy of the reduced modal system at
         every speed, :func:`pipeline.dynamics.stability.check_stability`), "screen"
         (first-order screen, DOP853 Floquet at flagged speeds; misses higher-order tongues),

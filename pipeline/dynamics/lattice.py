@@ -1,4 +1,4 @@
-"""Frequency lattice of the multi-mesh harmonic balance (notes §2.4, hyper-time form).
+"""Frequency lattice of the multi-mesh harmonic balance (docs/solvers.md §2.1, hyper-time form).
 
 Mesh m excites at the orders n·fe_m; pitch errors, runout and eccentricity add lines at the
 rotation orders j·f_s of a shaft s (sidebands n·fe_m + j·f_s, fe_m = z_m f_s for the pinion

@@ -1,7 +1,7 @@
 """Inputs shared by every dynamic-response solver: the linear system, the mesh excitations,
 the output operators and the modal basis of the mean system.
 
-Equation (design.md §5.2, notes §1.6)::
+Equation (docs/equations.md §1, §2)::
 
     M q̈ + C(Ω) q̇ + (K̄ + Σ_m δk_m(t) D_mᵀ D_m) q = Σ_m k_m(t) δ_s,m(t) D_mᵀ
 
@@ -15,10 +15,10 @@ t = 0 at pinion angle 0.
 Conventions
 -----------
 * Line amplitudes are one-sided complex peak amplitudes: x(t) = Re Σ_l X_l e^{i 2π f_l t},
-  f_l ≥ 0, the 0 Hz line being the mean (design.md §4).
+  f_l ≥ 0, the 0 Hz line being the mean (docs/conventions.md §2).
 * The rigid kinematic mode(s) (null space of K̄) are removed by projection: every response is
   M-orthogonal to them (the mean spin of the train is zero), never by a ground spring
-  (design.md §5.2).
+  (docs/frames.md §5, docs/equations.md §2).
 """
 
 from __future__ import annotations
@@ -85,7 +85,7 @@ def linear_system(mass, stiffness, damping=None, mesh_vectors=None, mesh_stiffne
 
 @dataclass(frozen=True, eq=False)
 class MeshExcitation:
-    """Excitation of one mesh (design.md §5.2).
+    """Excitation of one mesh (docs/equations.md §1, docs/excitation.md §4).
 
     vector : D_m (n_dof,) [1, m] (the system's mesh-vector row)
     stiffness_lines : K_{m,n}, n = 0…N_k, one-sided complex peak lines of the tangent mesh
@@ -374,7 +374,7 @@ def bearing_output(name: str, dofs: Sequence[int], stiffness: np.ndarray, n_dof:
                    damping: np.ndarray | None = None, transform: np.ndarray | None = None,
                    labels: Sequence[str] = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
                    ) -> OutputOperator:
-    """Bearing load F_B = K_B T q_B + C_B T q̇_B [N, N·m] (design.md §5, eq. 11).
+    """Bearing load F_B = K_B T q_B + C_B T q̇_B [N, N·m] (docs/equations.md §6, eq. 11).
 
     dofs : the DoFs q_B the bearing connects (6 to ground; 12 between two nodes)
     stiffness : K_B (6 × 6) in the housing frame [N/m, N·m/rad, …]
@@ -435,7 +435,7 @@ def static_pinv(system, rhs: np.ndarray, rigid: np.ndarray | None = None) -> np.
 
 @dataclass(frozen=True, eq=False)
 class ModalBasis:
-    """Modal basis of the mean system K̄, M (rigid modes removed), notes §2.3.
+    """Modal basis of the mean system K̄, M (rigid modes removed), docs/solvers.md §3.
 
     shapes : Φ (n_dof × m), mass-normalised (Φᵀ M Φ = I) [1/√kg …]
     frequencies : f_j (m,) [Hz], elastic modes only
@@ -473,17 +473,17 @@ class ModalBasis:
 def modal_basis(system, n_modes: int | None = None, max_frequency: float | None = None,
                 damping_ratio: float | np.ndarray | None = None, residual: bool = True,
                 dense_limit: int = 3000) -> ModalBasis:
-    """Modes of the mean system (K̄, M) with the static residual correction (notes §2.3).
+    """Modes of the mean system (K̄, M) with the static residual correction (docs/solvers.md §3).
 
     Parameters
     ----------
     system : :class:`LinearSystem` or :class:`pipeline.fem.SystemMatrices`
     n_modes : elastic modes kept (lowest first); None: all below ``max_frequency``
     max_frequency : keep modes with f_j ≤ this [Hz]; None with ``n_modes`` None keeps all modes.
-        Rule (notes §2.3): ≥ 1.5–2 × (highest harmonic × fe_max), with the residual correction
-    damping_ratio : modal ratio ζ (scalar or per kept mode) [1]; None projects ``system.damping``
-        (diagonal when its off-diagonal part is below 1e-8 of the diagonal, else kept dense)
-    residual : add the static residual flexibility of the truncated modes at the meshes
+        Rule (docs/solvers.md §3): ≥ 1.5–2 × (highest harmonic × fe_max), with the residual
+    correction damping_ratio : modal ratio ζ (scalar or per kept mode) [1]; None projects
+        ``system.damping`` (diagonal when its off-diagonal part is below 1e-8 of the diagonal, else
+    kept dense) residual : add the static residual flexibility of the truncated modes at the meshes
     dense_limit : dense generalised eigensolver up to this size, sparse shift-invert above
 
     Raises

@@ -1,6 +1,6 @@
 """Parametric stability at every speed: Floquet monodromy of the reduced modal system.
 
-The free vibrations of the linear time-periodic mesh system (design.md §5.2 with F = 0) in the
+The free vibrations of the linear time-periodic mesh system (docs/equations.md §1 with F = 0) in the
 modes of the mean system kept for stability, η (m,),
 
     η̈ + C_m(Ω) η̇ + (Λ + b E(t) bᵀ) η = 0,   C_m(Ω) = Φᵀ C Φ + Σ_s Ω_s Φᵀ G_s Φ,
@@ -43,10 +43,10 @@ against DOP853 (tests): fourth order, 7e-6 in max|μ| at 32 steps per fastest-me
 strongly unstable speed, 4e-9 on the 60-DoF benchmark with 3 steps per harmonic.
 
 Modes kept (:func:`stability_modes`): a first-order tongue of modes i, j at h·fe ≈ f_i + f_j
-needs ε_h √(ρ_i ρ_j)/4 > √(ζ_i ζ_j) (ε_h = |K_h|/k̄, ρ the mesh strain-energy ratio; notes
-§2.6), i.e. s_i s_j > 1 with the strength s_j = ε ρ_j/(4 ζ_j), ε = Σ_h ε_h (the peak relative
-fluctuation, an upper bound for any harmonic); higher-order tongues need more. Mode j is kept
-when s_j s_max ≥ ``strength`` (default 0.1: a factor 10 below the threshold of a combination
+needs ε_h √(ρ_i ρ_j)/4 > √(ζ_i ζ_j) (ε_h = |K_h|/k̄, ρ the mesh strain-energy ratio;
+docs/solvers.md §6.1), i.e. s_i s_j > 1 with the strength s_j = ε ρ_j/(4 ζ_j), ε = Σ_h ε_h (the peak
+relative fluctuation, an upper bound for any harmonic); higher-order tongues need more. Mode j is
+kept when s_j s_max ≥ ``strength`` (default 0.1: a factor 10 below the threshold of a combination
 with the strongest mode), together with the modes coupled to a kept one by damping or
 gyroscopic terms at that speed comparable to their frequency spacing, |C_jk(Ω)| ≥
 0.2 |ω_j − ω_k| (the modal amplitude a coupling C_jk mixes into mode j is

@@ -1,4 +1,4 @@
-"""Reference solver: Newmark average acceleration with Woodbury mesh updates (notes §2.2).
+"""Reference solver: Newmark average acceleration with Woodbury mesh updates (docs/solvers.md §4).
 
 Average acceleration (β = 1/4, γ = 1/2, unconditionally stable, no numerical damping) on
 either the modal system (all or some modes of the mean system; ``space="modal"``) or the full
@@ -11,9 +11,9 @@ the Woodbury identity (Sherman–Morrison for one mesh):
 Start from the static solution of the mean system; discard a transient of
 ``transient_time_constants`` / (ζ ω) of the lowest mode carrying mesh energy (default 5,
 rounded up to whole common periods); then harmonics come from an exact number of common
-periods by a DFT on the absolute sample times t_n (this is the phase correction of the notes'
-§2.2 pitfall: samples start one Δt after a period boundary). Steps per period of the fastest
-mesh: ≥ 200 (default; notes §2.2: 200 steps give 0.03–0.1 % on harmonic 1 and 0.3–0.4 % on
+periods by a DFT on the absolute sample times t_n (this is the phase correction of
+docs/solvers.md §4: samples start one Δt after a period boundary). Steps per period of the fastest
+mesh: ≥ 200 (default; docs/solvers.md §4: 200 steps give 0.03–0.1 % on harmonic 1 and 0.3–0.4 % on
 harmonic 2). The modal path carries no residual correction: keep all modes (default) for a
 reference.
 """
@@ -53,7 +53,7 @@ BETA, GAMMA = 0.25, 0.5
 def transient_time(basis: ModalBasis, time_constants: float = 5.0,
                    rho_min: float = 1e-8) -> float:
     """Transient to discard [s]: time_constants / (ζ_j ω_j) of the lowest mode with mesh
-    strain-energy ratio ρ_j > ``rho_min`` (notes §2.2 rule ≳ 5/(ζ ω_min))."""
+    strain-energy ratio ρ_j > ``rho_min`` (docs/solvers.md §4 rule ≳ 5/(ζ ω_min))."""
     rho = basis.energy_ratio.max(axis=1) if basis.energy_ratio.size else np.zeros(0)
     zeta = basis.damping_ratios if basis.damping_matrix is None else (
         np.diag(basis.damping_matrix) / (2.0 * basis.omega))

@@ -1,4 +1,4 @@
-"""Spectral iterative method (Perret-Liaudet 1996, JSV 196(2), 165–177; notes §2.5).
+"""Spectral iterative method (Perret-Liaudet 1996, JSV 196(2), 165–177; docs/solvers.md §5).
 
 On the same reduced equations as the harmonic balance, (I + H T) y = H f, the Neumann (Born)
 series y⁽⁰⁾ = H f, y⁽ᵖ⁺¹⁾ = H f − H T y⁽ᵖ⁾ converges iff the spectral radius of H T is < 1. A

@@ -1,4 +1,4 @@
-"""Parametric instability of the linear time-periodic mesh system (design.md §5.3, notes §2.6).
+"""Parametric instability of the linear time-periodic mesh system (docs/solvers.md §6).
 
 * :func:`check_stability` (mode ``"monodromy"``, the default of every solver): Floquet
   monodromy of the reduced modal system at every speed (fourth-order Magnus, static residual,
@@ -9,7 +9,7 @@
 * :func:`stability_screen` — first-order screen on the modes of the mean system: with the
   modal stiffness fluctuation δk_h b_j² = ε_h ρ_j ω_j² (ε_h = |K_h|/k̄, ρ_j the mesh
   strain-energy ratio) the principal tongue near h·fe ≈ 2 f_j exists when ε_h ρ_j > 4ζ_j and
-  spans h·fe ∈ 2 f_j [1 ∓ √((ε_h ρ_j/4)² − ζ_j²)] (Mathieu first order, notes §3.1 B1). Sum
+  spans h·fe ∈ 2 f_j [1 ∓ √((ε_h ρ_j/4)² − ζ_j²)] (Mathieu first order, docs/validation.md §1). Sum
   combination tongues near h·fe ≈ f_i + f_j use the same formula with ρ → √(ρ_i ρ_j),
   ζ → √(ζ_i ζ_j) and 2 f_j → f_i + f_j (a heuristic generalisation, hence only a screen). The
   band is widened by ``margin``. Only first-order tongues: mode ``"screen"`` misses the

@@ -8,7 +8,7 @@ with h the harmonic order in mesh orders, a_h relative amplitudes and z₁ the d
 count, so that at constant speed z₁θ₁ = 2π fe t. A linear mesh (perfect gears, no
 modification) with that stiffness carries the normal load W with the loaded STE
 
-    δ_s(θ₁) = W / k(θ₁)                                                  (design.md §5.2)
+    δ_s(θ₁) = W / k(θ₁)                                          (docs/excitation.md §3.1)
 
 and, since dW/dδ_s = k(θ₁) at fixed θ₁, eq. 4–6 give back k(θ₁) exactly.
 """

@@ -5,8 +5,8 @@ fills a :class:`DriveTrain` directly or through :class:`DriveTrainBuilder`. All 
 SI and in the housing frame; node i owns the global DoFs 6i … 6i + 5 in the order
 u, v, w, θX, θY, θZ.
 
-Matrices (design.md §5, §5.3)
------------------------------
+Matrices (docs/equations.md §3, §4)
+-----------------------------------
 * M: shaft elements (consistent Timoshenko mass), disks, external polar inertias.
 * K: shaft elements, bearings and couplings, mean mesh stiffnesses k̄ DᵀD (a mesh distributed
   over the face width: Σ_s k̄ w_s D_sᵀ D_s, :mod:`pipeline.fem.distributed_mesh`).
@@ -849,7 +849,7 @@ def mesh_vectors(model: DriveTrain) -> sp.csr_matrix:
 
 
 def mesh_equivalent_mass(inertia_1, inertia_2, lever_1, lever_2) -> float:
-    """Torsional equivalent mass m_eq = I₁I₂ / (I₁ r₂² + I₂ r₁²) [kg] (notes §1.7).
+    """Torsional equivalent mass m_eq = I₁I₂ / (I₁ r₂² + I₂ r₁²) [kg] (docs/equations.md §4).
 
     inertia_i : polar inertias [kg·m²]; lever_i : torsional levers r_b (or rm for bevel) [m].
     """
@@ -857,7 +857,7 @@ def mesh_equivalent_mass(inertia_1, inertia_2, lever_1, lever_2) -> float:
 
 
 def mesh_damping(stiffness, damping_ratio, inertia_1, inertia_2, lever_1, lever_2) -> float:
-    """Mesh damping c_m = 2 ζ_m √(k̄ m_eq) [N·s/m] (design.md §5.3).
+    """Mesh damping c_m = 2 ζ_m √(k̄ m_eq) [N·s/m] (docs/equations.md §4).
 
     stiffness : k̄ [N/m]; damping_ratio : ζ_m [1]; inertias [kg·m²]; levers [m].
     """

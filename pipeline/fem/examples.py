@@ -1,7 +1,7 @@
 """Generated drive-train models for tests, benchmarks and other stages' regression checks.
 
-* :func:`two_shaft_helical` — the synthetic two-shaft helical pair of gear-dynamics-notes §3.1
-  B4 (shafts, bearings, gears, end inertias, mesh), here with Timoshenko shaft elements.
+* :func:`two_shaft_helical` — the synthetic two-shaft helical pair B4 of docs/validation.md
+  §3 (shafts, bearings, gears, end inertias, mesh), here with Timoshenko shaft elements.
 * :func:`gear_chain` — a chain of parallel shafts, each meshing with the next (any size; used
   for the ≥ 5,000-DoF assembly benchmark).
 
@@ -28,9 +28,9 @@ def two_shaft_helical(
     shear: bool = True,
     rotary_inertia: bool = True,
 ) -> tuple[DriveTrain, dict]:
-    """Notes §3.1 B4: L = 0.4 m shafts (d = 50 / 70 mm, steel), bearings at nodes 2 and 22
-    (k_r = 3e8 N/m, k_a = 1e8 N/m, tilt 1e4 N·m/rad, torsion free), gears at node 12 (pinion
-    1.5 kg, R = 45 mm; wheel 10 kg, R = 120 mm; I_p = mR²/2, I_d = I_p/2), end disks 5 kg /
+    """Model B4 (docs/validation.md §3): L = 0.4 m shafts (d = 50 / 70 mm, steel), bearings at nodes
+    2 and 22 (k_r = 3e8 N/m, k_a = 1e8 N/m, tilt 1e4 N·m/rad, torsion free), gears at node 12
+    (pinion 1.5 kg, R = 45 mm; wheel 10 kg, R = 120 mm; I_p = mR²/2, I_d = I_p/2), end disks 5 kg /
     I_p = 0.05 kg·m² (pinion shaft, station 0) and 20 kg / 0.5 kg·m² (wheel shaft, station L),
     αn = 20°, β = 15° (right-hand pinion), centre line along +X, axes along +Z.
 

@@ -1,4 +1,4 @@
-"""Mesh-coupling vector D of a gear pair (design.md §5.1; gear-dynamics-notes §1).
+"""Mesh-coupling vector D of a gear pair (docs/mesh-vector.md §1, §2, §3, §4).
 
 With P the mesh point (pitch point for cylindrical gears, mean point for bevel gears),
 r_i = P − c_i from the gear node c_i, and w the direction of the force that gear 1 (driver)

@@ -1,7 +1,7 @@
 """Static solution K q = F with the rigid kinematic mode(s) removed by projection.
 
 A drive train free in torsion has the kinematic rotation (all shafts spinning together at
-the gear ratios) in the null space of K (design.md §5.2). It is removed by projection, never
+the gear ratios) in the null space of K (docs/frames.md §5). It is removed by projection, never
 by a ground spring:
 
 1. :func:`null_space` finds an orthonormal basis N of ker K from the diagonally scaled matrix
@@ -20,7 +20,7 @@ the face width sums its slices, Σ_s k̄ w_s (D_s q − e_s), and the slice sepa
 the static load as Σ_s k̄ w_s e_s D_sᵀ, :func:`gap_load`, self-equilibrated because every D_s
 annihilates the kinematic mode); bearing loads
 F_B = K_B q_B (+ C_B q̇_B), the load the shaft exerts on the housing, 6 components
-(Fx, Fy, Fz, Mx, My, Mz) in the housing frame at the bearing node (design.md §4, eq. 11).
+(Fx, Fy, Fz, Mx, My, Mz) in the housing frame at the bearing node (docs/equations.md §6, eq. 11).
 """
 
 from __future__ import annotations

@@ -32,7 +32,7 @@ BGU code uses the same, ROSS drops the tan term). E is used as published. h_f is
 the fitted range [1.4, 7]; θ_f is not clipped. The formula contains the torsion of the whole
 body between the root circle and the clamped bore (its B h_f² terms), so it grows with h_f: a
 "solid" body (r_int = 0, shaft size unknown) is taken as clamped at r_int = r_f/2 (h_f = 2, the
-assumption of the reference cases of gear-ste-notes §2.1, for which the mean mesh stiffness
+assumption of the reference cases of docs/validation.md §5, for which the mean mesh stiffness
 agrees with ISO 6336 c_γα·b); give the real bore or shaft diameter where it matters.
 """
 

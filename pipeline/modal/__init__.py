@@ -1,4 +1,4 @@
-"""Modal analysis of the mean drive-train system (stage ``modes``, design.md §1, §5.4).
+"""Modal analysis of the mean drive-train system (stage ``modes``, docs/modes.md §1).
 
 Modules
 -------

@@ -3,7 +3,7 @@
 :func:`modal_analysis` chains :func:`pipeline.modal.eigen.mean_modes`,
 :func:`pipeline.modal.indicators.mode_indicators`, :func:`pipeline.modal.campbell.campbell`
 and :func:`pipeline.modal.campbell.critical_speeds`, and adds the truncation indicator of
-gear-dynamics-notes §2.3: the share of each mesh's static compliance captured by the kept
+docs/modes.md §2: the share of each mesh's static compliance captured by the kept
 modes, Σ_kept ρ_j,m / (k̄_m D_m K̄⁺ D_mᵀ) (1 when every mode is kept; the residual
 correction of the response stage covers the rest).
 """

@@ -2,10 +2,10 @@
 
 Complex modes of M q̈ + (C + Σ_s Ω_s G_s) q̇ + K̄ q = 0 at each input speed, every shaft s
 turning at its own speed Ω_s = ratio_s Ω_input (ratios from the kinematic mode,
-:func:`pipeline.fem.static.shaft_speed_ratios`; design.md §5). Two solvers:
+:func:`pipeline.fem.static.shaft_speed_ratios`; docs/frames.md §4). Two solvers:
 
 * ``"projected"`` (default): the mean-system basis Φ (mass-normalised, rigid modes excluded),
-  η̈ + (ΦᵀCΦ + Σ_s Ω_s ΦᵀG_sΦ) η̇ + diag(ω²) η = 0 (gear-dynamics-notes §2.3 option (a)), a
+  η̈ + (ΦᵀCΦ + Σ_s Ω_s ΦᵀG_sΦ) η̇ + diag(ω²) η = 0 (docs/modes.md §4, docs/solvers.md §3), a
   dense 2m × 2m eigenproblem per speed. Exact up to truncation. Measured on the 300-DoF
   two-shaft model (0–30,000 rpm, Rayleigh damping), largest relative error on the tracks
   below 2 kHz: basis ≤ 5 kHz 2.4e-4 (ζ 6.3e-4), ≤ 10 kHz 1.7e-5, ≤ 20 kHz 1.5e-6. A basis
@@ -41,8 +41,8 @@ degenerate modes make the class at Ω = 0 arbitrary), otherwise "mixed".
 Mesh-frequency lines: fe_m = z_driver,m |ratio_driver| N_input / 60 [Hz] for an input speed
 N_input [rpm] (z_driver the tooth count of the driving gear of mesh m). A critical speed is
 each crossing h fe_m(N) = f_j(N) inside the speed range, with the mode's mesh strain-energy
-ratio ρ_j,m (complex-mode form k̄|Dψ|² / ψᴴK̄ψ, equal to design.md §5.4 for real shapes);
-the table is ranked by ρ (notes §2.7: the critical modes are the high-ρ ones).
+ratio ρ_j,m (complex-mode form k̄|Dψ|² / ψᴴK̄ψ, equal to docs/modes.md §2 for real shapes);
+the table is ranked by ρ (docs/modes.md §2: the critical modes are the high-ρ ones).
 """
 
 from __future__ import annotations

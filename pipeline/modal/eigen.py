@@ -1,6 +1,6 @@
 """Modes of the mean system (mean mesh stiffness, no speed): K̄ φ = ω² M φ.
 
-design.md §5.3–§5.4, gear-dynamics-notes §2.3: the modal basis of the response stage is the
+docs/modes.md §1, docs/solvers.md §3: the modal basis of the response stage is the
 set of modes of K̄ = K_s + Σ_m k̄_m D_mᵀ D_m (the mesh is stiff: never the modes of the
 structure without it), mass-normalised (φᵀ M φ = 1, φᵀ K̄ φ = ω²).
 

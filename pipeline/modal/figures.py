@@ -3,7 +3,7 @@
 * :func:`campbell_figure` — Campbell diagram: tracked frequencies over input speed (colour by
   whirl: forward, backward, mixed, planar, none), mesh-frequency harmonic lines h·fe_m and
   the critical crossings (marker area ∝ ρ_j,m).
-* :func:`mesh_ratio_figure` — bar chart of ρ_j,m per mode and mesh (design.md §5.4).
+* :func:`mesh_ratio_figure` — bar chart of ρ_j,m per mode and mesh (docs/modes.md §2).
 * :func:`mode_shape_figure` — 3-D mode shapes drawn from the node positions of the DoF table:
   undeformed shafts (grey), deformed centre lines (translations), torsion as spokes rotated
   by the spin rotation about each shaft's axis.

@@ -1,6 +1,6 @@
 """Mode indicators of the mean system: mesh strain-energy ratios, energy fractions, labels.
 
-* Mesh strain-energy ratio (design.md §5.4; gear-dynamics-notes §2.7, after Rigaud and
+* Mesh strain-energy ratio (docs/modes.md §2, after Rigaud and
   Perret-Liaudet): ρ_j,m = k̄_m (D_m φ_j)² / (φ_jᵀ K̄ φ_j), the share of mode j's strain energy
   stored in mesh m. Σ_j ρ_j,m over all elastic modes = k̄_m D_m K̄⁺ D_mᵀ (= 1 for a pair free
   in torsion); near resonance DTE/STE ≈ ρ_j / (2ζ_j). High-ρ modes are the critical modes.
@@ -99,7 +99,7 @@ def mesh_names(model: DriveTrain) -> tuple[str, ...]:
 
 
 def mesh_energy_ratio(shapes: np.ndarray, matrices: SystemMatrices) -> np.ndarray:
-    """ρ_j,m = k̄_m (D_m φ_j)² / (φ_jᵀ K̄ φ_j) (design.md §5.4), array (n_modes, n_mesh) [1].
+    """ρ_j,m = k̄_m (D_m φ_j)² / (φ_jᵀ K̄ φ_j) (docs/modes.md §2), array (n_modes, n_mesh) [1].
 
     ``shapes`` (n_dof, n_modes) need not be normalised. Zero-strain-energy columns (rigid
     motions) raise ``ValueError``.
@@ -251,7 +251,7 @@ def mode_indicators(basis: ModalBasis, matrices: SystemMatrices, model: DriveTra
 
 def critical_modes(indicators: ModeIndicators, threshold: float = 0.05) -> np.ndarray:
     """Indices of the modes whose ρ_j,m exceeds ``threshold`` [1] for some mesh, by
-    decreasing max_m ρ_j,m (the "critical modes" of notes §2.7)."""
+    decreasing max_m ρ_j,m (the "critical modes" of docs/modes.md §2)."""
     top = indicators.mesh_ratio.max(axis=1) if indicators.mesh_ratio.size else np.zeros(0)
     idx = np.flatnonzero(top > threshold)
     return idx[np.argsort(top[idx])[::-1]]

@@ -35,9 +35,9 @@ def lines(kbar, load):
 
 
 def test_single_slice_reproduces_the_harmonic_balance_of_the_point_element():
-    """Kind: regression against today's element (S = 1 ≡ k̄ DᵀD). Notes §3.1 B4 two-shaft
-    helical model, Rayleigh damping, two stiffness/STE harmonics: DTE, mesh force and bearing
-    load lines of the harmonic balance at 5 speeds agree to 1e-10 relative between the
+    """Kind: regression against today's element (S = 1 ≡ k̄ DᵀD). Two-shaft helical
+    model B4 (docs/validation.md §3), Rayleigh damping, two stiffness/STE harmonics: DTE, mesh force
+    and bearing load lines of the harmonic balance at 5 speeds agree to 1e-10 relative between the
     single-point mesh and a distributed mesh of one slice (gap terms given)."""
     model, info = two_shaft_helical()
     me = model.meshes[0]

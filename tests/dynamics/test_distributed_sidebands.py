@@ -45,8 +45,8 @@ def per_mesh(system, k, s, load, angle=0.0):
 
 def test_single_slice_with_sidebands_reproduces_the_point_element():
     """Kind: regression against the point element with sidebands (itself checked against
-    Newmark in test_sidebands). Notes §3.1 B4 two-shaft helical model, revolution lines over
-    Z = 6 mesh periods, N = 4, J = 2, pinion clocked by 0.3 rad: DTE, mesh force and bearing
+    Newmark in test_sidebands). Two-shaft helical model B4 (docs/validation.md §3), revolution lines
+    over Z = 6 mesh periods, N = 4, J = 2, pinion clocked by 0.3 rad: DTE, mesh force and bearing
     load lines agree to 1e-10 relative between the single-point mesh and one slice."""
     model, info = two_shaft_helical()
     me = model.meshes[0]

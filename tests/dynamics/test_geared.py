@@ -1,4 +1,5 @@
-"""Multi-DoF geared model (pipeline.fem.examples.two_shaft_helical, notes §3.1 B4 template):
+"""Multi-DoF geared model (pipeline.fem.examples.two_shaft_helical, model B4 of
+docs/validation.md §3 as a template):
 harmonic balance (modal + residual, direct) against the Newmark reference, quasi-static limit,
 resonance estimate, residual correction and the convergence check."""
 
@@ -26,13 +27,13 @@ from pipeline.fem import (
 )
 from pipeline.fem.examples import two_shaft_helical
 
-W = 5e3  # mean transmitted load [N] (notes B4)
+W = 5e3  # mean transmitted load [N] (model B4, docs/validation.md §3)
 
 
 @pytest.fixture(scope="module")
 def geared():
     """B4 model, Rayleigh damping α = 100 1/s, β = 1.6e-6 s (ζ ≈ 4 % at 184 Hz, 3.7 % at the
-    7.27 kHz high-ρ mode); notes B4 stiffness and STE lines."""
+    7.27 kHz high-ρ mode); the stiffness and STE lines of model B4 (docs/validation.md §3)."""
     model, info = two_shaft_helical()
     system = assemble(model, rayleigh_mass=100.0, rayleigh_stiffness=1.6e-6)
     kbar = system.mesh_stiffness[0]
@@ -101,7 +102,7 @@ def test_harmonic_balance_against_newmark(geared):
 
 
 def test_quasi_static_limit(geared):
-    """Reference: design.md §5.2 invariant. Synthetic excitation δ_s = W/k(t) (lines by FFT),
+    """Reference: docs/equations.md §2 invariant. Synthetic excitation δ_s = W/k(t) (lines by FFT),
     fe = 0.01 Hz (fe/f₁ ≈ 5e-5): D q reproduces δ_s to 1e-6 relative; with the applied torque
     load (static_load) the mean bearing loads equal pipeline.fem's static bearing loads to
     1e-6 relative (and their fluctuation is < 1e-6 of them); the mean mesh force equals the
@@ -136,7 +137,7 @@ def test_quasi_static_limit(geared):
 
 
 def test_resonance_estimate(geared):
-    """Reference: design.md §5.4 / notes §2.7 estimate DTE/STE ≈ ρ_j/(2ζ_j) at h·fe = f_j
+    """Reference: docs/modes.md §2 estimate DTE/STE ≈ ρ_j/(2ζ_j) at h·fe = f_j
     (order-of-magnitude check). Pure STE excitation (no stiffness fluctuation), modal damping
     2 % on all modes: |DTE₁|/|STE₁| at fe = f_j of the highest-ρ mode within ±35 % of
     ρ_j/(2ζ_j) (the rest of the modes add a background of order 1 − ρ_j)."""
@@ -156,7 +157,7 @@ def test_resonance_estimate(geared):
 
 def test_static_residual_correction(geared):
     """Reference: direct sparse solves (exact up to round-off). Modes ≤ 30 kHz (81 modes) at
-    fe = 3 kHz (notes §2.3): with the residual correction the DTE lines 0–3 are within 5e-4
+    fe = 3 kHz (docs/solvers.md §3): with the residual correction the DTE lines 0–3 are within 5e-4
     relative of the direct solve (measured 2e-4) and at least 10× closer than without it
     (measured 3e-3)."""
     g = geared
@@ -173,7 +174,7 @@ def test_static_residual_correction(geared):
 
 def test_convergence_check(geared):
     """Reference: the solver against itself with N → 2N and against the direct method
-    (notes §2.4: N = 6 matches N = 14 to 6–7 digits). With N = 6 the check passes at
+    (docs/solvers.md §2.3: N = 6 matches N = 14 to 6–7 digits). With N = 6 the check passes at
     1e-4; with N = 1 (harmonic 2 and 3 of the excitation truncated) it fails."""
     g = geared
     ok = check_convergence(g["system"], g["meshes"], 3000.0, g["outputs"][:1], harmonics=6,
@@ -185,7 +186,7 @@ def test_convergence_check(geared):
 
 
 def test_parametric_instability_of_the_geared_model(geared):
-    """Reference: first-order threshold ε ρ_j > 4ζ_j (design.md §5.3, notes §2.6). Highest-ρ
+    """Reference: first-order threshold ε ρ_j > 4ζ_j (docs/solvers.md §6.1). Highest-ρ
     mode f_j = 7.27 kHz, ρ_j = 0.34, ζ = 2 % (threshold ε = 0.235): with ε₁ = 0.4 the speeds
     fe = (0.995, 1, 1.005) × 2 f_j are flagged by the screen and confirmed unstable by the
     modal Floquet multipliers, fe = 0.8 × 2 f_j is not; with ε₁ = 0.15 (below threshold) no

@@ -29,9 +29,9 @@ from .test_two_meshes import RATIO, toy
 def test_gyroscopic_modal_against_direct():
     """Reference: direct sparse solves with the physical C(Ω) = C + Σ Ω_s G_s (exact up to
     round-off). B4 model at a pinion speed of 2000 rad/s (wheel −750 rad/s), Rayleigh damping:
-    the modal path with all modes, the projected damping and gyroscopic matrices (notes §2.3
-    option a) agrees on DTE, bearing-load and displacement lines within 1e-6 of the largest
-    line; gyroscopics change the bearing lines by > 1e-4 (so the check is not void); the
+    the modal path with all modes, the projected damping and gyroscopic matrices
+    (docs/solvers.md §3) agrees on DTE, bearing-load and displacement lines within 1e-6 of the
+    largest line; gyroscopics change the bearing lines by > 1e-4 (so the check is not void); the
     bearing output built with bearing_output equals the fem operator rows."""
     model, _ = two_shaft_helical()
     system = assemble(model, rayleigh_mass=100.0, rayleigh_stiffness=1.6e-6)
@@ -89,9 +89,9 @@ def test_full_space_newmark_two_meshes():
 
 
 def test_input_checks():
-    """Reference: design.md §3 / brief — bad input fails with the reason (mean stiffness
-    mismatch, wrong vector, ratios changing with speed, unknown method, missing mesh frequency
-    per rpm); mesh_frequencies scales fe_m = (fe_m/n) n exactly."""
+    """Reference: config/README.md (bad input fails before any computation) — with the reason (mean
+    stiffness mismatch, wrong vector, ratios changing with speed, unknown method, missing mesh
+    frequency per rpm); mesh_frequencies scales fe_m = (fe_m/n) n exactly."""
     system, meshes, _ = toy()
     with pytest.raises(ValueError, match="K_0"):
         bad = [MeshExcitation(meshes[0].vector, [2e8, 1e7], [1e-6]), meshes[1]]

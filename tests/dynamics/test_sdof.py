@@ -1,5 +1,5 @@
 """Single-DoF references through the public API: the forced parametric oscillator and the
-Mathieu stability tongues (design.md §6; gear-dynamics notes §3.1 B1, B2)."""
+Mathieu stability tongues (B1, B2 of docs/validation.md §1)."""
 
 from __future__ import annotations
 
@@ -20,7 +20,7 @@ from pipeline.dynamics import (
 from pipeline.dynamics.newmark import solve_newmark
 from pipeline.dynamics.spectral import solve_spectral
 
-# design.md §6 table: Ω → (mean, |X1|, |X2|, |X3|), printed to 6 decimals
+# docs/validation.md §1 table B2: Ω → (mean, |X1|, |X2|, |X3|), printed to 6 decimals
 FORCED = {
     0.25: (0.999496, 0.106762, 0.000741, 0.000123),
     0.5: (0.997575, 0.132813, 0.025520, 0.001522),
@@ -37,7 +37,7 @@ def forced_oscillator(eps: float = 0.15):
 
 
 def mathieu(zeta: float, eps: float):
-    """x″ + 2ζx′ + (1 + ε cos Ωt)x = 0 (design.md §6)."""
+    """x″ + 2ζx′ + (1 + ε cos Ωt)x = 0 (docs/validation.md §1)."""
     system = linear_system([[1.0]], [[1.0]], [[2.0 * zeta]], [[1.0]], [1.0])
     return system, modal_basis(system), [MeshExcitation([1.0], [1.0, eps], [0.0])]
 
@@ -51,7 +51,7 @@ def check_table(amplitudes: np.ndarray) -> None:
 
 
 def test_forced_parametric_oscillator_harmonic_balance():
-    """Reference: design.md §6 forced parametric oscillator table (notes B2, HBM N = 40 and
+    """Reference: forced parametric oscillator table B2 (docs/validation.md §1, HBM N = 40 and
     DOP853 cross-check); tolerance 1e-4 relative + 5e-7 absolute (rounding of the table)."""
     system, meshes = forced_oscillator()
     omega = np.array(list(FORCED))
@@ -72,8 +72,8 @@ def test_forced_parametric_oscillator_harmonic_balance():
 
 
 def test_forced_parametric_oscillator_newmark():
-    """Reference: design.md §6 table through the Newmark reference solver (150/300 steps per
-    period, Richardson-extrapolated; 20 time constants of transient); tolerance 1e-4 relative
+    """Reference: docs/validation.md §1 table B2 through the Newmark reference solver (150/300 steps
+    per period, Richardson-extrapolated; 20 time constants of transient); tolerance 1e-4 relative
     + 5e-7 absolute (rounding of the table)."""
     system, meshes = forced_oscillator()
     omega = np.array(list(FORCED))
@@ -86,7 +86,7 @@ def test_forced_parametric_oscillator_newmark():
 
 
 def test_spectral_iteration_converges_or_falls_back():
-    """Reference: the direct reduced solve (same equations, notes §2.5). Away from resonance
+    """Reference: the direct reduced solve (same equations, docs/solvers.md §5). Away from resonance
     the Neumann series converges (radius < 1) to the direct result within 1e-9 relative
     (1e-11 absolute on lines ≪ 1); with ε = 0.5 at Ω = 1 the radius is ≈ 1.16 > 1: the speed
     falls back and still equals the direct solve, and Floquet confirms the system is stable
@@ -124,7 +124,7 @@ def _edges(zeta, eps, centre, guess_lo, guess_hi):
     (0.0, 0.4, 0.985, 0.96683, 1.00638),
 ])
 def test_mathieu_tongue_edges(zeta, eps, centre, lo_ref, hi_ref):
-    """Reference: design.md §6 Mathieu tongues (notes §3.1 B1, DOP853 Floquet, grid ≈ 0.0015);
+    """Reference: Mathieu tongues B1 (docs/validation.md §1, DOP853 Floquet, grid ≈ 0.0015);
     edges found by Floquet multipliers through the public API within 0.5 %."""
     width = hi_ref - lo_ref
     lo, hi = _edges(zeta, eps, centre, lo_ref - 0.5 * width, hi_ref + 0.5 * width)
@@ -133,7 +133,7 @@ def test_mathieu_tongue_edges(zeta, eps, centre, lo_ref, hi_ref):
 
 
 def test_stability_screen_and_marking_in_the_mathieu_tongue():
-    """Reference: first-order threshold ε ρ > 4ζ (design.md §5.3; ρ = 1 for the SDOF).
+    """Reference: first-order threshold ε ρ > 4ζ (docs/solvers.md §6.1; ρ = 1 for the SDOF).
     ζ = 0.02, ε = 0.2: Ω = 2.0 is inside the tongue (1.9075, 2.0895) and flagged by the screen,
     confirmed by Floquet; the harmonic-balance result there is NaN (or raises), Newmark refuses
     it; Ω = 1.5 and

@@ -1,4 +1,5 @@
-"""Two meshes on a 3-inertia torsional toy (notes §2.4, §3.1 B5): the 2-D lattice against an
+"""Two meshes on a 3-inertia torsional toy (model B5, docs/validation.md §4): the
+2-D lattice against an
 independent single-frequency harmonic balance at the base frequency, coincident lines summed
 exactly once, and the Newmark reference."""
 
@@ -89,8 +90,8 @@ def base_frequency_hbm(system, meshes, fe1, n_base):
 
 def test_lattice_against_base_frequency_hbm():
     """Reference: independent dense single-frequency HBM at the base frequency f_b = fe1/5
-    (notes §2.4, B5; 81 base harmonics, 3 DoFs, coded in this test). Lattice N = 8 (289
-    points, many commensurate collisions): every line above 1e-4 of the largest agrees within
+    (model B5, docs/validation.md §4; 81 base harmonics, 3 DoFs, coded in this test). Lattice N = 8
+    (289 points, many commensurate collisions): every line above 1e-4 of the largest agrees within
     1e-6 relative of the largest line, both DTEs; each physical frequency appears once and
     the (2, 0)/(0, 5) collision holds both members."""
     system, meshes, fn = toy()

@@ -27,7 +27,7 @@ from .fem_helpers import STEEL, frequencies, reduce
 
 
 def test_torsional_gear_pair_frequency():
-    """Kind: closed form (design.md §6, notes §1.4): a helical pair free in torsion with the
+    """Kind: closed form (docs/validation.md §2): a helical pair free in torsion with the
     translations and tilts locked has ω² = k̄ (r_b1²/I₁ + r_b2²/I₂) (k̄ along the transverse
     line of action; = k_n cos²βb (…) with the normal stiffness) and one zero mode (1e-10)."""
     an, beta = np.radians(20.0), np.radians(18.0)
@@ -58,7 +58,7 @@ def test_torsional_gear_pair_frequency():
 
 
 def test_b4_euler_bernoulli_reference_frequencies():
-    """Kind: second solver / code-to-code (gear-dynamics-notes §3.1 B4, an independent
+    """Kind: second solver / code-to-code (model B4 of docs/validation.md §3, an independent
     throwaway Euler–Bernoulli implementation [C]): first elastic modes 186, 344, 345, 351 and
     492 Hz (printed to the Hz) reproduced within 0.5 % with shear and rotary inertia off;
     with Timoshenko elements every one of them drops (shear and rotary inertia soften)."""
@@ -75,7 +75,7 @@ def test_b4_euler_bernoulli_reference_frequencies():
 
 
 def test_mesh_compliance_identity():
-    """Kind: identity (design.md §5.4, notes §1.6): for a pair free in torsion
+    """Kind: identity (docs/modes.md §2, docs/equations.md §2): for a pair free in torsion
     k̄ D K̄⁺ Dᵀ = 1 (Σ_j ρ_j = 1); solved with the projected static solver (1e-9)."""
     model, _ = two_shaft_helical()
     sysm = assemble(model)
@@ -112,7 +112,7 @@ def test_system_matrix_properties_and_dof_table():
 
 def test_damping_matrix_composition():
     """Kind: closed form. C = αM + βK̄ + Σ c_m DᵀD + bearing damping, with
-    c_m = 2ζ_m √(k̄ m_eq), m_eq = I₁I₂/(I₁ r_b2² + I₂ r_b1²) (design.md §5.3, notes §1.7)."""
+    c_m = 2ζ_m √(k̄ m_eq), m_eq = I₁I₂/(I₁ r_b2² + I₂ r_b1²) (docs/equations.md §4)."""
     model, info = two_shaft_helical()
     geo = info["mesh_geometry"][0]
     i1, i2 = 0.5 * 1.5 * 0.045**2, 0.5 * 10.0 * 0.120**2
@@ -158,7 +158,7 @@ def test_gyroscopic_moment_of_a_rigid_tilt():
 
 
 def test_damping_at_speed():
-    """Kind: closed form. C(Ω) = C + Σ_s Ω_s G_s (design.md §5): the speed-dependent damping
+    """Kind: closed form. C(Ω) = C + Σ_s Ω_s G_s (docs/frames.md §4): the speed-dependent damping
     equals the explicit sum and is no longer symmetric (gyroscopic part skew)."""
     model, _ = two_shaft_helical(elements=8)
     sysm = assemble(model, rayleigh_stiffness=1e-6)

@@ -1,4 +1,4 @@
-"""Timoshenko shaft element against closed forms (design.md §6 'Beams')."""
+"""Timoshenko shaft element against closed forms (docs/validation.md §8)."""
 
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
 """Internal damping forms (pipeline.fem.damping) and the modal-ratio fit
-(pipeline.modal.damping_fit) on the two-shaft helical pair of gear-dynamics-notes §3.1 B4, with
+(pipeline.modal.damping_fit) on the two-shaft helical pair B4 of docs/validation.md §3, with
 a coupling between the shafts added.
 
 References: closed forms (rigid motions transmit no internal force: K_g E = 0 for every
@@ -36,8 +36,8 @@ from .fem_helpers import state_space_modes
 
 @pytest.fixture(scope="module")
 def train():
-    """Notes §3.1 B4 with bearing damping and a soft axial and tilt coupling between the two
-    shaft ends (free in the kinematic rotation)."""
+    """Model B4 (docs/validation.md §3) with bearing damping and a soft axial and tilt coupling
+    between the two shaft ends (free in the kinematic rotation)."""
     model, _ = two_shaft_helical(elements=12)
     cb = bearing_matrix(radial=1e3, axial=5e2)
     bearings = [dataclasses.replace(b, damping=bearing_to_housing(cb, (0, 0, 1)))

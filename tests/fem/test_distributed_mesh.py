@@ -168,9 +168,9 @@ def test_single_point_has_no_tilting_stiffness_and_open_slices_are_flagged():
 
 
 def test_single_slice_reproduces_the_point_element():
-    """Kind: regression against today's element (S = 1 ≡ k̄ DᵀD). Notes §3.1 B4 two-shaft
-    helical model: K̄, C, D rows and the static solution (500 N·m) of the single-point mesh and
-    of a distributed mesh of one slice agree to 1e-10 relative."""
+    """Kind: regression against today's element (S = 1 ≡ k̄ DᵀD). Two-shaft helical
+    model B4 (docs/validation.md §3): K̄, C, D rows and the static solution (500 N·m) of the
+    single-point mesh and of a distributed mesh of one slice agree to 1e-10 relative."""
     model, info = examples.two_shaft_helical()
     me = model.meshes[0]
     geo = info["mesh_geometry"][0]

@@ -1,4 +1,4 @@
-"""Tests of the mesh-coupling vector D (design.md §5.1; gear-dynamics-notes §1.3–1.4)."""
+"""Tests of the mesh-coupling vector D (docs/mesh-vector.md §1, §2, §3, §4)."""
 
 from __future__ import annotations
 
@@ -48,9 +48,10 @@ def bevel(s=1, sigma_deg=90.0, sense=1, flank="drive"):
 
 
 def test_rigid_motions_helical_and_flipped_sign_fails():
-    """Kind: closed form (rigid-body invariance, notes §1.1/§1.4). D annihilates the 6 rigid
+    """Kind: closed form (rigid-body invariance, docs/mesh-vector.md §4). D annihilates the 6 rigid
     motions to 1e-12 (helical, φ = 37°, β = 25°, αn = 20°); flipping the sign of the wheel's
-    rotations (the ROSS convention bug, notes §1.5) must fail (notes: 0.204 for unit D)."""
+    rotations (the ROSS convention bug, docs/mesh-vector.md §5) must fail (0.204 for
+    unit D)."""
     geo, c1, c2, *_ = helical()
     q = rigid_motions(c1, c2)
     assert np.max(np.abs(q @ geo.vector)) < 1e-12
@@ -78,7 +79,7 @@ def test_rigid_motions_bevel_and_flipped_sign_fails(s, sigma_deg):
 def test_cylindrical_kinematic_rotation_and_pinion_spin(sense, flank):
     """Kind: closed form (eq. 2). θ₂ = −(R₁/R₂)θ₁ about z gives δ = 0 (1e-12); a driver
     rotation θ about σa₁ (σ = drive sense × flank) gives δ = r_b1 θ; the unit-normal form of D
-    has torsional lever r_b1 cos βb = 0.0425825 m (notes §1.4, R₁ = 0.05 m)."""
+    has torsional lever r_b1 cos βb = 0.0425825 m (docs/mesh-vector.md §4, R₁ = 0.05 m)."""
     geo, c1, c2, at, bb, _ = helical(sense=sense, flank=flank)
     d = geo.vector
     sig = sense * (1 if flank == "drive" else -1)
@@ -99,8 +100,8 @@ def test_cylindrical_kinematic_rotation_and_pinion_spin(sense, flank):
 def test_helical_force_split():
     """Kind: closed form (ISO 21771 / textbook force split). Per unit normal load the driver
     sees (t, r, a) = (cos αn cos β, sin αn, cos αn sin β) = (0.85165, 0.34202, 0.39713) for
-    β = 25° (notes §1.4); Fr = Ft tan αt and Fa = Ft tan β to 1e-12; the wheel's components
-    are equal and opposite (axial sign flips, both axes along +z)."""
+    β = 25° (docs/mesh-vector.md §4); Fr = Ft tan αt and Fa = Ft tan β to 1e-12; the wheel's
+    components are equal and opposite (axial sign flips, both axes along +z)."""
     geo, *_ , at, bb, beta = helical()
     np.testing.assert_allclose(
         [geo.tangential_1, geo.radial_1, abs(geo.axial_1)], [0.85165, 0.34202, 0.39713], atol=5e-6
@@ -154,8 +155,8 @@ def test_cylindrical_rejects_wrong_centre_distance():
 )
 def test_bevel_gleason_force_split(s, axial, radial):
     """Kind: published formula + reference numbers (Gleason / ISO 10300 / AGMA 2005 bevel
-    forces; notes §1.3: z = 19/71, αn = 20°, βm = 35°, Σ = 90°, Rm = 0.15 m). Per unit normal
-    load the pinion axial/radial components are the tabulated values (5e-6) and equal the
+    forces; docs/mesh-vector.md §4: z = 19/71, αn = 20°, βm = 35°, Σ = 90°, Rm = 0.15 m). Per unit
+    normal load the pinion axial/radial components are the tabulated values (5e-6) and equal the
     formulas W_a = (W_t/cos βm)(tan αn sin δ₁ ∓ sin βm cos δ₁), W_r = (W_t/cos βm)(tan αn cos δ₁
     ± sin βm sin δ₁) to 1e-12; for Σ = 90° the gear axial equals the pinion radial."""
     geo, *_ = bevel(s)
@@ -178,7 +179,7 @@ def test_bevel_gleason_force_split(s, axial, radial):
 def test_bevel_kinematics_torque_ratio_and_pinion_spin(sigma_deg, sense):
     """Kind: closed form. The kinematic rotation θ₂ = ratio·θ₁ about a₂ gives δ = 0 (1e-12),
     |ratio| = z₁/z₂; a pinion spin θ about σa₁ gives δ = rm₁ θ (rm₁ = Rm sin δ₁); the torque
-    ratio |T₂/T₁| = |lever₂/lever₁| = z₂/z₁ = 3.7368 (notes §1.3)."""
+    ratio |T₂/T₁| = |lever₂/lever₁| = z₂/z₁ = 3.7368 (docs/mesh-vector.md §4)."""
     geo, c1, c2, a2 = bevel(1, sigma_deg, sense)
     a1 = np.array([1.0, 0, 0])
     q = np.concatenate([0 * a1, a1, 0 * a1, geo.ratio * a2])

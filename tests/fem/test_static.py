@@ -1,4 +1,4 @@
-"""Static equilibrium of geared two-shaft trains (design.md §5.2, §7 of the brief)."""
+"""Static equilibrium of geared two-shaft trains (docs/equations.md §5)."""
 
 from __future__ import annotations
 
@@ -172,9 +172,9 @@ def test_kinematic_mode_shape_and_sparse_null_space():
                                                      (-1, 0.60908, 0.19106)])
 def test_bevel_pair_static_equilibrium(s, axial, radial):
     """Kind: equilibrium + published formula. Spiral bevel z = 19/71, αn = 20°, βm = 35°,
-    Σ = 90° (Gleason/ISO 10300 numbers of notes §1.3) on two shafts with 4 bearings: mesh load
-    k̄ D q = T1/rm1 (1e-9); pinion-shaft bearing reactions equal the Gleason axial and radial
-    components (axial −0.43225 / +0.60908 and radial 0.46973 / 0.19106 per unit normal load,
+    Σ = 90° (Gleason/ISO 10300 numbers of docs/mesh-vector.md §4) on two shafts with 4 bearings:
+    mesh load k̄ D q = T1/rm1 (1e-9); pinion-shaft bearing reactions equal the Gleason axial and
+    radial components (axial −0.43225 / +0.60908 and radial 0.46973 / 0.19106 per unit normal load,
     5e-5) along the pinion axis and the pinion radial direction; output torque
     T1 z2/z1 = 3.7368 T1; bearing reactions balance torques and mesh forces per shaft and
     globally (1e-8 relative)."""
@@ -280,9 +280,9 @@ def test_unsupported_oblique_shaft_reported_in_shaft_terms():
 
 def test_builder_meshes_speed_ratios_and_balanced_load():
     """Kind: closed form. Builder-made meshes reproduce the direct mesh vectors; a bevel apex
-    found from the two shaft axes gives the §1.3 Gleason split; the kinematic speed ratios of
-    a 5-shaft chain are (−R_p/R_w)^k = (−1/2)^k (1e-9); the balanced output torque is
-    −T_in/ratio and the static mesh loads are T_in (R_w/R_p)^k / r_b,p along the chain
+    found from the two shaft axes gives the Gleason split of docs/mesh-vector.md §3; the kinematic
+    speed ratios of a 5-shaft chain are (−R_p/R_w)^k = (−1/2)^k (1e-9); the balanced output torque
+    is −T_in/ratio and the static mesh loads are T_in (R_w/R_p)^k / r_b,p along the chain
     (1e-8); mesh damping from ζ_m matches 2ζ√(k̄ m_eq)."""
     from pipeline.fem.assembly import mesh_damping
     from pipeline.fem.examples import gear_chain

@@ -10,7 +10,7 @@ STEEL_033 = Material(youngs_modulus=206.8e9, poisson_ratio=0.33)
 
 
 def spur_case_b(**kw) -> GearPairSpec:
-    """Case B of gear-ste-notes §2.1: 16/48, m = 3.175 mm, b = 16 mm, bore radius 9.76 mm."""
+    """Case B of docs/validation.md §5: 16/48, m = 3.175 mm, b = 16 mm, bore radius 9.76 mm."""
     args = dict(teeth=(16, 48), normal_module=3.175e-3, face_width=16e-3,
                 bore_diameter=(2 * 9.76e-3, 2 * 9.76e-3), materials=(STEEL_03, STEEL_03))
     args.update(kw)

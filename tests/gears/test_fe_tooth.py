@@ -4,8 +4,8 @@ Second solver: :mod:`tests.gears.fe_tooth`, plane-strain P2 triangles (scikit-fe
 annular gear body with one tooth, clamped at the bore (the setting of Sainsot, Velex &
 Duverger 2004, whose fitted formula includes the body deflection), unit load along the line
 of action on the flank; deflection measured at the point where the load line crosses the tooth
-centre line (Weber's split between tooth and contact deflection). Budget (design.md §6,
-gear-ste-notes §2.2): 20 % on the mean compliance and 30 % on its variation along the profile.
+centre line (Weber's split between tooth and contact deflection). Budget (docs/validation.md
+§5): 20 % on the mean compliance and 30 % on its variation along the profile.
 Measured: mean +7 % to +14 %, variation +5 % to +9 % (analytic more compliant); the FE result
 is mesh converged to 0.1 % near the root and 2 % at the tip.
 """

@@ -59,7 +59,7 @@ def test_contact_ratios_closed_form(z1, z2, m, beta_deg, x1, x2, b):
 
 
 def test_contact_ratio_published_cases():
-    """Values of gear-ste-notes §2.2 (independent script [C]) for cases B–E; 1e-4."""
+    """Values of docs/validation.md §5 (independent script [C]) for cases B–E; 1e-4."""
     for (z1, z2, m, b), ref in zip(
         [(16, 48, 3.175e-3, 16e-3), (20, 40, 3e-3, 23e-3), (19, 48, 3.2e-3, 16e-3),
          (28, 28, 3.175e-3, 6.35e-3)], [1.6231, 1.6352, 1.6456, 1.6380], strict=True):

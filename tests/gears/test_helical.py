@@ -24,7 +24,7 @@ def _closed_form(eps_a, eps_b, n):
 
 @pytest.mark.parametrize("eps_b", [1.0, 1.5, 0.7, 2.0])
 def test_contact_length_harmonics_identity(eps_b):
-    """Closed form (gear-ste-notes §3.1, Velex & Maatar 1996): for constant stiffness per
+    """Closed form (docs/validation.md §7, Velex & Maatar 1996): for constant stiffness per
     unit contact length the mesh stiffness follows the total contact length L(θ), whose n-th
     mesh harmonic is A_n/L̄ = 2|sin(πnε_α) sin(πnε_β)|/(π²n²ε_α ε_β), L̄ = ε_α b/cos β_b;
     all harmonics vanish at integer ε_β. L(θ) from the loaded contact widths of the slice
@@ -57,7 +57,7 @@ def test_spur_harmonics_limit(case_b):
     mean, amp = _harmonics(res.contact_width[0].sum(axis=1))
     expect = [_closed_form(g.transverse_contact_ratio, 0.0, n) for n in (1, 2, 3)]
     np.testing.assert_allclose(amp / mean, expect, atol=1e-3)
-    np.testing.assert_allclose(expect, [0.363, 0.137, 0.052], atol=1.5e-3)  # notes' table
+    np.testing.assert_allclose(expect, [0.363, 0.137, 0.052], atol=1.5e-3)  # docs/validation.md §7
 
 
 def test_slice_count_convergence():

@@ -20,7 +20,7 @@ E = 206.8e9
     (28, 28, 1.6380, 12.63, 18.67),
 ])
 def test_iso_values_of_reference_cases(z1, z2, eps, c_ref, cg_ref):
-    """Code-to-code reference: gear-ste-notes §2.2 table [C] (independent script, ISO 6336-1
+    """Code-to-code reference: docs/validation.md §5 table [C] (independent script, ISO 6336-1
     method B with C_M = 0.8, C_R = 1, C_B = 0.975, E ratio 206.8/206); values given to 4
     digits, tolerance 5e-4 relative (N/(mm·µm))."""
     c = single_stiffness(z1, z2, youngs_moduli=(E, E)) / 1e9

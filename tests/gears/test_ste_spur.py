@@ -29,7 +29,7 @@ def test_unmodified_peak_to_peak_closed_form(case_b):
     """Closed form: an unmodified pair with load-independent pair stiffness has
     STE = F/Σk_j, so p-p = F (1/k_single − 1/k_double) with k_single the minimum of the pair
     stiffness over single contact and k_double the maximum of k(ξ) + k(ξ ± p_b) over double
-    contact (gear-ste-notes §0, §2.3). Pair stiffness evaluated directly (2000 points) vs the
+    contact (docs/validation.md §6). Pair stiffness evaluated directly (2000 points) vs the
     solver (41-node interpolation, 2048 angles); tolerance 2e-3 relative."""
     g = cylindrical_pair_geometry(case_b)
     torque = 20.0
@@ -64,7 +64,7 @@ def test_linear_law_is_linear_and_weber_law_stiffens(case_b):
 
 
 def test_harris_map_minimum_at_design_load():
-    """Published behaviour (Harris 1958; gear-ste-notes §2.3): short linear tip relief on both
+    """Published behaviour (Harris 1958; docs/validation.md §6): short linear tip relief on both
     gears with extent (ε_α − 1)p_b and depth equal to the single-pair deflection at the design
     torque T_d gives a peak-to-peak STE versus torque with its minimum at T_d (grid ±25 %),
     there below 20 % of the unmodified value."""
@@ -150,10 +150,10 @@ def test_modifications_larger_than_the_tooth_raise():
 
 
 def test_finite_difference_stiffness_equals_sum_of_pair_stiffnesses():
-    """Closed form (gear-ste-notes §0, §2.3): with load-independent pair stiffness the tangent
-    stiffness ∂F/∂δ (central differences at T ± 1 %, as the stiffness stage does) equals
-    Σ k_j over the loaded pairs wherever no pair changes contact state; with tip relief above
-    the design load it equals the unmodified mesh stiffness F/δ (1e-6)."""
+    """Closed form (docs/excitation.md §2, docs/validation.md §6): with load-independent pair
+    stiffness the tangent stiffness ∂F/∂δ (central differences at T ± 1 %, as the stiffness stage
+    does) equals Σ k_j over the loaded pairs wherever no pair changes contact state; with tip relief
+    above the design load it equals the unmodified mesh stiffness F/δ (1e-6)."""
     base = spur_case_b()
     g = cylindrical_pair_geometry(base)
     relief = MicroGeometry(tip_relief=3e-6,

@@ -1,12 +1,12 @@
 """Single-pair stiffness of the analytic model against potential-energy results.
 
-Reference values: gear-ste-notes §2.2, two independent potential-energy (PE) implementations
-run on the spur pairs of §2.1 — the notes' own PE script (Yang–Lin beam, plane stress, Sainsot
-foundation, k_h = πEb/(4(1 − ν²))) and ROSS 2.3.0 (GearElementTVMS, Ma et al. 2014 trochoidal
-fillet + Sainsot 2004). These are code-to-code values [C] on pairs taken from Luo et al. 2019
-(case B), Chaari et al. 2012 (C), Tian 2004 / Wu et al. 2008 (D) and the NASA Glenn test gear
+Reference values: docs/validation.md §5, two independent potential-energy (PE)
+implementations run on the spur pairs B–E — a throwaway PE script (Yang–Lin beam, plane stress,
+Sainsot foundation, k_h = πEb/(4(1 − ν²))) and ROSS 2.3.0 (GearElementTVMS, Ma et al. 2014
+trochoidal fillet + Sainsot 2004). These are code-to-code values [C] on pairs taken from Luo et al.
+2019 (case B), Chaari et al. 2012 (C), Tian 2004 / Wu et al. 2008 (D) and the NASA Glenn test gear
 (E); the published curves themselves could not be consulted. The band is the spread of the two
-implementations widened by ±15 % (the modelling choices the notes list — plane stress/strain,
+implementations widened by ±15 % (the modelling choices listed there — plane stress/strain,
 fillet shape, foundation — move results by 5–20 %).
 """
 
@@ -43,7 +43,7 @@ def _spec(case):
 @pytest.mark.parametrize("case", sorted(CASES))
 @pytest.mark.parametrize("model", ["linear", "weber"])
 def test_single_pair_stiffness_within_pe_spread(case, model):
-    """Code-to-code [C] (gear-ste-notes §2.2, see module docstring): the single-contact mesh
+    """Code-to-code [C] (docs/validation.md §5, see module docstring): the single-contact mesh
     stiffness F/STE of an unmodified pair lies in [0.85 min, 1.15 max] of the PE references,
     with the references' contact law (linear) and with the default Weber law. Also the
     order-of-magnitude check against ISO c′·b (within a factor 0.5–1.3)."""

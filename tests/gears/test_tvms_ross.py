@@ -7,7 +7,7 @@ on 2026-12-17 (its "ROSS values" block, 5 significant digits; reproduce with
 docstring). This test does not import ross.
 
 Same inputs in both codes: spur, α_n = 20°, h_aP* = 1, h_fP* = 1.25, ρ_fP* = 0.25/(1 − sin 20°)
-(ROSS's tip radius), E = 206.8 GPa, ν = 0.3, bores of gear-ste-notes §2.1 (16/48: r_int =
+(ROSS's tip radius), E = 206.8 GPa, ν = 0.3, bores of docs/validation.md §5 (16/48: r_int =
 9.76 mm, others r_int = r_f/2). The two codes share the beam model (Yang–Lin/Ma et al. 2014
 potential energy on the trochoid + involute), the Sainsot (2004) coefficient table and the
 constant Hertz law k_h = πEb/(4(1 − ν²)); they differ in

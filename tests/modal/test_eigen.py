@@ -20,7 +20,7 @@ from .modal_helpers import STEEL, lumped_rotor_pair, restrict, spur_pair_nodes
 
 
 def test_spur_pair_free_in_torsion_closed_form():
-    """Kind: closed form (design.md §6): a spur pair free in torsion with its translations
+    """Kind: closed form (docs/validation.md §2): a spur pair free in torsion with its translations
     locked (only the two spin DoFs kept) has one rigid kinematic mode and one elastic mode
     ω² = k̄ (r_b1²/I₁ + r_b2²/I₂), k̄ along the transverse line of action; that mode stores
     all its strain energy in the mesh, ρ = 1 (1e-10)."""
@@ -102,8 +102,8 @@ def _lumped_frequencies(p):
     """Hand-built lumped model (independent of pipeline.fem): DoFs x1, y1, θ1, θ_motor, x2, y2,
     θ2, θ_load; lateral stiffness of a mid-span point of a simply supported Timoshenko shaft
     on radial springs, 1/k = L³/48EI + L/4κGA + 1/(2 k_b) (Timoshenko & Gere); torsion GJ/(L/2);
-    spur mesh δ = sin α (x1 − x2) + cos α (y1 − y2) + r_b1 θ1 + r_b2 θ2 (notes §1.2, centre
-    line +X, axes +Z)."""
+    spur mesh δ = sin α (x1 − x2) + cos α (y1 − y2) + r_b1 θ1 + r_b2 θ2 (docs/mesh-vector.md
+    §2, centre line +X, axes +Z)."""
     e, g = STEEL.youngs_modulus, STEEL.G
     L, d = p["length"], p["d"]
     area, inertia, jp = np.pi * d**2 / 4, np.pi * d**4 / 64, np.pi * d**4 / 32
@@ -147,7 +147,7 @@ def test_geared_rotor_against_lumped_second_solver():
 
 
 def test_b4_regression_euler_bernoulli():
-    """Kind: code-to-code regression (gear-dynamics-notes §3.1 B4, tagged [C]: an
+    """Kind: code-to-code regression (model B4 of docs/validation.md §3, tagged [C]: an
     independent throwaway implementation, not a published table): with Euler–Bernoulli
     switches the first elastic modes are 186, 344, 345, 351, 492 Hz (0.5 %)."""
     model, _ = two_shaft_helical(shear=False, rotary_inertia=False)

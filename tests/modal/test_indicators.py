@@ -29,7 +29,7 @@ def small_pair():
 
 
 def test_rho_sum_is_one_free_in_torsion(small_pair):
-    """Kind: identity (design.md §5.4, notes §2.7): over all elastic modes of a pair free in
+    """Kind: identity (docs/modes.md §2): over all elastic modes of a pair free in
     torsion Σ_j ρ_j = k̄ D K̄⁺ Dᵀ = 1 (1e-8); every ρ_j ∈ [0, 1]."""
     model, sysm, basis = small_pair
     assert basis.complete

@@ -1,4 +1,4 @@
-"""Synthetic response-stage datasets (design.md §4 form) for the spectra/export tests."""
+"""Synthetic response-stage datasets (docs/conventions.md §5 form) for the spectra/export tests."""
 
 from __future__ import annotations
 

@@ -194,7 +194,7 @@ def test_csv_round_trip(tmp_path):
 
 
 def test_export_case_flags_unstable_speeds(tmp_path):
-    """Reference: brief — unstable speeds flagged, not silently reported: the CSV says
+    """Reference: docs/solvers.md §6 — unstable speeds flagged, not silently reported: the CSV says
     UNSTABLE and has no rows, no Nastran deck is written (nastran_bulk raises), the NetCDF
     carries stable = 0 with NaN loads; stable speeds get all three files with units."""
     r = make_response(stable=[1, 0, 1])

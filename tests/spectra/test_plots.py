@@ -11,7 +11,7 @@ from .helpers import make_response
 
 
 def test_figures_draw_with_units_and_unstable_notice(tmp_path):
-    """Reference: figure requirements of the brief — each figure saves as PNG, every data
+    """Reference: the report's figure rules — each figure saves as PNG, every data
     axis label carries a unit in brackets, and an unstable speed shows the UNSTABLE notice
     instead of a spectrum."""
     sp = [1000.0, 1500.0, 2000.0, 2500.0]

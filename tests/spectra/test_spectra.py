@@ -35,7 +35,7 @@ def _direct(X, f, t):
 
 def test_time_history_matches_direct_synthesis():
     """Reference: direct synthesis of the *unmerged* lattice lines, x(t) = Σ|X|cos(2πft+φ)
-    (design.md §4 convention), at the reconstructed times. Tolerance 1e-9 relative to max|x|."""
+    (docs/conventions.md §2), at the reconstructed times. Tolerance 1e-9 relative to max|x|."""
     r = make_response()
     s = compute_spectra(r)
     for i in range(r.sizes["speed"]):
@@ -116,7 +116,7 @@ def test_levels_and_phases_by_hand():
 
 
 def test_order_labels_by_hand():
-    """Reference: the label grammar of the brief (positive terms first, U+00B7 dot,
+    """Reference: the label grammar of docs/conventions.md §4 (positive terms first, U+00B7 dot,
     U+2212 minus); exact string equality."""
     cases = {(2, 0): "2·fe1", (-1, 1): "fe2−fe1", (1, 2): "fe1+2·fe2", (0, 0): "mean",
              (0, 1): "fe2", (2, -1): "2·fe1−fe2", (1, 0, -2): "fe1−2·fe3", (3, 1, 1):
@@ -192,9 +192,9 @@ def test_dominant_lines_and_tracks():
 
 
 def test_unstable_speeds_are_flagged_not_reported():
-    """Reference: design.md §4 / brief — stable = 0 must never give a valid spectrum: every
-    derived value at that speed is NaN (index −1), stable is carried, the attribute lists it,
-    and the dominant-line table says UNSTABLE; stable speeds stay finite."""
+    """Reference: docs/solvers.md §6, docs/conventions.md §4 — stable = 0 must never give a valid
+    spectrum: every derived value at that speed is NaN (index −1), stable is carried, the attribute
+    lists it, and the dominant-line table says UNSTABLE; stable speeds stay finite."""
     s = compute_spectra(make_response(stable=[1, 0, 1]))
     assert s["stable"].values.tolist() == [1, 0, 1]
     assert s.attrs["unstable_speeds_rpm"] == "2000"
@@ -226,9 +226,10 @@ def test_units_on_every_output_variable(tmp_path):
 
 
 def test_unstable_speed_with_nan_response_is_flagged():
-    """Reference: brief — the response stage may leave NaN amplitudes and frequencies at an
-    unstable speed; the spectra are still computed for the stable speeds (unchanged to
-    1e-15 against a run without that speed) and the unstable speed is NaN and flagged."""
+    """Reference: docs/conventions.md §4 — the response stage may leave NaN amplitudes and
+    frequencies at an unstable speed; the spectra are still computed for the stable speeds
+    (unchanged to 1e-15 against a run without that speed) and the unstable speed is NaN and
+    flagged."""
     r = make_response(stable=[1, 0, 1])
     r["bearing_load"][1] = np.nan
     r["frequency"][1] = np.nan
