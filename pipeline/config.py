@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import jsonschema
 import numpy as np
 import yaml
 
@@ -37,7 +38,11 @@ from pipeline.canonical import (  # noqa: F401 (canonical_json, config_hash re-e
     config_hash,
     number_label,
 )
+from pipeline.excitation import table as ste_table
+from pipeline.fem.assembly import APEX_TOLERANCE
 from pipeline.gears import geometry
+from pipeline.gears.analytic import loaded_ste
+from pipeline.gears.errors import GearGeometryError, ModificationError
 
 #: The JSON schema of a study (YAML form), beside the default study.
 SCHEMA_PATH = Path(__file__).resolve().parents[1] / "config" / "schema.yaml"
@@ -162,8 +167,6 @@ def _set_in(cfg: dict, parts: list, value: Any) -> None:
 
 def _defaulting_validator(schema: dict):
     """A Draft 2020-12 validator that fills in ``default`` values of object properties."""
-    import jsonschema
-
     base = jsonschema.Draft202012Validator
     validate_properties = base.VALIDATORS["properties"]
 
@@ -221,8 +224,6 @@ def validate_schema(cfg: dict, schema: dict | None = None, case: str | None = No
 
 
 def _most_relevant(errors: list):
-    import jsonschema
-
     best = jsonschema.exceptions.best_match(errors)
     return best if best is not None else errors[0]
 
@@ -659,8 +660,6 @@ def _check_bevel_placement(cfg, name, g1, g2, mesh, case) -> None:
                           f"bevel mesh '{name}': both members need the same face width (the "
                           f"mean point R_m = R_e − b/2 is common, ISO 23509), the driver has "
                           f"{g1['face_width']:g} m", case)
-    from pipeline.fem.assembly import APEX_TOLERANCE
-
     apex, gap = bevel_apex(cfg, g1, g2)
     tolerance = APEX_TOLERANCE
     if gap > tolerance:
@@ -741,8 +740,6 @@ def _check_report(cfg: Mapping, case: str | None) -> None:
 
 def _check_ste_settings(cfg: Mapping, base_dir: Path, case: str | None) -> None:
     """Grid and torque-range checks that need the whole case (tables, points per period)."""
-    from pipeline.excitation import table as ste_table
-
     points = cfg["ste"]["points_per_period"]
     step = cfg["ste"]["relative_torque_step"]
     ratios = mesh_torque_ratios(cfg, case=case)
@@ -783,7 +780,6 @@ def _check_analytic(cfg, name: str, mesh: Mapping, ratio: float, step: float,
                     case: str | None) -> None:
     """Run the analytic tooth model on a few positions at the extreme torques, so that
     impossible geometry or modifications fail here, before any job."""
-    from pipeline.gears.errors import GearGeometryError, ModificationError
     from pipeline.ste import analytic_pair
 
     piece = {"mesh": name, "mesh_config": mesh,
@@ -795,8 +791,6 @@ def _check_analytic(cfg, name: str, mesh: Mapping, ratio: float, step: float,
             bevel_shaft_angle(cfg, cfg["gears"][mesh["driver"]], cfg["gears"][mesh["driven"]]))
     torques = [min(cfg["operating"]["torques"]) * ratio * (1 - step),
                max(cfg["operating"]["torques"]) * ratio * (1 + step)]
-    from pipeline.gears.analytic import loaded_ste
-
     try:
         pair, options = analytic_pair(piece)
         loaded_ste(pair, torques, np.linspace(0.0, 2 * np.pi / pair.teeth[0], 4,

@@ -57,7 +57,7 @@ import xarray as xr
 
 from pipeline import __version__, registry
 from pipeline.canonical import number_label
-from pipeline.io import write_dataset
+from pipeline.io import read_dataset, write_dataset
 from pipeline.spectra import COMPONENTS, compute_spectra
 
 __all__ = [
@@ -489,8 +489,6 @@ def export_case(
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Export every speed of one response (or spectra) file: CSV, NetCDF and Nastran."""
-    from pipeline.io import read_dataset
-
     p = argparse.ArgumentParser(description=main.__doc__)
     p.add_argument("dataset")
     p.add_argument("--case", required=True)

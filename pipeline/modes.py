@@ -31,8 +31,11 @@ import xarray as xr
 
 from pipeline import registry
 from pipeline.cli import run_stage, stage_parser
+from pipeline.config import speed_block
 from pipeline.fem import assembly
 from pipeline.io import read_dataset
+from pipeline.modal.analysis import modal_analysis
+from pipeline.modal.figures import mode_shape_figure, save_figure
 from pipeline.model import stored_drive_train
 
 LOG = logging.getLogger("pipeline.modes")
@@ -43,8 +46,6 @@ CAMPBELL_POINTS = 41
 
 def sweep_speeds(blocks: list[dict]) -> np.ndarray:
     """Every input speed [rpm] of the sweep's blocks."""
-    from pipeline.config import speed_block
-
     return np.concatenate([np.asarray(speed_block(b).speeds_rpm) for b in blocks])
 
 
@@ -66,8 +67,6 @@ def campbell_speeds(piece: dict) -> np.ndarray:
 def compute_modes(piece: dict, model_ds: xr.Dataset, figure: str | None = None) -> xr.Dataset:
     """The ``modes`` stage for one config slice and its model-stage result; with ``figure``
     (a PNG path), also draws the shapes of the (up to three) most critical modes."""
-    from pipeline.modal.analysis import modal_analysis
-
     built = stored_drive_train(piece["case_config"], model_ds, piece.get("case"))
     matrices = assembly.assemble(built.model)  # the model file's physical damping
     teeth = {name: int(z) for name, z in zip(model_ds["mesh"].values,
@@ -112,8 +111,6 @@ def critical_mode_figure(basis, matrices, model, indicators, criticals, path: st
     """Mode shapes of the ``count`` distinct modes of the critical-speed table with the largest
     mesh energy ratio (at least ``rho_min``), drawn on the drive train
     (:func:`pipeline.modal.figures`); without such crossings, the modes of largest ρ."""
-    from pipeline.modal.figures import mode_shape_figure, save_figure
-
     chosen: list[int] = []
     for crossing in criticals:
         mode = int(crossing.mean_mode)

@@ -30,11 +30,15 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+import xarray as xr  # noqa: E402
 
 from pipeline import __version__  # noqa: E402
 from pipeline.cli import configure_logging  # noqa: E402
+from pipeline.config import speed_block  # noqa: E402
 from pipeline.io import read_dataset  # noqa: E402
-from pipeline.workflow import PATTERNS  # noqa: E402
+from pipeline.paths import PATTERNS  # noqa: E402
+from pipeline.plots import modes as mode_plots  # noqa: E402
+from pipeline.plots import spectra as spectra_plots  # noqa: E402
 
 LOG = logging.getLogger("pipeline.report")
 
@@ -103,17 +107,12 @@ def main_component(spectra, bearing: str, components: list[str]) -> str:
 
 def reference_speed(blocks: list[dict]) -> float:
     """Reference input speed [rpm] of the spectra: the middle speed of the last block."""
-    from pipeline.config import speed_block
-
     speeds = speed_block(blocks[-1]).speeds_rpm
     return float(speeds[len(speeds) // 2])
 
 
 def case_section(case: dict, results: Path) -> str:
     """HTML of one case."""
-    from pipeline.plots import modes as mode_plots
-    from pipeline.plots import spectra as spectra_plots
-
     name = case["name"]
     cfg = case["config"]
     torques = case["torques"]
@@ -268,8 +267,6 @@ def validity_section(name: str, torques: list[str], blocks: list[dict], results:
 
 def _joined_blocks(spectra: dict) -> dict:
     """The speed blocks of a torque joined into one sweep (same lines), or kept apart."""
-    import xarray as xr
-
     if len(spectra) > 1:
         try:
             joined = xr.concat(list(spectra.values()), dim="speed", data_vars="minimal",
@@ -281,8 +278,6 @@ def _joined_blocks(spectra: dict) -> dict:
 
 
 def _block_speeds(block: dict) -> np.ndarray:
-    from pipeline.config import speed_block
-
     return np.asarray(speed_block(block).speeds_rpm)
 
 
@@ -293,8 +288,6 @@ def _block_text(block: dict) -> str:
 
 def comparison_section(cases: list[dict], results: Path) -> str:
     """Cases overlaid: spectra and time histories of the report's first bearing."""
-    from pipeline.plots import spectra as spectra_plots
-
     if len(cases) < 2:
         return ""
     first = cases[0]["config"]

@@ -65,6 +65,9 @@ from fractions import Fraction
 import numpy as np
 import xarray as xr
 
+from pipeline.cli import run_stage, stage_parser
+from pipeline.io import read_dataset
+
 __all__ = [
     "COMPONENTS",
     "SIGNALS",
@@ -657,9 +660,6 @@ def options_from_slice(piece: Mapping) -> dict[str, float | int]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Command-line entry point of the spectra stage (see the module docstring)."""
-    from pipeline.cli import run_stage, stage_parser
-    from pipeline.io import read_dataset
-
     parser = stage_parser("pipeline.spectra", __doc__, slice_required=False)
     parser.add_argument("--input", required=True, help="response-stage NetCDF file")
     parser.add_argument("--export", default=None,

@@ -46,7 +46,9 @@ from pipeline.cli import run_stage, stage_parser
 from pipeline.excitation import lines as excitation_lines
 from pipeline.excitation import synthetic
 from pipeline.excitation import table as ste_table
-from pipeline.gears import geometry
+from pipeline.gears import geometry, iso6336
+from pipeline.gears.analytic import loaded_ste
+from pipeline.gears.spec import GearPairSpec, Material, MicroGeometry, STEOptions
 
 LOG = logging.getLogger("pipeline.ste")
 
@@ -114,8 +116,6 @@ def synthetic_ste(excitation: dict, geom: MeshGeometry, torques, angles) -> np.n
 
 def _micro(entry: dict | None):
     """A :class:`pipeline.gears.spec.MicroGeometry` from a config block (deg → rad)."""
-    from pipeline.gears.spec import MicroGeometry
-
     entry = dict(entry or {})
     phase = math.radians(entry.pop("runout_phase_deg", 0.0))
     return MicroGeometry(**entry, runout_phase=phase)
@@ -123,8 +123,6 @@ def _micro(entry: dict | None):
 
 def analytic_pair(piece: dict):
     """The analytic model's pair and options from a ste slice (the config boundary, SI)."""
-    from pipeline.gears.spec import GearPairSpec, Material, STEOptions
-
     g1, g2 = piece["gears"]["driver"], piece["gears"]["driven"]
     m1, m2 = piece["materials"]["driver"], piece["materials"]["driven"]
     excitation = piece["mesh_config"]["excitation"]
@@ -166,8 +164,6 @@ def analytic_ste(piece: dict, geom: MeshGeometry, torques):
     Returns the pinion angles [rad], the STE [m] (n_torques, n_angles), the number of mesh
     periods covered, and extra variables (tooth-pair loads and contact states) for the file.
     """
-    from pipeline.gears.analytic import loaded_ste
-
     pair, options = analytic_pair(piece)
     periods = geom.driver_teeth if pair.has_errors else 1
     angles = angle_grid(geom.driver_teeth, piece["ste_settings"]["points_per_period"], periods)
@@ -210,8 +206,6 @@ def face_resolved(piece: dict) -> bool:
 def iso_reference(pair, info: dict) -> dict:
     """ISO 6336-1 single and mean mesh stiffness c′ b and c_γα b [N/m] of a cylindrical pair,
     reported beside the analytic model as a sanity check (empty for bevel pairs)."""
-    from pipeline.gears import iso6336
-
     if pair.kind == "spiral_bevel":
         return {}
     single = iso6336.single_stiffness(

@@ -3,21 +3,8 @@
 The ``Snakefile`` and ``rules/*.smk`` hold no logic: every value they need comes from one
 function here, so that the path pattern and the config slices live in one tested place.
 
-Result paths (design.md §4), with the wildcards ``{case}``, ``{mesh}``, ``{torque}`` (the
-input torque label, :func:`pipeline.config.format_torque`) and ``{block}`` (a speed block)::
-
-    results/{case}/ste/{mesh}/T{torque}.nc
-    results/{case}/stiffness/{mesh}/T{torque}.nc
-    results/{case}/model/T{torque}.nc
-    results/{case}/model/drivetrain.png              the drive-train figure of the case
-    results/{case}/modes/T{torque}.nc
-    results/{case}/modes/T{torque}_critical_modes.png  shapes of the most critical modes
-    results/{case}/response/T{torque}/{block}.nc
-    results/{case}/spectra/T{torque}/{block}.nc
-    results/{case}/export/T{torque}/{block}/         CSV, NetCDF and Nastran bearing loads
-    results/report/index.html                        the report of the whole study
-    results/{case}/stiffness/{mesh}/ste_stiffness.png  STE, stiffness, load sharing, Harris map
-    results/{case}/logs/{stage}/...                  one log per job
+The result paths and log paths (:data:`PATTERNS`, :func:`log_pattern`) live in
+:mod:`pipeline.paths` and are re-exported here for the rules (``wf.PATTERNS``).
 """
 
 from __future__ import annotations
@@ -27,6 +14,8 @@ import sys
 from pathlib import Path
 
 from pipeline import config as cfg
+from pipeline.paths import PATTERNS as PATTERNS  # re-exported for the rules
+from pipeline.paths import log_pattern as log_pattern
 from pipeline.provenance import code_fingerprint
 
 #: Interpreter that runs the stages: the one running Snakemake (same environment).
@@ -39,27 +28,6 @@ WILDCARDS = {
     "block": r"[A-Za-z][A-Za-z0-9_\-]*",
     "torque": r"[0-9]+(\.[0-9]+)?",
 }
-
-PATTERNS = {
-    "ste": "results/{case}/ste/{mesh}/T{torque}.nc",
-    "stiffness": "results/{case}/stiffness/{mesh}/T{torque}.nc",
-    "model": "results/{case}/model/T{torque}.nc",
-    "model_figure": "results/{case}/model/drivetrain.png",
-    "ste_figure": "results/{case}/stiffness/{mesh}/ste_stiffness.png",
-    "modes": "results/{case}/modes/T{torque}.nc",
-    "modes_figure": "results/{case}/modes/T{torque}_critical_modes.png",
-    "response": "results/{case}/response/T{torque}/{block}.nc",
-    "spectra": "results/{case}/spectra/T{torque}/{block}.nc",
-    "export": "results/{case}/export/T{torque}/{block}",
-    "report": "results/report/index.html",
-}
-
-
-def log_pattern(stage: str) -> str:
-    """Log file pattern of a stage: its result pattern under ``results/{case}/logs/``."""
-    result = PATTERNS[stage].replace("results/{case}/", "results/{case}/logs/", 1)
-    stem = result.rsplit(".", 1)[0] if "." in result.rsplit("/", 1)[-1] else result
-    return stem + ".log"
 
 
 def torque_value(study: cfg.Study, wildcards) -> float:

@@ -66,12 +66,13 @@ from .model import (
     static_pinv,
 )
 from .placement import ShaftLayout, place_lines, shaft_layout, two_sided_shaft
+from .stability import mark_unstable
 
 __all__ = [
     "DEFAULT_HARMONICS", "ReducedProblem", "Response", "SolverTrouble", "apply_coupling",
-    "assemble_response", "finish_response", "lattice_omegas", "point_receptances", "prepare",
-    "receptance_chunks", "receptances", "reduced_problem", "solve_harmonic_balance",
-    "solve_reduced", "two_sided",
+    "assemble_response", "finish_response", "lattice_omegas", "modal_damping", "output_stack",
+    "point_receptances", "prepare", "receptance_chunks", "receptances", "reduced_problem",
+    "solve_harmonic_balance", "solve_reduced", "static_offset", "two_sided",
 ]
 
 DEFAULT_HARMONICS = 6
@@ -320,15 +321,22 @@ def apply_coupling(prob: ReducedProblem, y: np.ndarray) -> np.ndarray:
 # ---------------------------------------------------------------------------- receptances
 
 
-def _output_stack(outputs: Sequence[OutputOperator], n_dof: int):
+def output_stack(outputs: Sequence[OutputOperator],
+                 n_dof: int) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+    """The output operators stacked row-wise: displacement part A (n_out, n_dof) and velocity
+    part B (n_out, n_dof), so that the outputs are y = A q + B q̇ [output units]. An output
+    without a velocity part contributes zero rows to B; no outputs give (0, n_dof) matrices."""
     a = sp.vstack([o.displacement for o in outputs] or [sp.csr_matrix((0, n_dof))]).tocsr()
     b = sp.vstack([o.velocity if o.velocity is not None else sp.csr_matrix(o.displacement.shape)
                    for o in outputs] or [sp.csr_matrix((0, n_dof))]).tocsr()
     return a, b
 
 
-def _modal_damping(basis: ModalBasis, speeds: Mapping[str, float] | None):
-    """Modal damping matrix C_m(Ω) [1/s] or None when diagonal (2ζω)."""
+def modal_damping(basis: ModalBasis, speeds: Mapping[str, float] | None) -> np.ndarray | None:
+    """Modal damping matrix C_m(Ω) = C₀ + Σ_s Ω_s Φᵀ G_s Φ (m × m) [1/s], with C₀ the basis'
+    projected damping Φᵀ C Φ (``damping_matrix``) or diag(2ζ_j ω_j), at the shaft speeds
+    ``speeds`` (shaft name → Ω_s [rad/s]; shafts without a gyroscopic block, or at rest, add
+    nothing). None when C_m is the diagonal 2ζω (no ``damping_matrix``, no spinning shaft)."""
     gyro = {k: v for k, v in (speeds or {}).items() if k in basis.gyroscopic and v != 0}
     if basis.damping_matrix is None and not gyro:
         return None
@@ -419,13 +427,13 @@ def receptances(system, omega: np.ndarray, outputs: Sequence[OutputOperator],
     omega = np.asarray(omega, float)
     d = sp.csr_matrix(system.mesh_vectors)
     nm, n = d.shape
-    a, bv = _output_stack(outputs, n)
+    a, bv = output_stack(outputs, n)
     if method == "modal":
         if basis is None:
             raise ValueError("method='modal' needs a ModalBasis")
         b = basis.mesh_modal
         lam = basis.omega**2
-        cm = _modal_damping(basis, shaft_speeds)
+        cm = modal_damping(basis, shaft_speeds)
         w = omega[..., None]
         if cm is None:
             s = lam - w**2 + 2j * basis.damping_ratios * basis.omega * w      # (…, m)
@@ -557,13 +565,18 @@ def line_response(prob: ReducedProblem, freqs, fe, dte, mf, outputs, method,
                     lat.shaft_harmonics)
 
 
-def _static_offset(system, meshes, static_load, outputs, rigid):
+def static_offset(system, meshes, static_load, outputs, rigid) -> np.ndarray | None:
+    """Outputs A δ (n_out,) [output units] of the static deflection δ = K̄⁺ (F − Dᵀ W)
+    (:func:`static_pinv`, M-orthogonal to the rigid modes ``rigid``) under the static load
+    F = ``static_load`` (n_dof,) [N, N·m] less the mean mesh loads W_m [N]
+    (:meth:`MeshExcitation.load`): the offset of the 0 Hz line. None when ``static_load`` is
+    None."""
     if static_load is None:
         return None
     d = sp.csr_matrix(system.mesh_vectors).toarray()
     w = np.array([me.load() for me in meshes])
     delta = static_pinv(system, np.asarray(static_load, float) - d.T @ w, rigid)
-    a, _ = _output_stack(outputs, d.shape[1])
+    a, _ = output_stack(outputs, d.shape[1])
     return a @ delta
 
 
@@ -628,7 +641,7 @@ def point_receptances(system, prob: ReducedProblem, mesh_frequencies: np.ndarray
     per_speed = method == "direct" or bool(shaft_speeds) or (
         basis is not None and basis.damping_matrix is not None)
     if not per_speed:
-        a, bv = _output_stack(outputs, system.mass.shape[0])
+        a, bv = output_stack(outputs, system.mass.shape[0])
         return _modal_lattice(prob, om, basis, a, bv, sp.csr_matrix(system.mesh_vectors))
     hs, gs = [], []
     for i in range(om.shape[0]):
@@ -872,11 +885,9 @@ def finish_response(system, meshes: Sequence[MeshExcitation], prob: ReducedProbl
     ``static_load`` on the 0 Hz line, then the stability check ``stability`` ("none",
     "monodromy", "screen" or "floquet", see :func:`solve_harmonic_balance`)."""
     rigid = basis.rigid if basis is not None else None
-    offset = _static_offset(system, meshes, static_load, outputs, rigid)
+    offset = static_offset(system, meshes, static_load, outputs, rigid)
     resp = assemble_response(prob, y, y_out, fe, outputs, label, offset, diagnostics, meshes)
     if stability == "none":
         return resp
-    from .stability import mark_unstable
-
     return mark_unstable(resp, system, meshes, basis, mode=stability, on_unstable=on_unstable,
                          shaft_speeds=shaft_speeds)

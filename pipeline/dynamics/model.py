@@ -32,6 +32,8 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from pipeline.fem.static import null_space
+
 __all__ = [
     "LinearSystem", "MeshExcitation", "ModalBasis", "OutputOperator", "bearing_output", "clocked",
     "displacement_output", "distribute", "linear_system", "mesh_damping_force",
@@ -399,8 +401,6 @@ def bearing_output(name: str, dofs: Sequence[int], stiffness: np.ndarray, n_dof:
 def rigid_basis(stiffness, tol: float = 1e-10) -> np.ndarray:
     """Orthonormal null-space basis N (n × r) of K̄: the rigid kinematic mode(s) [1]
     (:func:`pipeline.fem.static.null_space`)."""
-    from pipeline.fem.static import null_space
-
     return null_space(stiffness, tol=tol)
 
 

@@ -29,9 +29,11 @@ import scipy.sparse.linalg as spla
 
 from .harmonic_balance import (
     Response,
-    _static_offset,
     line_response,
+    modal_damping,
+    output_stack,
     reduced_problem,
+    static_offset,
 )
 from .lattice import as_speed_mesh, common_period, mesh_frequency_ratios
 from .model import (
@@ -43,6 +45,7 @@ from .model import (
     row_dimensions,
     static_pinv,
 )
+from .stability import ParametricInstability, unstable_speeds
 
 __all__ = ["DEFAULT_STEPS_PER_PERIOD", "solve_newmark", "transient_time"]
 
@@ -167,8 +170,6 @@ def solve_newmark(
     if steps_per_period < 8:
         raise ValueError("steps_per_period must be ≥ 8 (≥ 200 recommended)")
     if stability != "none":
-        from .stability import ParametricInstability, unstable_speeds
-
         bad, why = unstable_speeds(basis, meshes, fe, mode=stability,
                                    shaft_speeds=shaft_speeds)
         if bad.any():
@@ -185,10 +186,8 @@ def solve_newmark(
     n_periods = max(int(np.max(n_tr)), 1) + record_periods      # ≥ 1 period to compare with
     omega_m = 2.0 * np.pi * fe[:, dims]                          # (S, R): each row's mesh
     if space == "modal":
-        from .harmonic_balance import _modal_damping
-
-        cl = [_modal_damping(basis, {k: float(np.asarray(v).ravel()[i])
-                                     for k, v in (shaft_speeds or {}).items()})
+        cl = [modal_damping(basis, {k: float(np.asarray(v).ravel()[i])
+                                    for k, v in (shaft_speeds or {}).items()})
               for i in range(fe.shape[0])]
         cms = None
         if any(x is not None for x in cl):
@@ -227,7 +226,7 @@ def solve_newmark(
     dte = dft(dte_t)
     mf = dft(force_t) + mesh_damping_force(meshes, freqs, dte)
     outs = dft(out_t)
-    offset = _static_offset(system, meshes, static_load, outputs, basis.rigid)
+    offset = static_offset(system, meshes, static_load, outputs, basis.rigid)
     if offset is not None:
         outs[:, :, int(np.flatnonzero(groups.relative_frequency == 0)[0])] += offset[None]
     res = {}
@@ -344,8 +343,6 @@ def _coefficients(dt):
 @np.errstate(over="ignore", invalid="ignore")  # a diverging speed is flagged, not a warning
 def _run_modal(system, basis, meshes, omega_m, outputs, dt, n_c, n_periods, record_periods,
                cms=None):
-    from .harmonic_balance import _output_stack
-
     s_count = omega_m.shape[0]
     b = basis.mesh_modal                                        # (m, M)
     lam = basis.omega**2
@@ -364,7 +361,7 @@ def _run_modal(system, basis, meshes, omega_m, outputs, dt, n_c, n_periods, reco
         u = a_inv @ b[None]
     du = np.einsum("jm,sjn->smn", b, u)                         # (S, M, M)
     dk, e = _tables(meshes, omega_m, dt, n_c)
-    a, bv = _output_stack(outputs, basis.shapes.shape[0])
+    a, bv = output_stack(outputs, basis.shapes.shape[0])
     aphi = np.asarray(a @ basis.shapes)
     bphi = np.asarray(bv @ basis.shapes)
     emean = e.mean(axis=1)                                      # (S, M)
@@ -426,8 +423,6 @@ def _run_modal(system, basis, meshes, omega_m, outputs, dt, n_c, n_periods, reco
 @np.errstate(over="ignore", invalid="ignore")
 def _run_full(system, basis, meshes, omega_m, outputs, dt, n_c, n_periods, record_periods,
               shaft_speeds=None):
-    from .harmonic_balance import _output_stack
-
     k = sp.csc_matrix(system.stiffness)
     mm = sp.csc_matrix(system.mass)
     c = sp.csc_matrix(system.damping)
@@ -442,7 +437,7 @@ def _run_full(system, basis, meshes, omega_m, outputs, dt, n_c, n_periods, recor
     du = d @ u
     dk, e = _tables(meshes, omega_m, dt_arr, np.atleast_1d(n_c))
     dk, e = dk[0], e[0]
-    a, bv = _output_stack(outputs, k.shape[0])
+    a, bv = output_stack(outputs, k.shape[0])
     nb = basis.rigid
     x = static_pinv(system, dtr @ e.mean(axis=0), nb)
     v = np.zeros_like(x)

@@ -24,6 +24,7 @@ from fractions import Fraction
 
 import numpy as np
 
+from .lattice import frequency_weights
 from .model import MeshExcitation
 
 __all__ = ["ShaftLayout", "place_lines", "shaft_layout", "split_order", "two_sided_shaft"]
@@ -137,8 +138,6 @@ def shaft_layout(meshes: Sequence[MeshExcitation], ratios: np.ndarray, harmonics
     ``dimensions`` : mesh dimension d(r) of every row of ``meshes`` (the slices of a
     distributed mesh share theirs); None: one dimension per row. ``ratios`` and the returned
     ``mesh_shaft`` / ``mesh_periods`` are per mesh dimension."""
-    from .lattice import frequency_weights
-
     if shaft_harmonics is not None and shaft_harmonics < 0:
         raise ValueError(f"shaft_harmonics must be ≥ 0, got {shaft_harmonics}")
     meshes, need = _dimension_meshes(meshes, dimensions, harmonics, shaft_harmonics)

@@ -183,12 +183,12 @@ def test_complex_mode_transfer_equals_dense_solves():
     """Reference: batched dense solves of (Λ − ω²I + iωC_m(Ω)) Q = b. The complex-mode path
     (used beyond 40 distinct frequencies) on the projected B4 modal system at 2000 rad/s
     (modes ≤ 40 kHz, 61 frequencies incl. negative ones) agrees within 1e-8 relative."""
-    from pipeline.dynamics.harmonic_balance import _modal_damping, _modal_dense_transfer
+    from pipeline.dynamics.harmonic_balance import _modal_dense_transfer, modal_damping
 
     model, _ = two_shaft_helical()
     system = assemble(model, rayleigh_mass=100.0, rayleigh_stiffness=1.6e-6)
     basis = modal_basis(system, max_frequency=40e3)
-    cm = _modal_damping(basis, {"pinion": 2000.0, "wheel": -750.0})
+    cm = modal_damping(basis, {"pinion": 2000.0, "wheel": -750.0})
     lam, b = basis.omega**2, basis.mesh_modal
     omega = 2 * np.pi * np.linspace(-9e3, 21e3, 61)
     q_modes = _modal_dense_transfer(lam, cm, b, omega)
