@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ast
 import copy
 import os
 import subprocess
@@ -10,6 +11,8 @@ from pathlib import Path
 
 import numpy as np
 import yaml
+
+from pipeline.provenance import PACKAGE_DIR
 
 REPO = Path(__file__).resolve().parents[1]
 SNAKEFILE = REPO / "Snakefile"
@@ -69,3 +72,50 @@ def small_study(tmp: Path) -> dict:
         "excitation": {"method": "table", "file": "bevel_ste.csv"}
     }
     return cfg
+
+
+# ---------------------------------------------------------------- imports of the package's code
+
+
+def module_file(name: str) -> str | None:
+    """File (relative to the package) of the dotted ``pipeline`` module ``name``, or None
+    (``pipeline`` itself, or a name that is not a module: a function, a constant)."""
+    parts = name.split(".")[1:]
+    if not parts:  # ``pipeline`` itself
+        return None
+    rel = Path(*parts)
+    for candidate in (rel.with_suffix(".py"), rel / "__init__.py"):
+        if (PACKAGE_DIR / candidate).is_file():
+            return candidate.as_posix()
+    return None
+
+
+def import_targets(node: ast.Import | ast.ImportFrom, path: Path) -> set[str]:
+    """Files of ``pipeline`` (relative to the package) that one import statement of the file
+    ``path`` names: ``from pipeline.gears import geometry`` needs geometry.py, not the package;
+    ``from pipeline.spectra import compute_spectra`` needs spectra.py."""
+    package = path.parent.relative_to(PACKAGE_DIR).parts
+    names = []
+    if isinstance(node, ast.ImportFrom):
+        if node.level:
+            base = list(package[: len(package) - node.level + 1])
+            names.append(".".join(["pipeline", *base, *(node.module or "").split(".")])
+                         .rstrip("."))
+            names += [f"{names[0]}.{a.name}" for a in node.names]
+        elif node.module and node.module.split(".")[0] == "pipeline":
+            subs = [f"{node.module}.{a.name}" for a in node.names]
+            modules = [s for s in subs if module_file(s)]
+            names += modules if len(modules) == len(subs) else [node.module, *modules]
+    else:
+        names += [a.name for a in node.names if a.name.split(".")[0] == "pipeline"]
+    return {f for f in map(module_file, names) if f}
+
+
+def imported_files(path: Path) -> set[str]:
+    """Files of ``pipeline`` (relative to the package) that ``path`` imports, at module level
+    or inside functions."""
+    found: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import | ast.ImportFrom):
+            found |= import_targets(node, path)
+    return found

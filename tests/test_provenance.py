@@ -3,52 +3,17 @@ so that an edit to it reruns the stage (README, "editing a stage's code reruns t
 
 from __future__ import annotations
 
-import ast
 from pathlib import Path
 
 import pytest
 
 from pipeline.provenance import PACKAGE_DIR, STAGE_MODULES, code_fingerprint
 
+from support import imported_files
+
 #: the configuration boundary: listed where a stage calls it at run time, but what it imports
 #: itself (its checks build trial models) does not enter the stage's results
 BOUNDARY = {"config.py"}
-
-
-def _imported(path: Path) -> set[str]:
-    """Files of ``pipeline`` (relative to the package) that ``path`` imports, at module level
-    or inside functions."""
-    package = path.parent.relative_to(PACKAGE_DIR).parts
-    found = set()
-    for node in ast.walk(ast.parse(path.read_text())):
-        names = []
-        if isinstance(node, ast.ImportFrom):
-            if node.level:
-                base = list(package[: len(package) - node.level + 1])
-                names.append(".".join(["pipeline", *base, *(node.module or "").split(".")])
-                             .rstrip("."))
-                names += [f"{names[0]}.{a.name}" for a in node.names]
-            elif node.module and node.module.split(".")[0] == "pipeline":
-                subs = [f"{node.module}.{a.name}" for a in node.names]
-                modules = [s for s in subs if _resolve(s)]
-                # ``from pipeline.gears import geometry`` needs geometry.py, not the package
-                names += modules if len(modules) == len(subs) else [node.module, *modules]
-        elif isinstance(node, ast.Import):
-            names += [a.name for a in node.names if a.name.split(".")[0] == "pipeline"]
-        found |= {f for f in map(_resolve, names) if f}
-    return found
-
-
-def _resolve(name: str) -> str | None:
-    """File (relative to the package) of the dotted module ``name``, or None."""
-    parts = name.split(".")[1:]
-    if not parts:  # ``pipeline`` itself
-        return None
-    rel = Path(*parts)
-    for candidate in (rel.with_suffix(".py"), rel / "__init__.py"):
-        if (PACKAGE_DIR / candidate).is_file():
-            return candidate.as_posix()
-    return None
 
 
 def _covered(rel: str, entries: tuple[str, ...]) -> bool:
@@ -73,7 +38,7 @@ def test_fingerprint_covers_every_imported_module(stage):
     for file in _files(entries):
         if file.relative_to(PACKAGE_DIR).as_posix() in BOUNDARY:
             continue
-        missing |= {m for m in _imported(file) if not _covered(m, entries)}
+        missing |= {m for m in imported_files(file) if not _covered(m, entries)}
     assert not missing, f"stage {stage}: add {sorted(missing)} to STAGE_MODULES"
 
 
