@@ -967,7 +967,7 @@ DAMPING_BAND_STEP_RPM = 1000.0
 
 def damping_band(config: Mapping) -> dict:
     """What the model stage's modal-ratio fit needs to place its band
-    (:func:`pipeline.damping.fit_band`): the top input speed of the sweep rounded up to a
+    (:func:`pipeline.modal.eigen.band_top`): the top input speed of the sweep rounded up to a
     multiple of :data:`DAMPING_BAND_STEP_RPM` [rpm] (the fit is a property of the structure;
     the band only has to cover the sweep's mesh lines, with margin), the response's mesh
     harmonics and ``modal.max_frequency`` (None when not given)."""

@@ -42,16 +42,6 @@ check_damping = cfg.check_damping
 LEAK_TOLERANCE = 1e-10
 
 
-def fit_band(band: dict, mesh_frequency_per_rpm) -> float:
-    """Top of the band of the modal-ratio fit [Hz]: ``max_frequency`` if given, else 2 ×
-    ``harmonics`` × the highest mesh frequency at ``top_speed_rpm`` (``band`` as in
-    :func:`pipeline.config.model_slice`; mesh frequencies per input rpm [Hz/rpm])."""
-    if band.get("max_frequency") is not None:
-        return float(band["max_frequency"])
-    return float(2.0 * band["harmonics"] * np.max(mesh_frequency_per_rpm)
-                 * band["top_speed_rpm"])
-
-
 def physical_damping(model: assembly.DriveTrain, matrices: assembly.SystemMatrices,
                      damping: dict, band_top: float | None, case: str | None = None
                      ) -> tuple[assembly.DriveTrain, np.ndarray, np.ndarray, DampingFit | None]:
@@ -62,7 +52,8 @@ def physical_damping(model: assembly.DriveTrain, matrices: assembly.SystemMatric
     ----------
     model, matrices : the drive train (bearing and mesh damping included) and its assembly
     damping : the case's ``damping`` section
-    band_top : top of the fit's band [Hz] (:func:`fit_band`); needed when modal_ratio > 0
+    band_top : top of the fit's band [Hz] (:func:`pipeline.modal.eigen.band_top`); needed
+        when modal_ratio > 0
 
     Returns
     -------

@@ -57,6 +57,7 @@ from pipeline.fem.disk import annulus_inertia
 from pipeline.fem.distributed_mesh import face_slices, open_slices
 from pipeline.gears import geometry
 from pipeline.io import read_dataset
+from pipeline.modal.eigen import band_top
 
 LOG = logging.getLogger("pipeline.model")
 
@@ -653,11 +654,12 @@ def compute_model(case_config: dict, stiffness: dict[str, xr.Dataset], input_tor
              np.array2string(solution.mesh_force, precision=6))
     top = None
     if damping.get("modal_ratio", 0.0) > 0:
-        per_rpm = [int(stiffness[m.name]["pinion_teeth"])
-                   * abs(solution.speed_ratio[built.model.nodes[m.nodes[0]].shaft]) / 60.0
-                   for m in built.model.meshes]
-        top = physical.fit_band(band if band is not None else cfg.damping_band(case_config),
-                                per_rpm)
+        per_rpm = static.mesh_frequency_per_rpm(
+            built.model, solution.speed_ratio,
+            [int(stiffness[m.name]["pinion_teeth"]) for m in built.model.meshes])
+        band = band if band is not None else cfg.damping_band(case_config)
+        top = band_top(band["harmonics"], per_rpm, band["top_speed_rpm"],
+                       band.get("max_frequency"))
     damped, beta, alpha, fit = physical.physical_damping(built.model, matrices, damping, top,
                                                          case)
     built = BuiltModel(damped, built.mesh_geometry, built.drive_sense, built.input_node,

@@ -32,7 +32,9 @@ import xarray as xr
 from pipeline import registry
 from pipeline.cli import run_stage, stage_parser
 from pipeline.fem import assembly
+from pipeline.fem.static import mesh_frequency_per_rpm
 from pipeline.io import read_dataset
+from pipeline.modal.eigen import band_top
 from pipeline.model import stored_drive_train
 
 LOG = logging.getLogger("pipeline.modes")
@@ -46,12 +48,6 @@ def sweep_speeds(blocks: list[dict]) -> np.ndarray:
     from pipeline.config import speed_block
 
     return np.concatenate([np.asarray(speed_block(b).speeds_rpm) for b in blocks])
-
-
-def default_frequency_limit(piece: dict, mesh_frequency_per_rpm: np.ndarray) -> float:
-    """2 × the highest mesh harmonic of the sweep [Hz] (``solver.harmonics`` · max fe)."""
-    top = sweep_speeds(piece["speeds_rpm"]).max()
-    return float(2.0 * piece["harmonics"] * np.max(mesh_frequency_per_rpm) * top)
 
 
 def campbell_speeds(piece: dict) -> np.ndarray:
@@ -74,14 +70,14 @@ def compute_modes(piece: dict, model_ds: xr.Dataset, figure: str | None = None) 
                                               model_ds["pinion_teeth"].values, strict=True)}
     ratios_file = dict(zip(model_ds["shaft"].values.tolist(),
                            model_ds["shaft_speed_ratio"].values.tolist(), strict=True))
-    per_rpm = np.array([teeth[m.name] * abs(ratios_file[built.model.nodes[m.nodes[0]].shaft])
-                        / 60.0 for m in built.model.meshes])
+    per_rpm = mesh_frequency_per_rpm(built.model, ratios_file,
+                                     [teeth[m.name] for m in built.model.meshes])
     modal = piece["modal"]
+    sweep = sweep_speeds(piece["speeds_rpm"])
     limit = modal.get("max_frequency")
     count = modal.get("num_modes")
     if limit is None and count is None:
-        limit = default_frequency_limit(piece, per_rpm)
-    sweep = sweep_speeds(piece["speeds_rpm"])
+        limit = band_top(piece["harmonics"], per_rpm, sweep.max())
     # tracked modes: up to the top harmonic line of the table within the sweep (the projected
     # Campbell diagram is accurate while the basis reaches ≥ 2× that; pipeline.modal.campbell
     # warns in the job's log when it does not)

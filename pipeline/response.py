@@ -67,6 +67,7 @@ from pipeline.dynamics.spectral import solve_spectral
 from pipeline.dynamics.stability import mark_unstable
 from pipeline.fem import assembly, static
 from pipeline.io import read_dataset
+from pipeline.modal.eigen import band_top
 from pipeline.model import COMPONENTS, stored_drive_train
 
 LOG = logging.getLogger("pipeline.response")
@@ -212,10 +213,9 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
     speeds = np.asarray(block.speeds_rpm)
     ratio = dict(zip(model_ds["shaft"].values.tolist(),
                      model_ds["shaft_speed_ratio"].values.tolist(), strict=True))
-    teeth = model_ds["pinion_teeth"].values
+    per_rpm = static.mesh_frequency_per_rpm(model, ratio, model_ds["pinion_teeth"].values)
     shaft_harmonics = piece["solver"].get("shaft_harmonics", 3)
-    fe = np.stack([teeth[i] * abs(ratio[model.nodes[m.nodes[0]].shaft]) * speeds / 60.0
-                   for i, m in enumerate(model.meshes)], axis=1)
+    fe = speeds[:, None] * per_rpm[None, :]
     # signed spin of every shaft about its axis: the ratios are per unit spin of the input
     # shaft about its axis, which turns in the drive sense (operating.rotation)
     sense = built.drive_sense[model.nodes[built.input_node].shaft]
@@ -231,9 +231,8 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
                                           built.output_node)
     solver = piece["solver"]
     harmonics = solver["harmonics"]
-    max_frequency = piece["modal"].get("max_frequency")
-    if max_frequency is None:
-        max_frequency = 2.0 * harmonics * fe.max()  # notes §2.3: 1.5–2 × the top line
+    max_frequency = band_top(harmonics, per_rpm, speeds.max(),
+                             piece["modal"].get("max_frequency"))
     method = solver["method"]
     reduction = solver.get("reduction", "modal")
     # modes of the mean system with the projected physical damping (the model file's C)

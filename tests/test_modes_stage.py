@@ -6,7 +6,9 @@ import numpy as np
 import pytest
 
 from pipeline import config as cfg
-from pipeline.model import compute_model
+from pipeline.fem.static import mesh_frequency_per_rpm
+from pipeline.modal.eigen import band_top
+from pipeline.model import compute_model, stored_drive_train
 from pipeline.modes import compute_modes
 from pipeline.ste import compute_ste
 from pipeline.stiffness import compute_stiffness
@@ -42,6 +44,25 @@ def test_modes_cover_the_default_frequency_limit(modes):
     assert ds.attrs["frequency_limit_hz"] == pytest.approx(limit)
     assert float(ds["mean_natural_frequency"].max()) <= limit
     assert ds.sizes["rigid_mode"] == 1
+
+
+def test_one_mesh_frequency_and_band_rule_for_every_stage(modes):
+    """Second method / consistency: fe/N = z₁|r|/60 from ``fem.static.mesh_frequency_per_rpm``
+    on the model file's pinion teeth and shaft speed ratios equals, to the last bit, what the
+    modes file stores, and ``modal.eigen.band_top`` gives both the modes stage's frequency limit
+    (sweep top 6300 rpm) and the model stage's damping-fit band (sweep top quantised to
+    7000 rpm, the slice's ``damping_band``), exactly."""
+    model, ds, piece = modes
+    built = stored_drive_train(piece["case_config"], model, piece["case"])
+    ratios = dict(zip(model["shaft"].values.tolist(), model["shaft_speed_ratio"].values.tolist(),
+                      strict=True))
+    per_rpm = mesh_frequency_per_rpm(built.model, ratios, model["pinion_teeth"].values)
+    np.testing.assert_array_equal(per_rpm, ds["mesh_frequency_per_rpm"].values)
+    assert ds.attrs["frequency_limit_hz"] == band_top(piece["harmonics"], per_rpm, 6300.0)
+    band = piece["damping_band"]
+    assert band["top_speed_rpm"] == 7000.0 and band["max_frequency"] is None
+    assert model.attrs["damping_fit_band"] == band_top(band["harmonics"], per_rpm, 7000.0)
+    assert band_top(piece["harmonics"], per_rpm, 6300.0, max_frequency=1234.0) == 1234.0
 
 
 def test_mesh_energy_ratios_nearly_sum_to_one(modes):

@@ -96,7 +96,8 @@ class MeshExcitation:
         of the reported mesh force and for ``static_load``
     name : label
     frequency_per_rpm : mesh frequency per input-shaft speed, fe_m / n_in [Hz/rpm]
-        (= z_m × speed ratio of the mesh's shaft / 60); optional, see :func:`mesh_frequencies`
+        (:func:`pipeline.fem.static.mesh_frequency_per_rpm`); optional, see
+        :func:`mesh_frequencies`
     mesh_periods : P, mesh periods spanned by the lines [1]: line i sits at the mesh order i/P,
         i.e. at the shaft order i of the shaft ``shaft`` turning once in P mesh periods
         (P = z₁ for a stiffness-stage signal over one pinion revolution: pitch errors, runout;
@@ -209,8 +210,10 @@ def row_dimensions(meshes: Sequence[MeshExcitation]) -> np.ndarray:
 
 def mesh_frequencies(meshes: Sequence[MeshExcitation], speeds_rpm) -> np.ndarray:
     """Mesh frequencies fe_d = frequency_per_rpm × n_in [Hz], (n_speed, n_dimension), for
-    input speeds ``speeds_rpm`` [rpm], one column per lattice dimension (from its first row);
-    ValueError if a row has no ``frequency_per_rpm`` or rows of one dimension disagree."""
+    input speeds ``speeds_rpm`` [rpm], one column per lattice dimension (from its first row):
+    the rows' fe/n (:func:`pipeline.fem.static.mesh_frequency_per_rpm`) expanded to the
+    solvers' ``mesh_frequencies`` argument; ValueError if a row has no ``frequency_per_rpm``
+    or rows of one dimension disagree."""
     dims = row_dimensions(meshes)
     per = np.zeros(int(dims.max()) + 1 if dims.size else 0)
     for me, d in zip(meshes, dims, strict=True):

@@ -61,6 +61,7 @@ from .static import (
     expected_rigid_modes,
     gap_load,
     mesh_forces,
+    mesh_frequency_per_rpm,
     null_space,
     rigid_modes,
     shaft_speed_ratios,
@@ -79,7 +80,8 @@ __all__ = [
     "cowper_shear_factor", "cylindrical_mesh", "damping_matrix", "disk_gyroscopic", "disk_mass",
     "distributed_mesh", "dof_table", "expected_rigid_modes", "face_slices", "gap_load",
     "gyroscopic_matrices", "lead_gaps", "link_element", "local_frame",
-    "mass_matrix", "mesh_damping", "mesh_equivalent_mass", "mesh_forces", "mesh_shaft",
+    "mass_matrix", "mesh_damping", "mesh_equivalent_mass", "mesh_forces",
+    "mesh_frequency_per_rpm", "mesh_shaft",
     "mesh_rows", "mesh_vector_from", "mesh_vectors", "null_space", "rigid_modes",
     "shaft_speed_ratios", "slice_loads", "solve_static", "stiffness_matrix", "torque_load",
 ]

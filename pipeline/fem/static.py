@@ -25,6 +25,8 @@ F_B = K_B q_B (+ C_B q̇_B), the load the shaft exerts on the housing, 6 compone
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
@@ -309,6 +311,37 @@ def shaft_speed_ratios(model: DriveTrain, basis: np.ndarray,
         a = np.asarray(s.axis)
         out[s.name] = float(np.mean(phi[idx, 3:] @ a) / ref) if idx else 0.0
     return out
+
+
+def mesh_frequency_per_rpm(model: DriveTrain, ratios: Mapping[str, float],
+                           teeth: ArrayLike) -> np.ndarray:
+    """Mesh frequency per input speed fe_m / N = z₁,m |r_m| / 60 [Hz/rpm] of every mesh.
+
+    The driving gear (pinion) of mesh m sits at ``mesh.nodes[0]``; its shaft turns at
+    |r_m| N rpm for an input speed N [rpm], r_m that shaft's speed ratio, and engages z₁,m
+    teeth per revolution, so fe_m = z₁,m |r_m| N / 60 [Hz]. The one source of the mesh
+    frequency: the stages, the Campbell diagram and the critical speeds scale it by N.
+
+    Parameters
+    ----------
+    model : drive train (mesh order, and the pinion's shaft of each mesh)
+    ratios : spin of each shaft per unit input spin [1], by shaft name
+        (:func:`shaft_speed_ratios`, or the model file's ``shaft_speed_ratio``)
+    teeth : z₁,m, tooth count of each mesh's driving gear, in mesh order (the model file's
+        ``pinion_teeth``)
+
+    Returns
+    -------
+    fe_m / N (n_mesh,) [Hz/rpm]
+    """
+    z = np.asarray(teeth, dtype=float).reshape(-1)
+    if z.size != len(model.meshes):
+        raise ValueError(f"{z.size} tooth counts for {len(model.meshes)} meshes")
+    if np.any(z <= 0):
+        raise ValueError("tooth counts must be positive")
+    r = np.array([abs(ratios[model.nodes[m.nodes[0]].shaft]) for m in model.meshes],
+                 dtype=float)
+    return z * r / 60.0
 
 
 def balanced_torque_load(model: DriveTrain, basis: np.ndarray, input_node: int,

@@ -21,10 +21,9 @@ from .campbell import (
     campbell,
     critical_speeds,
     critical_table,
-    mesh_frequencies,
     speed_ratios,
 )
-from .eigen import ModalBasis, ModalError, mean_modes, rigid_basis
+from .eigen import ModalBasis, ModalError, band_top, mean_modes, rigid_basis
 from .indicators import (
     ModeIndicators,
     critical_modes,
@@ -35,7 +34,7 @@ from .indicators import (
 
 __all__ = [
     "Campbell", "CriticalSpeed", "campbell", "critical_speeds", "critical_table",
-    "mesh_frequencies", "speed_ratios", "ModalBasis", "ModalError", "ModeIndicators",
+    "band_top", "speed_ratios", "ModalBasis", "ModalError", "ModeIndicators",
     "ModalResult", "critical_modes", "mean_modes", "modal_analysis",
     "mesh_energy_ratio", "mesh_ratio_sum", "mode_indicators", "rigid_basis",
 ]

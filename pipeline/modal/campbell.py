@@ -58,7 +58,7 @@ from scipy.optimize import linear_sum_assignment
 
 from pipeline.fem.assembly import DriveTrain, SystemMatrices, sum_rows_by_mesh
 from pipeline.fem.frames import local_frame
-from pipeline.fem.static import shaft_speed_ratios
+from pipeline.fem.static import mesh_frequency_per_rpm, shaft_speed_ratios
 
 from .eigen import ModalBasis, ModalError
 from .indicators import ModeIndicators, mesh_names
@@ -407,38 +407,18 @@ def campbell(
                     mesh_names=mesh_names(model))
 
 
-def _teeth(model: DriveTrain, driver_teeth) -> np.ndarray:
+def driver_teeth_in_order(model: DriveTrain,
+                          driver_teeth: Mapping[str, int] | Sequence[int]) -> np.ndarray:
+    """Tooth counts of the driving gears in mesh order [1], from a mapping by mesh name
+    (:func:`pipeline.modal.indicators.mesh_names`) or a sequence already in mesh order (the
+    ``teeth`` argument of :func:`pipeline.fem.static.mesh_frequency_per_rpm`)."""
+    if not isinstance(driver_teeth, Mapping):
+        return np.asarray(driver_teeth, dtype=float).reshape(-1)
     names = mesh_names(model)
-    if isinstance(driver_teeth, Mapping):
-        missing = [n for n in names if n not in driver_teeth]
-        if missing:
-            raise KeyError(f"driver tooth counts missing for meshes {missing}")
-        z = np.array([driver_teeth[n] for n in names], dtype=float)
-    else:
-        z = np.asarray(driver_teeth, dtype=float).reshape(-1)
-        if z.size != len(names):
-            raise ValueError(f"{z.size} tooth counts for {len(names)} meshes")
-    if np.any(z <= 0):
-        raise ValueError("tooth counts must be positive")
-    return z
-
-
-def mesh_frequencies(model: DriveTrain, speeds_rpm: Sequence[float],
-                     ratios: Mapping[str, float],
-                     driver_teeth: Mapping[str, int] | Sequence[int]) -> np.ndarray:
-    """Mesh frequencies fe_m = z_driver,m |ratio_driver,m| N / 60 [Hz], (n_speed, n_mesh).
-
-    Parameters
-    ----------
-    model : drive train (the driver of mesh m is the shaft of ``mesh.nodes[0]``)
-    speeds_rpm : input speeds N [rpm]
-    ratios : shaft speed per unit input speed [1]
-    driver_teeth : tooth count of each mesh's driving gear, by mesh name or in mesh order
-    """
-    z = _teeth(model, driver_teeth)
-    r = np.array([abs(ratios[model.nodes[me.nodes[0]].shaft]) for me in model.meshes])
-    n = np.abs(np.asarray(speeds_rpm, dtype=float))
-    return n[:, None] * (z * r)[None, :] / 60.0
+    missing = [n for n in names if n not in driver_teeth]
+    if missing:
+        raise KeyError(f"driver tooth counts missing for meshes {missing}")
+    return np.array([driver_teeth[n] for n in names], dtype=float)
 
 
 def critical_speeds(
@@ -459,7 +439,8 @@ def critical_speeds(
     ----------
     diagram : :func:`campbell` result
     model : drive train (mesh drivers)
-    driver_teeth : tooth counts of the driving gears (see :func:`mesh_frequencies`)
+    driver_teeth : tooth counts of the driving gears, by mesh name or in mesh order; the mesh
+        frequencies are fe_m = |N| × :func:`pipeline.fem.static.mesh_frequency_per_rpm`
     harmonics : mesh-frequency harmonics h
     labels : label of each mean-system mode (``ModeIndicators.labels``), for the table
     rho_min : leave out crossings with ρ < rho_min [1]
@@ -469,7 +450,9 @@ def critical_speeds(
     if labels is None and indicators is not None:
         labels = indicators.labels
     n = diagram.speeds_rpm
-    fe = mesh_frequencies(model, n, diagram.ratios, driver_teeth)
+    per_rpm = mesh_frequency_per_rpm(model, diagram.ratios, driver_teeth_in_order(model,
+                                                                                driver_teeth))
+    fe = np.abs(n)[:, None] * per_rpm[None, :]
     out = []
     for j in range(diagram.frequencies.shape[1]):
         f = diagram.frequencies[:, j]

@@ -225,6 +225,29 @@ def rigid_basis(matrices: SystemMatrices, model: DriveTrain | None = None,
     return _mass_orthonormal(basis, matrices.mass), int(expected), report
 
 
+def band_top(harmonics: int, mesh_frequency_per_rpm, top_speed_rpm: float,
+             max_frequency: float | None = None) -> float:
+    """Top of the modal band [Hz]: ``max_frequency`` when given, else 2 H max_m(fe_m/N) N_top.
+
+    The default is twice the highest mesh-harmonic line H fe of the speed range, fe_m/N from
+    :func:`pipeline.fem.static.mesh_frequency_per_rpm`: a modal basis reaching it truncates
+    the response at H harmonics with the modes above it entering only through the static
+    residual. The modes stage keeps the modes up to it (sweep top speed), the model stage fits
+    ``damping.modal_ratio`` over it (sweep top quantised, :func:`pipeline.config.damping_band`)
+    and the response stage keeps the modes up to it (its block's top speed).
+
+    Parameters
+    ----------
+    harmonics : H, highest mesh harmonic of the response (``solver.harmonics``) [1]
+    mesh_frequency_per_rpm : fe_m / N of every mesh [Hz/rpm]
+    top_speed_rpm : N_top, highest input speed [rpm]
+    max_frequency : explicit band top (``modal.max_frequency``) [Hz]; None: the default
+    """
+    if max_frequency is not None:
+        return float(max_frequency)
+    return float(2.0 * harmonics * np.max(mesh_frequency_per_rpm) * top_speed_rpm)
+
+
 def mean_modes(
     matrices: SystemMatrices,
     frequency_limit: float | None = None,

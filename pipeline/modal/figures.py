@@ -26,8 +26,9 @@ from matplotlib.lines import Line2D  # noqa: E402
 
 from pipeline.fem.assembly import DriveTrain, SystemMatrices  # noqa: E402
 from pipeline.fem.frames import local_frame  # noqa: E402
+from pipeline.fem.static import mesh_frequency_per_rpm  # noqa: E402
 
-from .campbell import Campbell, CriticalSpeed, mesh_frequencies  # noqa: E402
+from .campbell import Campbell, CriticalSpeed, driver_teeth_in_order  # noqa: E402
 from .eigen import ModalBasis  # noqa: E402
 from .indicators import ModeIndicators  # noqa: E402
 
@@ -76,7 +77,9 @@ def campbell_figure(
     for j in range(diagram.frequencies.shape[1]):
         ax.plot(n, diagram.frequencies[:, j], color=WHIRL_COLOURS[_track_whirl(whirl[:, j])],
                 lw=1.2)
-    fe = mesh_frequencies(model, n, diagram.ratios, driver_teeth)
+    per_rpm = mesh_frequency_per_rpm(model, diagram.ratios,
+                                     driver_teeth_in_order(model, driver_teeth))
+    fe = np.abs(n)[:, None] * per_rpm[None, :]
     styles = ["--", "-.", ":", (0, (5, 1, 1, 1))]
     for m, name in enumerate(diagram.mesh_names):
         for h in harmonics:

@@ -332,6 +332,25 @@ def test_builder_meshes_speed_ratios_and_balanced_load():
     np.testing.assert_allclose(g3.vector, geo2.vector, atol=1e-15)
 
 
+def test_mesh_frequency_per_rpm_from_the_pinion_shaft():
+    """Kind: closed form. On the 5-shaft chain (speed ratios (−1/2)^k from the kinematic mode),
+    mesh k is driven by shaft k, so fe_k/N = z_k |(−1/2)^k| / 60 [Hz/rpm] (1e-9, the ratios'
+    accuracy); a tooth count per mesh and positive counts are required."""
+    from pipeline.fem.examples import gear_chain
+    from pipeline.fem.static import mesh_frequency_per_rpm, shaft_speed_ratios
+
+    model, info = gear_chain(n_shafts=5, elements_per_shaft=8, helix_angle_deg=0.0)
+    ratios = shaft_speed_ratios(model, rigid_modes(stiffness_matrix(model), model=model),
+                                info["input"])
+    teeth = [20, 21, 22, 23]
+    np.testing.assert_allclose(mesh_frequency_per_rpm(model, ratios, teeth),
+                               [z * 0.5**k / 60.0 for k, z in enumerate(teeth)], rtol=1e-9)
+    with pytest.raises(ValueError, match="3 tooth counts for 4 meshes"):
+        mesh_frequency_per_rpm(model, ratios, teeth[:3])
+    with pytest.raises(ValueError, match="positive"):
+        mesh_frequency_per_rpm(model, ratios, [20, 0, 22, 23])
+
+
 def test_expected_rigid_mode_count_and_grounded_train():
     """Kind: closed form (counting). One kinematic mode per torsional train without torsional
     ground: a geared chain has 1; two unconnected supported shafts have 2 (still 2 with a

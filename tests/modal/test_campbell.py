@@ -11,12 +11,12 @@ from pipeline.fem.assembly import Bearing, DriveTrainBuilder, Material, assemble
 from pipeline.fem.beam import cowper_shear_factor
 from pipeline.fem.bearing import bearing_matrix
 from pipeline.fem.examples import two_shaft_helical
+from pipeline.fem.static import mesh_frequency_per_rpm
 from pipeline.modal.campbell import (
     RPM,
     campbell,
     critical_speeds,
     full_modes,
-    mesh_frequencies,
     project,
     projected_modes,
     shaft_speeds,
@@ -186,7 +186,7 @@ def test_critical_speed_table_finds_constructed_crossing():
         assert c.whirl == "none"
     assert all(c.rho < 1e-6 for c in table[3:])
     for c in table:
-        fe = mesh_frequencies(model, [c.input_speed_rpm], ratios, [25])[0, 0]
+        fe = mesh_frequency_per_rpm(model, ratios, [25])[0] * c.input_speed_rpm
         assert c.frequency_hz == pytest.approx(c.harmonic * fe, rel=1e-9)
 
 
