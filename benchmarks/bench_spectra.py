@@ -16,6 +16,7 @@ import numpy as np
 import xarray as xr
 
 from pipeline.export import export_case
+from pipeline.registry import COMPONENTS
 from pipeline.spectra import compute_spectra
 
 
@@ -43,7 +44,7 @@ def response(n_speed: int = 60, harmonics: int = 4, n_bearing: int = 6) -> xr.Da
                                                               u("1")),
                 "mesh": ("mesh", ["m1", "m2"], u("1")),
                 "bearing": ("bearing", [f"B{i}" for i in range(n_bearing)], u("1")),
-                "component": ("component", ["Fx", "Fy", "Fz", "Mx", "My", "Mz"], u("1"))})
+                "component": ("component", list(COMPONENTS), u("1"))})
 
 
 def _best(fn, repeat: int = 3) -> float:

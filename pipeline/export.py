@@ -58,7 +58,7 @@ import xarray as xr
 from pipeline import __version__, registry
 from pipeline.canonical import number_label
 from pipeline.io import write_dataset
-from pipeline.spectra import COMPONENTS, compute_spectra
+from pipeline.spectra import compute_spectra
 
 __all__ = [
     "CSV_COLUMNS",
@@ -401,7 +401,7 @@ def nastran_bulk(
     dload = [1.0]
     for j, b in enumerate(bearings):
         for c, comp in enumerate(comps):
-            k = 6 * j + COMPONENTS.index(comp)
+            k = 6 * j + registry.COMPONENTS.index(comp)
             re_tab, im_tab = ids.table + 2 * k, ids.table + 2 * k + 1
             vals = [complex(X[j, c, li]) for li in lines]
             xs = list(freqs)
@@ -410,7 +410,7 @@ def nastran_bulk(
                 vals.append(vals[0])
             out.append(f"$ bearing {b} {comp}")
             out += small_field_card("DAREA", [ids.darea + k, gid[b],
-                                              COMPONENTS.index(comp) + 1, 1.0])
+                                              registry.COMPONENTS.index(comp) + 1, 1.0])
             for tid, part in ((re_tab, [v.real for v in vals]), (im_tab, [v.imag for v in vals])):
                 pts: list = []
                 for x, y in zip(xs, part, strict=True):

@@ -61,7 +61,6 @@ from pipeline.modal.eigen import band_top
 
 LOG = logging.getLogger("pipeline.model")
 
-COMPONENTS = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
 MESH_DOFS = tuple(f"{dof}_{end}" for end in ("driver", "driven") for dof in assembly.DOF_NAMES)
 
 
@@ -570,8 +569,8 @@ def model_dataset(built: BuiltModel, matrices: assembly.SystemMatrices,
                 "global DoF index (node * 6 + DoF)"}),
         "xyz": ("xyz", ["X", "Y", "Z"], {"units": "1", "long_name": "housing-frame axis"}),
         "bearing": ("bearing", names_bearing, registry.attrs("bearing")),
-        "component": ("component", list(COMPONENTS), registry.attrs("component")),
-        "component_2": ("component_2", list(COMPONENTS), {"units": "1", "long_name":
+        "component": ("component", list(registry.COMPONENTS), registry.attrs("component")),
+        "component_2": ("component_2", list(registry.COMPONENTS), {"units": "1", "long_name":
                         "second index of a 6x6 matrix (u v w theta_x theta_y theta_z)"}),
         "end": ("end", ["first", "second"], {"units": "1", "long_name": "end of a two-node "
                 "element"}),

@@ -33,6 +33,11 @@ class ResultName:
     complex_valued: bool = False
 
 
+#: values of the ``component`` coordinate: the six load components in the housing frame, in
+#: the DoF order u v w θx θy θz (forces [N], then moments [N*m]); the one list the model,
+#: modes, response, spectra and export files and the dynamics output operators use
+COMPONENTS: tuple[str, ...] = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
+
 RESULTS: dict[str, ResultName] = {
     # --- coordinates -------------------------------------------------------------------
     "pinion_angle": ResultName("rad", "angular position of the driving gear (pinion)"),

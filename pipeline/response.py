@@ -68,7 +68,7 @@ from pipeline.dynamics.stability import mark_unstable
 from pipeline.fem import assembly, static
 from pipeline.io import read_dataset
 from pipeline.modal.eigen import band_top
-from pipeline.model import COMPONENTS, stored_drive_train
+from pipeline.model import stored_drive_train
 
 LOG = logging.getLogger("pipeline.response")
 
@@ -373,7 +373,7 @@ def response_dataset(resp, speeds, model, names, contact) -> xr.Dataset:
         "mesh": ("mesh", names, registry.attrs("mesh")),
         "shaft": ("shaft", shafts, registry.attrs("shaft")),
         "bearing": ("bearing", [b.name for b in model.bearings], registry.attrs("bearing")),
-        "component": ("component", list(COMPONENTS), registry.attrs("component")),
+        "component": ("component", list(registry.COMPONENTS), registry.attrs("component")),
         "xyz": ("xyz", ["X", "Y", "Z"], {**one, "long_name": "housing-frame axis"}),
     }
     diagnostics = {k: v for k, v in resp.diagnostics.items()

@@ -66,7 +66,6 @@ import numpy as np
 import xarray as xr
 
 __all__ = [
-    "COMPONENTS",
     "SIGNALS",
     "base_frequency",
     "choose_window",
@@ -86,8 +85,6 @@ __all__ = [
     "phase_deg",
     "synthesize",
 ]
-
-COMPONENTS: tuple[str, ...] = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
 
 #: complex line variables of the response stage: (units, level reference or None, what)
 SIGNALS: dict[str, tuple[str, str | None, str]] = {

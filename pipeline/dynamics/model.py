@@ -32,6 +32,8 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from pipeline.registry import COMPONENTS
+
 __all__ = [
     "LinearSystem", "MeshExcitation", "ModalBasis", "OutputOperator", "bearing_output", "clocked",
     "displacement_output", "distribute", "linear_system", "mesh_damping_force",
@@ -375,7 +377,7 @@ def displacement_output(name: str, dofs: Sequence[int], n_dof: int,
 
 def bearing_output(name: str, dofs: Sequence[int], stiffness: np.ndarray, n_dof: int,
                    damping: np.ndarray | None = None, transform: np.ndarray | None = None,
-                   labels: Sequence[str] = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
+                   labels: Sequence[str] = COMPONENTS
                    ) -> OutputOperator:
     """Bearing load F_B = K_B T q_B + C_B T q̇_B [N, N·m] (design.md §5, eq. 11).
 

@@ -7,7 +7,7 @@ import itertools
 import numpy as np
 import xarray as xr
 
-COMPONENTS = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
+from pipeline.registry import COMPONENTS
 
 
 def lattice_lines(harmonics: int, ratio: float) -> np.ndarray:
@@ -72,7 +72,7 @@ def make_response(
             "line": ("line", np.arange(n_line), u("1", "line")),
             "mesh": ("mesh", ["stage1", "stage2"], u("1", "mesh")),
             "bearing": ("bearing", bearings, u("1", "bearing")),
-            "component": ("component", COMPONENTS, u("1", "component")),
+            "component": ("component", list(COMPONENTS), u("1", "component")),
         },
         attrs={"config_hash": "abc123", "pipeline_version": "0.1.0"},
     )
