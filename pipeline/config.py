@@ -628,21 +628,11 @@ def _check_cylindrical_placement(cfg, name, g1, g2, mesh, case) -> None:
 
 
 def bevel_apex(cfg: Mapping, g1: Mapping, g2: Mapping) -> tuple[np.ndarray, float]:
-    """Pitch apex (closest point of the two axes) [m] and the axes' distance there [m]."""
-    a1 = unit_vector(cfg["shafts"][g1["shaft"]]["axis"], "axis")
-    a2 = unit_vector(cfg["shafts"][g2["shaft"]]["axis"], "axis")
-    p1 = np.asarray(cfg["shafts"][g1["shaft"]]["origin"], float)
-    p2 = np.asarray(cfg["shafts"][g2["shaft"]]["origin"], float)
-    w = p1 - p2
-    b = float(a1 @ a2)
-    d, e = float(a1 @ w), float(a2 @ w)
-    denom = 1.0 - b * b
-    if denom < 1e-12:
-        return p1, float(np.linalg.norm(np.cross(w, a1)))
-    s = (b * e - d) / denom
-    t = (e - b * d) / denom
-    q1, q2 = p1 + s * a1, p2 + t * a2
-    return 0.5 * (q1 + q2), float(np.linalg.norm(q1 - q2))
+    """Pitch apex (closest point of the two shaft axes) [m] and the axes' distance there [m]
+    (:func:`pipeline.gears.geometry.axes_intersection` of the configured origins and axes;
+    ValueError for parallel axes, which :func:`check_case` refuses first)."""
+    s1, s2 = cfg["shafts"][g1["shaft"]], cfg["shafts"][g2["shaft"]]
+    return geometry.axes_intersection(s1["origin"], s1["axis"], s2["origin"], s2["axis"])
 
 
 def bevel_shaft_angle(cfg: Mapping, g1: Mapping, g2: Mapping) -> float:
@@ -661,6 +651,11 @@ def _check_bevel_placement(cfg, name, g1, g2, mesh, case) -> None:
                           f"{g1['face_width']:g} m", case)
     from pipeline.fem.assembly import APEX_TOLERANCE
 
+    a1 = unit_vector(cfg["shafts"][g1["shaft"]]["axis"], "axis")
+    a2 = unit_vector(cfg["shafts"][g2["shaft"]]["axis"], "axis")
+    if np.linalg.norm(np.cross(a1, a2)) < 1e-6:
+        raise ConfigError(f"shafts.{g2['shaft']}.axis", cfg["shafts"][g2["shaft"]]["axis"],
+                          f"bevel mesh '{name}' needs intersecting, non-parallel axes", case)
     apex, gap = bevel_apex(cfg, g1, g2)
     tolerance = APEX_TOLERANCE
     if gap > tolerance:
@@ -668,11 +663,6 @@ def _check_bevel_placement(cfg, name, g1, g2, mesh, case) -> None:
                           f"bevel mesh '{name}': the shaft axes miss each other by {gap:.4g} m "
                           f"(they must intersect at the pitch apex; hypoid offsets are not "
                           f"supported)", case)
-    a1 = unit_vector(cfg["shafts"][g1["shaft"]]["axis"], "axis")
-    a2 = unit_vector(cfg["shafts"][g2["shaft"]]["axis"], "axis")
-    if np.linalg.norm(np.cross(a1, a2)) < 1e-6:
-        raise ConfigError(f"shafts.{g2['shaft']}.axis", cfg["shafts"][g2["shaft"]]["axis"],
-                          f"bevel mesh '{name}' needs intersecting, non-parallel axes", case)
     sigma = bevel_shaft_angle(cfg, g1, g2)
     _, mean_cone = geometry.bevel_cone_distances(g1["teeth"], g2["teeth"], g1["module"],
                                                  g1["face_width"], sigma)

@@ -31,6 +31,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
+from pipeline.gears.geometry import axes_intersection
+
 from .beam import beam_matrices, mesh_shaft
 from .bearing import bearing_to_housing, link_element
 from .disk import disk_gyroscopic, disk_mass, polar_inertia_mass
@@ -272,27 +274,6 @@ class DriveTrain:
 APEX_TOLERANCE = 1e-4
 
 
-def axes_intersection(point_1, axis_1, point_2, axis_2,
-                      tolerance: float = APEX_TOLERANCE) -> np.ndarray:
-    """Intersection point [m] of two lines x = p_i + t a_i (bevel apex).
-
-    Raises ``ValueError`` if the lines are parallel or miss each other by more than
-    ``tolerance`` [m] (an offset, hypoid-like, arrangement).
-    """
-    p1, p2 = np.asarray(point_1, float), np.asarray(point_2, float)
-    a1, a2 = unit(axis_1), unit(axis_2)
-    n = np.cross(a1, a2)
-    if np.linalg.norm(n) < 1e-9:
-        raise ValueError("bevel shaft axes are parallel")
-    d = p2 - p1
-    gap = abs(d @ unit(n))
-    if gap > tolerance:
-        raise ValueError(f"bevel shaft axes do not intersect (offset {gap} m)")
-    # p1 + t1 a1 = p2 + t2 a2 (least squares)
-    t = np.linalg.lstsq(np.column_stack([a1, -a2]), d, rcond=None)[0]
-    return 0.5 * (p1 + t[0] * a1 + p2 + t[1] * a2)
-
-
 def dofs_of(node: int) -> np.ndarray:
     """Global DoF indices 6 node … 6 node + 5."""
     return 6 * int(node) + np.arange(6)
@@ -492,7 +473,9 @@ class DriveTrainBuilder:
         p1 = np.asarray(self._nodes[n1].position)
         p2 = np.asarray(self._nodes[n2].position)
         a1, a2 = self.axis(driver[0]), self.axis(driven[0])
-        apex = axes_intersection(p1, a1, p2, a2)
+        apex, gap = axes_intersection(p1, a1, p2, a2)  # ValueError for parallel axes
+        if gap > APEX_TOLERANCE:
+            raise ValueError(f"bevel shaft axes do not intersect (offset {gap} m)")
         for p, a, who in ((p1, a1, driver), (p2, a2, driven)):
             if (p - apex) @ a <= 0:
                 raise ValueError(

@@ -39,6 +39,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from pipeline.gears.geometry import bevel_pitch_angles
+
 from .frames import unit
 
 
@@ -248,11 +250,6 @@ def bevel_thrust_case(hand: str, drive_sense: int = 1, flank: str = "drive") -> 
     return -_sign(drive_sense, "drive_sense") * flank_sign(flank) * hs
 
 
-def bevel_pitch_angle(teeth_1: int, teeth_2: int, shaft_angle: float) -> float:
-    """Pinion pitch angle δ₁ [rad]: tan δ₁ = sin Σ / (z₂/z₁ + cos Σ) (ISO 23509)."""
-    return float(np.arctan2(np.sin(shaft_angle), teeth_2 / teeth_1 + np.cos(shaft_angle)))
-
-
 def bevel_mesh(
     apex: ArrayLike,
     axis_1: ArrayLike,
@@ -297,8 +294,7 @@ def bevel_mesh(
     shaft_angle = float(np.arccos(cos_sigma))
     if not 1e-6 < shaft_angle < np.pi - 1e-6:
         raise ValueError("bevel gear axes must intersect at an angle 0 < Σ < 180°")
-    d1 = bevel_pitch_angle(teeth_1, teeth_2, shaft_angle)
-    d2 = shaft_angle - d1
+    d1, d2 = bevel_pitch_angles(teeth_1, teeth_2, shaft_angle)
     er1 = unit(a2 - cos_sigma * a1)
     et1 = np.cross(a1, er1)
     g = np.cos(d1) * a1 + np.sin(d1) * er1

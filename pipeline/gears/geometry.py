@@ -133,3 +133,44 @@ def bevel_mean_radii(teeth_1, teeth_2, outer_module, face_width, shaft_angle):
     delta_1, delta_2 = bevel_pitch_angles(teeth_1, teeth_2, shaft_angle)
     _, mean_cone = bevel_cone_distances(teeth_1, teeth_2, outer_module, face_width, shaft_angle)
     return float(mean_cone * np.sin(delta_1)), float(mean_cone * np.sin(delta_2))
+
+
+def axes_intersection(point_1, axis_1, point_2, axis_2) -> tuple[np.ndarray, float]:
+    """Pitch apex of a bevel pair: closest approach of its shaft axes x = p₁ + s a₁ and
+    x = p₂ + t a₂ [m].
+
+    With â_i = a_i/|a_i|, w = p₁ − p₂, b = â₁·â₂, d = â₁·w and e = â₂·w, the closest points are
+    q₁ = p₁ + s â₁ and q₂ = p₂ + t â₂ with s = (b e − d)/(1 − b²), t = (e − b d)/(1 − b²) (the
+    normal equations of min |q₁ − q₂|²). The one apex of the pipeline: the configuration check
+    and the drive-train builder (:class:`pipeline.fem.assembly.DriveTrainBuilder`) both call it.
+
+    Parameters
+    ----------
+    point_1, point_2 : a point of each axis [m] (3,)
+    axis_1, axis_2 : direction of each axis (3,), any non-zero length
+
+    Returns
+    -------
+    (apex, gap) : the midpoint (q₁ + q₂)/2 [m] (the apex of intersecting axes) and the miss
+    distance |q₁ − q₂| [m] (0 for intersecting axes, the offset of a hypoid-like pair otherwise)
+
+    Raises
+    ------
+    ValueError for a zero axis or parallel axes (|â₁ × â₂| < 1e-9: no single closest point).
+    """
+    p1, p2 = np.asarray(point_1, dtype=float), np.asarray(point_2, dtype=float)
+    a1, a2 = np.asarray(axis_1, dtype=float), np.asarray(axis_2, dtype=float)
+    n1, n2 = np.linalg.norm(a1), np.linalg.norm(a2)
+    if not (n1 > 0 and n2 > 0):
+        raise ValueError("a shaft axis must not be the zero vector")
+    a1, a2 = a1 / n1, a2 / n2
+    if np.linalg.norm(np.cross(a1, a2)) < 1e-9:
+        raise ValueError("bevel shaft axes are parallel: they have no single closest point")
+    w = p1 - p2
+    b = float(a1 @ a2)
+    d, e = float(a1 @ w), float(a2 @ w)
+    denom = 1.0 - b * b
+    s = (b * e - d) / denom
+    t = (e - b * d) / denom
+    q1, q2 = p1 + s * a1, p2 + t * a2
+    return 0.5 * (q1 + q2), float(np.linalg.norm(q1 - q2))

@@ -7,10 +7,10 @@ import pytest
 
 from pipeline.fem.mesh_vector import (
     bevel_mesh,
-    bevel_pitch_angle,
     bevel_thrust_case,
     cylindrical_mesh,
 )
+from pipeline.gears.geometry import bevel_pitch_angles
 
 AN = np.radians(20.0)
 
@@ -162,7 +162,7 @@ def test_bevel_gleason_force_split(s, axial, radial):
     assert geo.axial_1 == pytest.approx(axial, abs=5e-6)
     assert geo.radial_1 == pytest.approx(radial, abs=5e-6)
     an, bm = AN, np.radians(35.0)
-    d1 = bevel_pitch_angle(19, 71, np.pi / 2)
+    d1, _ = bevel_pitch_angles(19, 71, np.pi / 2)
     wt = geo.tangential_1
     assert wt == pytest.approx(np.cos(an) * np.cos(bm), rel=1e-14)
     wa = wt / np.cos(bm) * (np.tan(an) * np.sin(d1) - s * np.sin(bm) * np.cos(d1))
@@ -184,7 +184,7 @@ def test_bevel_kinematics_torque_ratio_and_pinion_spin(sigma_deg, sense):
     q = np.concatenate([0 * a1, a1, 0 * a1, geo.ratio * a2])
     assert abs(geo.vector @ q) < 1e-12
     assert abs(geo.ratio) == pytest.approx(19 / 71, rel=1e-12)
-    d1 = bevel_pitch_angle(19, 71, np.radians(sigma_deg))
+    d1, _ = bevel_pitch_angles(19, 71, np.radians(sigma_deg))
     spin = np.concatenate([0 * a1, sense * a1, 0 * a1, 0 * a1])
     assert geo.vector @ spin == pytest.approx(0.15 * np.sin(d1), rel=1e-13)
     ratio = abs(geo.lever_2 / geo.lever_1)
@@ -207,7 +207,7 @@ def test_bevel_hand_rule_normal_perpendicular_to_tooth(hand, sense, flank):
     spin = np.concatenate([[0, 0, 0], [sig, 0, 0], [0, 0, 0], [0, 0, 0]])
     assert geo.vector @ spin == pytest.approx(geo.lever_1 * sig, rel=1e-14)
     assert geo.vector @ spin > 0
-    d1 = bevel_pitch_angle(19, 71, np.pi / 2)
+    d1, _ = bevel_pitch_angles(19, 71, np.pi / 2)
     g = np.array([np.cos(d1), np.sin(d1), 0.0])
     h = 1 if hand == "right" else -1
     bm = np.radians(35.0)

@@ -5,6 +5,7 @@ import pytest
 
 from pipeline.gears.analytic import angle_span, default_angles, loaded_ste
 from pipeline.gears.bevel import virtual_cylindrical_pair
+from pipeline.gears.geometry import axes_intersection
 from pipeline.gears.mesh_geometry import cylindrical_pair_geometry
 from pipeline.gears.spec import GearPairSpec
 
@@ -135,3 +136,24 @@ def test_bevel_pitch_errors_when_virtual_teeth_are_whole():
     np.testing.assert_allclose(again.ste, res.ste, atol=1e-15)
     with pytest.raises(ValueError, match="one per tooth"):
         _bevel(teeth=(12, 16), micro=(MicroGeometry(pitch_errors=f_pt[:11]), MicroGeometry()))
+
+
+def test_bevel_apex_is_the_closest_approach_of_the_axes():
+    """Kind: closed form. Axes through a known apex A at Σ = 75° (given by off-apex points and
+    non-unit directions) give A and a zero gap (1e-15 m); moving the second axis by h along
+    n = a₁ × a₂/|a₁ × a₂| gives A + h n/2 and the gap h (1e-15 m); parallel axes are refused."""
+    apex = np.array([0.1, -0.2, 0.05])
+    a1 = np.array([1.0, 0.2, 0.0]) / np.linalg.norm([1.0, 0.2, 0.0])
+    sigma = np.radians(75.0)
+    ortho = np.cross(a1, [0.0, 0.0, 1.0])
+    a2 = np.cos(sigma) * a1 + np.sin(sigma) * ortho / np.linalg.norm(ortho)
+    p1, p2 = apex + 0.3 * a1, apex - 0.7 * a2
+    got, gap = axes_intersection(p1, 2.0 * a1, p2, 0.5 * a2)
+    np.testing.assert_allclose(got, apex, rtol=0, atol=1e-15)
+    assert gap < 1e-15
+    n = np.cross(a1, a2) / np.linalg.norm(np.cross(a1, a2))
+    got, gap = axes_intersection(p1, a1, p2 + 2e-3 * n, a2)
+    np.testing.assert_allclose(got, apex + 1e-3 * n, rtol=0, atol=1e-15)
+    assert gap == pytest.approx(2e-3, abs=1e-15)
+    with pytest.raises(ValueError, match="parallel"):
+        axes_intersection(p1, a1, p2, -3.0 * a1)
