@@ -32,12 +32,13 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from pipeline.fem.static import null_space
 from pipeline.registry import COMPONENTS
 
 __all__ = [
     "LinearSystem", "MeshExcitation", "ModalBasis", "OutputOperator", "bearing_output", "clocked",
     "displacement_output", "distribute", "linear_system", "mesh_damping_force",
-    "mesh_excitations", "mesh_frequencies", "modal_basis", "rigid_basis", "row_dimensions",
+    "mesh_excitations", "mesh_frequencies", "modal_basis", "row_dimensions",
     "static_pinv",
 ]
 
@@ -401,14 +402,6 @@ def bearing_output(name: str, dofs: Sequence[int], stiffness: np.ndarray, n_dof:
                           tuple(labels), "N or N·m")
 
 
-def rigid_basis(stiffness, tol: float = 1e-10) -> np.ndarray:
-    """Orthonormal null-space basis N (n × r) of K̄: the rigid kinematic mode(s) [1]
-    (:func:`pipeline.fem.static.null_space`)."""
-    from pipeline.fem.static import null_space
-
-    return null_space(stiffness, tol=tol)
-
-
 def static_pinv(system, rhs: np.ndarray, rigid: np.ndarray | None = None) -> np.ndarray:
     """K̄⁺ rhs: static response, M-orthogonal to the rigid modes [m, rad].
 
@@ -421,7 +414,7 @@ def static_pinv(system, rhs: np.ndarray, rigid: np.ndarray | None = None) -> np.
     rhs = np.asarray(rhs, dtype=float)
     vec = rhs.ndim == 1
     f = rhs[:, None] if vec else rhs
-    nb = rigid_basis(k) if rigid is None else rigid
+    nb = null_space(k) if rigid is None else rigid
     r = nb.shape[1]
     if r == 0:
         q = spla.splu(k).solve(f)
@@ -499,7 +492,7 @@ def modal_basis(system, n_modes: int | None = None, max_frequency: float | None 
     k = sp.csr_matrix(system.stiffness)
     m = sp.csr_matrix(system.mass)
     n = k.shape[0]
-    nb = rigid_basis(k)
+    nb = null_space(k)  # the rigid kinematic mode(s), Euclid-orthonormal, count unchecked
     r = nb.shape[1]
     if n <= dense_limit:
         lam, phi = sla.eigh(k.toarray(), m.toarray())

@@ -25,6 +25,7 @@ F_B = K_B q_B (+ C_B q̇_B), the load the shaft exerts on the housing, 6 compone
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping
 
 import numpy as np
@@ -172,6 +173,17 @@ def describe_null_space_by_shaft(basis: np.ndarray, model: DriveTrain,
     return "; ".join(out) if out else "no zero-energy motion"
 
 
+def zero_energy_motions(basis: np.ndarray, dofs: DofTable | None = None,
+                        model: DriveTrain | None = None) -> str:
+    """The zero-energy motions of a null-space basis in words: in shaft terms when ``model``
+    is given (:func:`describe_null_space_by_shaft`), followed by the DoFs involved
+    (:func:`describe_null_space`)."""
+    what = describe_null_space(basis, dofs)
+    if model is not None:
+        what = describe_null_space_by_shaft(basis, model) + " (" + what + ")"
+    return what
+
+
 def expected_rigid_modes(model: DriveTrain) -> int:
     """Number of kinematic (rigid spin) modes the supports allow.
 
@@ -212,7 +224,7 @@ def expected_rigid_modes(model: DriveTrain) -> int:
 
 def rigid_modes(k: ArrayLike | sp.spmatrix, expected: int | None = None,
                 dofs: DofTable | None = None, tol: float = 1e-12, dense_limit: int = 600,
-                model: DriveTrain | None = None) -> np.ndarray:
+                model: DriveTrain | None = None, allow_extra: bool = False) -> np.ndarray:
     """Null space of K, checked against the number of zero modes the supports allow.
 
     Parameters
@@ -224,24 +236,28 @@ def rigid_modes(k: ArrayLike | sp.spmatrix, expected: int | None = None,
     dofs : DoF table, for the error message (housing-frame DoF names and stations)
     tol, dense_limit : see :func:`null_space`
     model : the drive train, for an error message in shaft terms (axial, radial, spin, tilt)
+    allow_extra : keep more zero modes than allowed, with a RuntimeWarning, instead of raising
+
+    Returns
+    -------
+    N (n × r), orthonormal (Nᵀ N = I) [1]
 
     Raises
     ------
-    SingularSupportError when the count differs, naming the DoFs involved.
+    SingularSupportError when the count differs (fewer, always; more, unless ``allow_extra``),
+    naming the DoFs involved.
     """
     if expected is None:
         expected = 1 if model is None else expected_rigid_modes(model)
     basis = null_space(k, tol=tol, dense_limit=dense_limit)
     r = basis.shape[1]
     if r != expected:
-        what = describe_null_space(basis, dofs)
-        if model is not None:
-            what = describe_null_space_by_shaft(basis, model) + " (" + what + ")"
-        raise SingularSupportError(
-            f"stiffness matrix has {r} zero-energy mode(s) but the supports allow {expected}: "
-            f"the model is {'under' if r > expected else 'over'}-constrained; zero-energy "
-            f"motions involve: {what}"
-        )
+        msg = (f"stiffness matrix has {r} zero-energy mode(s) but the supports allow "
+               f"{expected}: the model is {'under' if r > expected else 'over'}-constrained; "
+               f"zero-energy motions involve: {zero_energy_motions(basis, dofs, model)}")
+        if r < expected or not allow_extra:
+            raise SingularSupportError(msg)
+        warnings.warn(msg, RuntimeWarning, stacklevel=2)
     return basis
 
 

@@ -40,13 +40,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from pipeline.fem.assembly import DriveTrain, SystemMatrices
-from pipeline.fem.static import (
-    SingularSupportError,
-    describe_null_space,
-    describe_null_space_by_shaft,
-    expected_rigid_modes,
-    null_space,
-)
+from pipeline.fem.static import expected_rigid_modes, rigid_modes, zero_energy_motions
 
 TWO_PI = 2.0 * np.pi
 
@@ -189,7 +183,8 @@ def _refine(k, m, phi, rigid, steps: int = 2) -> np.ndarray:
 def rigid_basis(matrices: SystemMatrices, model: DriveTrain | None = None,
                 expected: int | None = None, allow_extra: bool = False,
                 dense_limit: int = 600) -> tuple[np.ndarray, int, str]:
-    """Zero-frequency motions of K̄, M-orthonormalised, with their report.
+    """Zero-frequency motions of K̄ (:func:`pipeline.fem.static.rigid_modes`, the count
+    checked there), M-orthonormalised, with their report.
 
     Parameters
     ----------
@@ -210,18 +205,10 @@ def rigid_basis(matrices: SystemMatrices, model: DriveTrain | None = None,
     """
     if expected is None:
         expected = 1 if model is None else expected_rigid_modes(model)
-    basis = null_space(matrices.stiffness, dense_limit=dense_limit)
-    r = basis.shape[1]
-    what = describe_null_space(basis, matrices.dofs)
-    if model is not None:
-        what = describe_null_space_by_shaft(basis, model) + " (" + what + ")"
-    report = f"{r} zero-frequency mode(s) (supports allow {expected}): {what}"
-    if r != expected:
-        msg = (f"stiffness matrix has {r} zero-energy mode(s) but the supports allow "
-               f"{expected}; zero-energy motions involve: {what}")
-        if r < expected or not allow_extra:
-            raise SingularSupportError(msg)
-        warnings.warn(msg, RuntimeWarning, stacklevel=2)
+    basis = rigid_modes(matrices.stiffness, expected, matrices.dofs, dense_limit=dense_limit,
+                        model=model, allow_extra=allow_extra)
+    report = (f"{basis.shape[1]} zero-frequency mode(s) (supports allow {expected}): "
+              f"{zero_energy_motions(basis, matrices.dofs, model)}")
     return _mass_orthonormal(basis, matrices.mass), int(expected), report
 
 
