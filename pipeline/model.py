@@ -95,9 +95,11 @@ class BuiltModel:
 
 
 def material(entry: dict) -> assembly.Material:
-    """A material of the config (Pa, 1, kg/m³)."""
-    return assembly.Material(entry["youngs_modulus"], entry["poisson_ratio"], entry["density"],
-                             entry.get("shear_modulus"))
+    """A material of the config (Pa, 1, kg/m³) as the pipeline's one material type
+    (:class:`pipeline.gears.spec.Material`, which the ste stage builds from the same entries)."""
+    return assembly.Material(youngs_modulus=entry["youngs_modulus"],
+                             poisson_ratio=entry["poisson_ratio"], density=entry["density"],
+                             shear_modulus=entry.get("shear_modulus"))
 
 
 def _stations(config: dict) -> dict[str, list[float]]:

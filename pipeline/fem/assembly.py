@@ -32,6 +32,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from pipeline.gears.geometry import axes_intersection
+from pipeline.gears.spec import Material
 
 from .beam import beam_matrices, mesh_shaft
 from .bearing import bearing_to_housing, link_element
@@ -42,31 +43,6 @@ from .mesh_vector import MeshGeometry, bevel_mesh, bevel_thrust_case, cylindrica
 
 DOF_NAMES = ("u", "v", "w", "theta_x", "theta_y", "theta_z")
 """Names of the six nodal DoFs (housing frame; translations [m], small rotations [rad])."""
-
-
-@dataclass(frozen=True)
-class Material:
-    """Isotropic elastic material.
-
-    Parameters
-    ----------
-    youngs_modulus : E [Pa]
-    poisson_ratio : ν [1]
-    density : ρ [kg/m³]
-    shear_modulus : G [Pa]; None derives G = E / (2(1 + ν))
-    """
-
-    youngs_modulus: float
-    poisson_ratio: float
-    density: float
-    shear_modulus: float | None = None
-
-    @property
-    def G(self) -> float:  # noqa: N802 - the usual symbol
-        """Shear modulus [Pa]."""
-        if self.shear_modulus is not None:
-            return float(self.shear_modulus)
-        return self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
 
 
 @dataclass(frozen=True)
@@ -82,7 +58,8 @@ class Node:
 class BeamElement:
     """One Timoshenko shaft element between global nodes ``nodes`` (hollow circular section).
 
-    length, outer_diameter, inner_diameter in m.
+    length, outer_diameter, inner_diameter in m; ``material``
+    (:class:`pipeline.gears.spec.Material`) with its density.
     """
 
     nodes: tuple[int, int]
@@ -90,6 +67,10 @@ class BeamElement:
     outer_diameter: float
     inner_diameter: float
     material: Material
+
+    def __post_init__(self):
+        if self.material.density is None:
+            raise ValueError("a shaft element's material needs a density [kg/m³]")
 
 
 @dataclass(frozen=True)

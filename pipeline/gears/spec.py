@@ -23,22 +23,44 @@ KINDS = ("spur", "helical", "spiral_bevel")
 
 @dataclass(frozen=True, kw_only=True)
 class Material:
-    """Isotropic elastic material.
+    """Isotropic elastic material: the one material type of the pipeline.
+
+    The tooth-contact model reads E and ν only; the shaft finite elements
+    (:mod:`pipeline.fem.assembly`) also need the density, and take the shear modulus G when it
+    is given. It lives here, in the lowest physics package, so that the finite-element model
+    imports it (never the reverse); the two optional fields keep a contact-only material
+    (no density) valid.
 
     Parameters
     ----------
-    youngs_modulus : Pa
-    poisson_ratio : 1
+    youngs_modulus : E [Pa], > 0
+    poisson_ratio : ν [1], in (−1, 0.5)
+    density : ρ [kg/m³], ≥ 0; None for a material that only enters the tooth contact (a shaft
+        element refuses it)
+    shear_modulus : G [Pa], > 0; None derives G = E / (2(1 + ν))
     """
 
     youngs_modulus: float
     poisson_ratio: float
+    density: float | None = None
+    shear_modulus: float | None = None
 
     def __post_init__(self):
         if not self.youngs_modulus > 0:
             raise ValueError(f"youngs_modulus must be > 0 Pa, got {self.youngs_modulus}")
         if not -1.0 < self.poisson_ratio < 0.5:
             raise ValueError(f"poisson_ratio must be in (-1, 0.5), got {self.poisson_ratio}")
+        if self.density is not None and not self.density >= 0:
+            raise ValueError(f"density must be ≥ 0 kg/m³, got {self.density}")
+        if self.shear_modulus is not None and not self.shear_modulus > 0:
+            raise ValueError(f"shear_modulus must be > 0 Pa, got {self.shear_modulus}")
+
+    @property
+    def G(self) -> float:  # noqa: N802 - the usual symbol
+        """Shear modulus [Pa]: ``shear_modulus``, or E / (2(1 + ν)) when it is None."""
+        if self.shear_modulus is not None:
+            return float(self.shear_modulus)
+        return self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
 
 
 STEEL = Material(youngs_modulus=206.0e9, poisson_ratio=0.3)

@@ -181,3 +181,25 @@ def test_drive_train_rejects_bad_references():
         DriveTrain(nodes=(node, node), shafts=(shaft,), meshes=(Mesh((0, 1), np.zeros(6), 1.0),))
     with pytest.raises(ValueError, match="duplicate shaft"):
         DriveTrain(nodes=(node,), shafts=(shaft, shaft))
+
+
+def test_one_material_for_contact_and_shafts():
+    """Kind: input check + closed form. The shaft elements take the gears' Material: G is
+    E/(2(1 + ν)) unless given (exact), a contact-only material (no density) is refused by a
+    shaft element, and a negative density or non-positive shear modulus by the material."""
+    from pipeline.fem.assembly import BeamElement, DriveTrainBuilder, Material
+    from pipeline.gears.spec import Material as GearMaterial
+
+    assert Material is GearMaterial
+    steel = Material(youngs_modulus=210e9, poisson_ratio=0.3, density=7850.0)
+    assert steel.G == 210e9 / 2.6
+    assert Material(youngs_modulus=210e9, poisson_ratio=0.3, shear_modulus=8e10).G == 8e10
+    contact_only = Material(youngs_modulus=206e9, poisson_ratio=0.3)
+    with pytest.raises(ValueError, match="density"):
+        BeamElement((0, 1), 0.1, 0.05, 0.0, contact_only)
+    with pytest.raises(ValueError, match="density"):
+        DriveTrainBuilder().add_shaft("s", contact_only, (1, 0, 0), (0, 0, 0), [(0.2, 0.05, 0.0)])
+    with pytest.raises(ValueError, match="density"):
+        Material(youngs_modulus=210e9, poisson_ratio=0.3, density=-1.0)
+    with pytest.raises(ValueError, match="shear_modulus"):
+        Material(youngs_modulus=210e9, poisson_ratio=0.3, shear_modulus=0.0)

@@ -192,7 +192,8 @@ def solid_disk(outer, bore, width):
 
 def friswell_two_disk_rotor(elements, radial):
     """Timoshenko shaft (Cowper κ with ν = E/2G − 1), two rigid disks, end bearings."""
-    material = Material(FR_E, FR_E / (2.0 * FR_G) - 1.0, FR_RHO, shear_modulus=FR_G)
+    material = Material(youngs_modulus=FR_E, poisson_ratio=FR_E / (2.0 * FR_G) - 1.0,
+                        density=FR_RHO, shear_modulus=FR_G)
     b = DriveTrainBuilder()
     b.add_shaft("s", material, (1, 0, 0), (0, 0, 0), [(1.5, 0.05, 0.0)], stations=[0.5, 1.0],
                 max_element_length=1.5 / elements)

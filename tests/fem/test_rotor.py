@@ -62,7 +62,7 @@ def test_bearing_rotation_and_link_rigid_invariance():
 def overhung_rotor(axis, spin_values):
     """Disk at the free end of a massless Timoshenko cantilever (one element, exact)."""
     L, d = 0.3, 0.03
-    massless = Material(E, NU, 0.0)
+    massless = Material(youngs_modulus=E, poisson_ratio=NU, density=0.0)
     b = DriveTrainBuilder()
     b.add_shaft("s", massless, axis, (0.0, 0.0, 0.0), [(L, d, 0.0)], elements_per_section=1)
     m_d, ip, idiam = 5.0, 0.05, 0.026

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from pipeline.fem.assembly import (
@@ -75,7 +77,7 @@ def overhung_rotor(ip=0.05, idiam=0.026, mass=5.0, length=0.3, diameter=0.03,
     disk's torsional frequency (in series with the shaft) is this value; None: clamped.
     Returns (model, matrices).
     """
-    mat = Material(STEEL.youngs_modulus, STEEL.poisson_ratio, STEEL.density * density_scale)
+    mat = replace(STEEL, density=STEEL.density * density_scale)
     b = DriveTrainBuilder()
     b.add_shaft("s", mat, (1.0, 0.0, 0.0), (0.0, 0.0, 0.0), [(length, diameter, 0.0)],
                 elements_per_section=elements)
@@ -101,7 +103,7 @@ def lumped_rotor_pair(k_bearing=5e7, k_mesh=8e8, density_scale=1e-6):
     mid-span and end inertias, as a FE DriveTrain; plus its parameters for a lumped model.
     """
     length, d = 0.3, 0.03
-    mat = Material(STEEL.youngs_modulus, STEEL.poisson_ratio, STEEL.density * density_scale)
+    mat = replace(STEEL, density=STEEL.density * density_scale)
     r1, r2, alpha = 0.04, 0.1, np.radians(20.0)
     m1, m2 = 2.0, 8.0
     ip1, ip2 = 0.5 * m1 * r1**2, 0.5 * m2 * r2**2

@@ -205,7 +205,7 @@ NM_TARGET_100K = [10747.0, 19665.0, 39077.0, 47549.0]  # rev/min, BW, FW, BW, FW
 
 def _nelson_mcvaugh():
     b = DriveTrainBuilder()
-    mat = Material(2.078e11, 0.3, 7806.0)
+    mat = Material(youngs_modulus=2.078e11, poisson_ratio=0.3, density=7806.0)
     sections = [(NM_STATIONS[i + 1] - NM_STATIONS[i], NM_OUTER[i], NM_BORE.get(i, 0.0))
                 for i in range(18)]
     b.add_shaft("rotor", mat, (1, 0, 0), (0, 0, 0), sections, elements_per_section=1,

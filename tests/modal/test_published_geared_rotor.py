@@ -59,7 +59,8 @@ def friswell_geared_pair(density_scale=1e-6, bearings=None, mesh_torsional=1e10)
     that the teeth are rigid compared with the shafts; ``bearings``: optional 6×6 local
     stiffness of a ground bearing (torsion free) at every node.
     """
-    mat = Material(2.6 * G_SHAFT, 0.3, 7850.0 * density_scale, shear_modulus=G_SHAFT)
+    mat = Material(youngs_modulus=2.6 * G_SHAFT, poisson_ratio=0.3,
+                   density=7850.0 * density_scale, shear_modulus=G_SHAFT)
     axis = (0.0, 0.0, 1.0)
     b = DriveTrainBuilder()
     b.add_shaft("A", mat, axis, (0.0, 0.0, 0.0),
@@ -131,7 +132,8 @@ def friswell_branched_train():
     meshes of rigid teeth (k̄ r_b² = 1e11 N·m/rad), quasi-massless shafts (density × 1e-9) of
     the example's length and diameter, the idler a short stiff stub carrying its inertia
     (half on each of its two nodes)."""
-    mat = Material(2.6 * EX963_G, 0.3, 7850.0 * 1e-9, shear_modulus=EX963_G)
+    mat = Material(youngs_modulus=2.6 * EX963_G, poisson_ratio=0.3, density=7850.0 * 1e-9,
+                   shear_modulus=EX963_G)
     axis = (0.0, 0.0, 1.0)
     r1, r2 = EX963_RADII
     b = DriveTrainBuilder()
