@@ -57,10 +57,10 @@ from pipeline.fem.disk import annulus_inertia
 from pipeline.fem.distributed_mesh import face_slices, open_slices
 from pipeline.gears import geometry
 from pipeline.io import read_dataset
+from pipeline.modal.eigen import band_top
 
 LOG = logging.getLogger("pipeline.model")
 
-COMPONENTS = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
 MESH_DOFS = tuple(f"{dof}_{end}" for end in ("driver", "driven") for dof in assembly.DOF_NAMES)
 
 
@@ -95,9 +95,11 @@ class BuiltModel:
 
 
 def material(entry: dict) -> assembly.Material:
-    """A material of the config (Pa, 1, kg/m³)."""
-    return assembly.Material(entry["youngs_modulus"], entry["poisson_ratio"], entry["density"],
-                             entry.get("shear_modulus"))
+    """A material of the config (Pa, 1, kg/m³) as the pipeline's one material type
+    (:class:`pipeline.gears.spec.Material`, which the ste stage builds from the same entries)."""
+    return assembly.Material(youngs_modulus=entry["youngs_modulus"],
+                             poisson_ratio=entry["poisson_ratio"], density=entry["density"],
+                             shear_modulus=entry.get("shear_modulus"))
 
 
 def _stations(config: dict) -> dict[str, list[float]]:
@@ -569,8 +571,8 @@ def model_dataset(built: BuiltModel, matrices: assembly.SystemMatrices,
                 "global DoF index (node * 6 + DoF)"}),
         "xyz": ("xyz", ["X", "Y", "Z"], {"units": "1", "long_name": "housing-frame axis"}),
         "bearing": ("bearing", names_bearing, registry.attrs("bearing")),
-        "component": ("component", list(COMPONENTS), registry.attrs("component")),
-        "component_2": ("component_2", list(COMPONENTS), {"units": "1", "long_name":
+        "component": ("component", list(registry.COMPONENTS), registry.attrs("component")),
+        "component_2": ("component_2", list(registry.COMPONENTS), {"units": "1", "long_name":
                         "second index of a 6x6 matrix (u v w theta_x theta_y theta_z)"}),
         "end": ("end", ["first", "second"], {"units": "1", "long_name": "end of a two-node "
                 "element"}),
@@ -659,11 +661,12 @@ def compute_model(case_config: dict, stiffness: dict[str, xr.Dataset], input_tor
              np.array2string(solution.mesh_force, precision=6))
     top = None
     if damping.get("modal_ratio", 0.0) > 0:
-        per_rpm = [int(stiffness[m.name]["pinion_teeth"])
-                   * abs(solution.speed_ratio[built.model.nodes[m.nodes[0]].shaft]) / 60.0
-                   for m in built.model.meshes]
-        top = physical.fit_band(band if band is not None else cfg.damping_band(case_config),
-                                per_rpm)
+        per_rpm = static.mesh_frequency_per_rpm(
+            built.model, solution.speed_ratio,
+            [int(stiffness[m.name]["pinion_teeth"]) for m in built.model.meshes])
+        band = band if band is not None else cfg.damping_band(case_config)
+        top = band_top(band["harmonics"], per_rpm, band["top_speed_rpm"],
+                       band.get("max_frequency"))
     damped, beta, alpha, fit = physical.physical_damping(built.model, matrices, damping, top,
                                                          case)
     built = dataclasses.replace(built, model=damped)

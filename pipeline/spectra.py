@@ -69,7 +69,6 @@ from pipeline.cli import run_stage, stage_parser
 from pipeline.io import read_dataset
 
 __all__ = [
-    "COMPONENTS",
     "SIGNALS",
     "base_frequency",
     "choose_window",
@@ -89,8 +88,6 @@ __all__ = [
     "phase_deg",
     "synthesize",
 ]
-
-COMPONENTS: tuple[str, ...] = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
 
 #: complex line variables of the response stage: (units, level reference or None, what)
 SIGNALS: dict[str, tuple[str, str | None, str]] = {

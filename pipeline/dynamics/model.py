@@ -33,11 +33,12 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from pipeline.fem.static import null_space
+from pipeline.registry import COMPONENTS
 
 __all__ = [
     "LinearSystem", "MeshExcitation", "ModalBasis", "OutputOperator", "bearing_output", "clocked",
     "displacement_output", "distribute", "linear_system", "mesh_damping_force",
-    "mesh_excitations", "mesh_frequencies", "modal_basis", "rigid_basis", "row_dimensions",
+    "mesh_excitations", "mesh_frequencies", "modal_basis", "row_dimensions",
     "static_pinv",
 ]
 
@@ -98,7 +99,8 @@ class MeshExcitation:
         of the reported mesh force and for ``static_load``
     name : label
     frequency_per_rpm : mesh frequency per input-shaft speed, fe_m / n_in [Hz/rpm]
-        (= z_m × speed ratio of the mesh's shaft / 60); optional, see :func:`mesh_frequencies`
+        (:func:`pipeline.fem.static.mesh_frequency_per_rpm`); optional, see
+        :func:`mesh_frequencies`
     mesh_periods : P, mesh periods spanned by the lines [1]: line i sits at the mesh order i/P,
         i.e. at the shaft order i of the shaft ``shaft`` turning once in P mesh periods
         (P = z₁ for a stiffness-stage signal over one pinion revolution: pitch errors, runout;
@@ -211,8 +213,10 @@ def row_dimensions(meshes: Sequence[MeshExcitation]) -> np.ndarray:
 
 def mesh_frequencies(meshes: Sequence[MeshExcitation], speeds_rpm) -> np.ndarray:
     """Mesh frequencies fe_d = frequency_per_rpm × n_in [Hz], (n_speed, n_dimension), for
-    input speeds ``speeds_rpm`` [rpm], one column per lattice dimension (from its first row);
-    ValueError if a row has no ``frequency_per_rpm`` or rows of one dimension disagree."""
+    input speeds ``speeds_rpm`` [rpm], one column per lattice dimension (from its first row):
+    the rows' fe/n (:func:`pipeline.fem.static.mesh_frequency_per_rpm`) expanded to the
+    solvers' ``mesh_frequencies`` argument; ValueError if a row has no ``frequency_per_rpm``
+    or rows of one dimension disagree."""
     dims = row_dimensions(meshes)
     per = np.zeros(int(dims.max()) + 1 if dims.size else 0)
     for me, d in zip(meshes, dims, strict=True):
@@ -374,7 +378,7 @@ def displacement_output(name: str, dofs: Sequence[int], n_dof: int,
 
 def bearing_output(name: str, dofs: Sequence[int], stiffness: np.ndarray, n_dof: int,
                    damping: np.ndarray | None = None, transform: np.ndarray | None = None,
-                   labels: Sequence[str] = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
+                   labels: Sequence[str] = COMPONENTS
                    ) -> OutputOperator:
     """Bearing load F_B = K_B T q_B + C_B T q̇_B [N, N·m] (docs/equations.md §6, eq. 11).
 
@@ -398,12 +402,6 @@ def bearing_output(name: str, dofs: Sequence[int], stiffness: np.ndarray, n_dof:
                           tuple(labels), "N or N·m")
 
 
-def rigid_basis(stiffness, tol: float = 1e-10) -> np.ndarray:
-    """Orthonormal null-space basis N (n × r) of K̄: the rigid kinematic mode(s) [1]
-    (:func:`pipeline.fem.static.null_space`)."""
-    return null_space(stiffness, tol=tol)
-
-
 def static_pinv(system, rhs: np.ndarray, rigid: np.ndarray | None = None) -> np.ndarray:
     """K̄⁺ rhs: static response, M-orthogonal to the rigid modes [m, rad].
 
@@ -416,7 +414,7 @@ def static_pinv(system, rhs: np.ndarray, rigid: np.ndarray | None = None) -> np.
     rhs = np.asarray(rhs, dtype=float)
     vec = rhs.ndim == 1
     f = rhs[:, None] if vec else rhs
-    nb = rigid_basis(k) if rigid is None else rigid
+    nb = null_space(k) if rigid is None else rigid
     r = nb.shape[1]
     if r == 0:
         q = spla.splu(k).solve(f)
@@ -494,7 +492,7 @@ def modal_basis(system, n_modes: int | None = None, max_frequency: float | None 
     k = sp.csr_matrix(system.stiffness)
     m = sp.csr_matrix(system.mass)
     n = k.shape[0]
-    nb = rigid_basis(k)
+    nb = null_space(k)  # the rigid kinematic mode(s), Euclid-orthonormal, count unchecked
     r = nb.shape[1]
     if n <= dense_limit:
         lam, phi = sla.eigh(k.toarray(), m.toarray())

@@ -31,6 +31,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
+from pipeline.gears.geometry import axes_intersection
+from pipeline.gears.spec import Material
+
 from .beam import beam_matrices, mesh_shaft
 from .bearing import bearing_to_housing, link_element
 from .disk import disk_gyroscopic, disk_mass, polar_inertia_mass
@@ -40,31 +43,6 @@ from .mesh_vector import MeshGeometry, bevel_mesh, bevel_thrust_case, cylindrica
 
 DOF_NAMES = ("u", "v", "w", "theta_x", "theta_y", "theta_z")
 """Names of the six nodal DoFs (housing frame; translations [m], small rotations [rad])."""
-
-
-@dataclass(frozen=True)
-class Material:
-    """Isotropic elastic material.
-
-    Parameters
-    ----------
-    youngs_modulus : E [Pa]
-    poisson_ratio : ν [1]
-    density : ρ [kg/m³]
-    shear_modulus : G [Pa]; None derives G = E / (2(1 + ν))
-    """
-
-    youngs_modulus: float
-    poisson_ratio: float
-    density: float
-    shear_modulus: float | None = None
-
-    @property
-    def G(self) -> float:  # noqa: N802 - the usual symbol
-        """Shear modulus [Pa]."""
-        if self.shear_modulus is not None:
-            return float(self.shear_modulus)
-        return self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
 
 
 @dataclass(frozen=True)
@@ -80,7 +58,8 @@ class Node:
 class BeamElement:
     """One Timoshenko shaft element between global nodes ``nodes`` (hollow circular section).
 
-    length, outer_diameter, inner_diameter in m.
+    length, outer_diameter, inner_diameter in m; ``material``
+    (:class:`pipeline.gears.spec.Material`) with its density.
     """
 
     nodes: tuple[int, int]
@@ -88,6 +67,10 @@ class BeamElement:
     outer_diameter: float
     inner_diameter: float
     material: Material
+
+    def __post_init__(self):
+        if self.material.density is None:
+            raise ValueError("a shaft element's material needs a density [kg/m³]")
 
 
 @dataclass(frozen=True)
@@ -270,27 +253,6 @@ class DriveTrain:
 #: [m] largest miss distance of two bevel shaft axes taken as intersecting (the apex is then
 #: the midpoint of the shortest segment); the configuration check uses the same value
 APEX_TOLERANCE = 1e-4
-
-
-def axes_intersection(point_1, axis_1, point_2, axis_2,
-                      tolerance: float = APEX_TOLERANCE) -> np.ndarray:
-    """Intersection point [m] of two lines x = p_i + t a_i (bevel apex).
-
-    Raises ``ValueError`` if the lines are parallel or miss each other by more than
-    ``tolerance`` [m] (an offset, hypoid-like, arrangement).
-    """
-    p1, p2 = np.asarray(point_1, float), np.asarray(point_2, float)
-    a1, a2 = unit(axis_1), unit(axis_2)
-    n = np.cross(a1, a2)
-    if np.linalg.norm(n) < 1e-9:
-        raise ValueError("bevel shaft axes are parallel")
-    d = p2 - p1
-    gap = abs(d @ unit(n))
-    if gap > tolerance:
-        raise ValueError(f"bevel shaft axes do not intersect (offset {gap} m)")
-    # p1 + t1 a1 = p2 + t2 a2 (least squares)
-    t = np.linalg.lstsq(np.column_stack([a1, -a2]), d, rcond=None)[0]
-    return 0.5 * (p1 + t[0] * a1 + p2 + t[1] * a2)
 
 
 def dofs_of(node: int) -> np.ndarray:
@@ -492,7 +454,9 @@ class DriveTrainBuilder:
         p1 = np.asarray(self._nodes[n1].position)
         p2 = np.asarray(self._nodes[n2].position)
         a1, a2 = self.axis(driver[0]), self.axis(driven[0])
-        apex = axes_intersection(p1, a1, p2, a2)
+        apex, gap = axes_intersection(p1, a1, p2, a2)  # ValueError for parallel axes
+        if gap > APEX_TOLERANCE:
+            raise ValueError(f"bevel shaft axes do not intersect (offset {gap} m)")
         for p, a, who in ((p1, a1, driver), (p2, a2, driven)):
             if (p - apex) @ a <= 0:
                 raise ValueError(

@@ -40,13 +40,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from pipeline.fem.assembly import DriveTrain, SystemMatrices
-from pipeline.fem.static import (
-    SingularSupportError,
-    describe_null_space,
-    describe_null_space_by_shaft,
-    expected_rigid_modes,
-    null_space,
-)
+from pipeline.fem.static import expected_rigid_modes, rigid_modes, zero_energy_motions
 
 TWO_PI = 2.0 * np.pi
 
@@ -189,7 +183,8 @@ def _refine(k, m, phi, rigid, steps: int = 2) -> np.ndarray:
 def rigid_basis(matrices: SystemMatrices, model: DriveTrain | None = None,
                 expected: int | None = None, allow_extra: bool = False,
                 dense_limit: int = 600) -> tuple[np.ndarray, int, str]:
-    """Zero-frequency motions of K̄, M-orthonormalised, with their report.
+    """Zero-frequency motions of K̄ (:func:`pipeline.fem.static.rigid_modes`, the count
+    checked there), M-orthonormalised, with their report.
 
     Parameters
     ----------
@@ -210,19 +205,34 @@ def rigid_basis(matrices: SystemMatrices, model: DriveTrain | None = None,
     """
     if expected is None:
         expected = 1 if model is None else expected_rigid_modes(model)
-    basis = null_space(matrices.stiffness, dense_limit=dense_limit)
-    r = basis.shape[1]
-    what = describe_null_space(basis, matrices.dofs)
-    if model is not None:
-        what = describe_null_space_by_shaft(basis, model) + " (" + what + ")"
-    report = f"{r} zero-frequency mode(s) (supports allow {expected}): {what}"
-    if r != expected:
-        msg = (f"stiffness matrix has {r} zero-energy mode(s) but the supports allow "
-               f"{expected}; zero-energy motions involve: {what}")
-        if r < expected or not allow_extra:
-            raise SingularSupportError(msg)
-        warnings.warn(msg, RuntimeWarning, stacklevel=2)
+    basis = rigid_modes(matrices.stiffness, expected, matrices.dofs, dense_limit=dense_limit,
+                        model=model, allow_extra=allow_extra)
+    report = (f"{basis.shape[1]} zero-frequency mode(s) (supports allow {expected}): "
+              f"{zero_energy_motions(basis, matrices.dofs, model)}")
     return _mass_orthonormal(basis, matrices.mass), int(expected), report
+
+
+def band_top(harmonics: int, mesh_frequency_per_rpm, top_speed_rpm: float,
+             max_frequency: float | None = None) -> float:
+    """Top of the modal band [Hz]: ``max_frequency`` when given, else 2 H max_m(fe_m/N) N_top.
+
+    The default is twice the highest mesh-harmonic line H fe of the speed range, fe_m/N from
+    :func:`pipeline.fem.static.mesh_frequency_per_rpm`: a modal basis reaching it truncates
+    the response at H harmonics with the modes above it entering only through the static
+    residual. The modes stage keeps the modes up to it (sweep top speed), the model stage fits
+    ``damping.modal_ratio`` over it (sweep top quantised, :func:`pipeline.config.damping_band`)
+    and the response stage keeps the modes up to it (its block's top speed).
+
+    Parameters
+    ----------
+    harmonics : H, highest mesh harmonic of the response (``solver.harmonics``) [1]
+    mesh_frequency_per_rpm : fe_m / N of every mesh [Hz/rpm]
+    top_speed_rpm : N_top, highest input speed [rpm]
+    max_frequency : explicit band top (``modal.max_frequency``) [Hz]; None: the default
+    """
+    if max_frequency is not None:
+        return float(max_frequency)
+    return float(2.0 * harmonics * np.max(mesh_frequency_per_rpm) * top_speed_rpm)
 
 
 def mean_modes(
