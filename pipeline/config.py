@@ -647,7 +647,7 @@ def _check_bevel_placement(cfg, name, g1, g2, mesh, case) -> None:
                           f"bevel mesh '{name}': both members need the same face width (the "
                           f"mean point R_m = R_e − b/2 is common, ISO 23509), the driver has "
                           f"{g1['face_width']:g} m", case)
-    from pipeline.fem.assembly import APEX_TOLERANCE  # deferred: loads scipy.sparse
+    from pipeline.fem.builder import APEX_TOLERANCE  # deferred: loads scipy.sparse
 
     a1 = unit_vector(cfg["shafts"][g1["shaft"]]["axis"], "axis")
     a2 = unit_vector(cfg["shafts"][g2["shaft"]]["axis"], "axis")

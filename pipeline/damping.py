@@ -34,6 +34,7 @@ import xarray as xr
 from pipeline import config as cfg
 from pipeline.fem import assembly
 from pipeline.fem.damping import damping_groups, ground_leak, with_group_damping
+from pipeline.fem.model import DriveTrain
 from pipeline.modal.damping_fit import DampingFit, fit_modal_ratio
 
 check_damping = cfg.check_damping
@@ -42,9 +43,9 @@ check_damping = cfg.check_damping
 LEAK_TOLERANCE = 1e-10
 
 
-def physical_damping(model: assembly.DriveTrain, matrices: assembly.SystemMatrices,
+def physical_damping(model: DriveTrain, matrices: assembly.SystemMatrices,
                      damping: dict, band_top: float | None, case: str | None = None
-                     ) -> tuple[assembly.DriveTrain, np.ndarray, np.ndarray, DampingFit | None]:
+                     ) -> tuple[DriveTrain, np.ndarray, np.ndarray, DampingFit | None]:
     """The drive train with ``damping.rayleigh_stiffness`` and the fitted
     ``damping.modal_ratio`` added per element group.
 
@@ -77,7 +78,7 @@ def physical_damping(model: assembly.DriveTrain, matrices: assembly.SystemMatric
     return with_group_damping(model, groups, beta, alpha), beta, alpha, fit
 
 
-def check_internal(model: assembly.DriveTrain, damping_matrix) -> float:
+def check_internal(model: DriveTrain, damping_matrix) -> float:
     """Ground leak of an assembled damping matrix (``ground_leak``); RuntimeError above
     :data:`LEAK_TOLERANCE`."""
     leak = ground_leak(model, damping_matrix)
@@ -87,7 +88,7 @@ def check_internal(model: assembly.DriveTrain, damping_matrix) -> float:
     return leak
 
 
-def damping_variables(model: assembly.DriveTrain, beta, alpha, fit: DampingFit | None,
+def damping_variables(model: DriveTrain, beta, alpha, fit: DampingFit | None,
                       leak: float) -> tuple[dict, dict, dict]:
     """(data variables, coordinates, attributes) of the damping for the model file."""
     groups = damping_groups(model)

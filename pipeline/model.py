@@ -2,7 +2,7 @@
 
 The configuration boundary of the finite-element core (:mod:`pipeline.fem`): the study's
 shafts, gears, disks, bearings, couplings, inertias and meshes become a
-:class:`pipeline.fem.assembly.DriveTrain` in the housing frame (SI), with the mean mesh
+:class:`pipeline.fem.model.DriveTrain` in the housing frame (SI), with the mean mesh
 stiffnesses k̄ of the ``stiffness`` stage at this torque. The stage then
 
 - assembles the sparse M, K̄ (mean mesh stiffness k̄ DᵀD included), the physical damping C
@@ -53,15 +53,17 @@ from pipeline.cli import run_stage, stage_parser
 from pipeline.excitation.face import FaceRows, face_rows
 from pipeline.fem import assembly, record, static
 from pipeline.fem.bearing import bearing_matrix
+from pipeline.fem.builder import DriveTrainBuilder
 from pipeline.fem.disk import annulus_inertia
 from pipeline.fem.distributed_mesh import face_slices, open_slices
+from pipeline.fem.model import DOF_NAMES, DriveTrain, Material
 from pipeline.gears import geometry
 from pipeline.io import read_dataset
 from pipeline.modal.eigen import band_top
 
 LOG = logging.getLogger("pipeline.model")
 
-MESH_DOFS = tuple(f"{dof}_{end}" for end in ("driver", "driven") for dof in assembly.DOF_NAMES)
+MESH_DOFS = tuple(f"{dof}_{end}" for end in ("driver", "driven") for dof in DOF_NAMES)
 
 
 @dataclass(frozen=True)
@@ -80,7 +82,7 @@ class BuiltModel:
         axis vector is ``drive_sense[input shaft] × load_sense × T``
     """
 
-    model: assembly.DriveTrain
+    model: DriveTrain
     mesh_geometry: dict = field(default_factory=dict)
     drive_sense: dict = field(default_factory=dict)
     input_node: int = 0
@@ -94,12 +96,12 @@ class BuiltModel:
             * float(torque)
 
 
-def material(entry: dict) -> assembly.Material:
+def material(entry: dict) -> Material:
     """A material of the config (Pa, 1, kg/m³) as the pipeline's one material type
     (:class:`pipeline.gears.spec.Material`, which the ste stage builds from the same entries)."""
-    return assembly.Material(youngs_modulus=entry["youngs_modulus"],
-                             poisson_ratio=entry["poisson_ratio"], density=entry["density"],
-                             shear_modulus=entry.get("shear_modulus"))
+    return Material(youngs_modulus=entry["youngs_modulus"],
+                    poisson_ratio=entry["poisson_ratio"], density=entry["density"],
+                    shear_modulus=entry.get("shear_modulus"))
 
 
 def _stations(config: dict) -> dict[str, list[float]]:
@@ -180,7 +182,7 @@ def build_drive_train(config: dict, mean_stiffness: dict[str, float],
         come from the tooth contact (:func:`face_contact`); they replace the uniform shares
         and the lead gaps of those meshes.
     """
-    builder = assembly.DriveTrainBuilder()
+    builder = DriveTrainBuilder()
     stations = _stations(config)
     for name, shaft in config["shafts"].items():
         builder.add_shaft(
@@ -429,7 +431,7 @@ def face_contact(config: dict, stiffness: dict[str, xr.Dataset]) -> dict[str, Fa
     return out
 
 
-def _contact_variables(model: assembly.DriveTrain, matrices: assembly.SystemMatrices,
+def _contact_variables(model: DriveTrain, matrices: assembly.SystemMatrices,
                        face: dict[str, FaceRows], stiffness: dict[str, xr.Dataset],
                        orders: np.ndarray) -> dict:
     """Row lines of the meshes whose rows come from the tooth contact (zeros elsewhere)."""
@@ -595,7 +597,7 @@ def model_dataset(built: BuiltModel, matrices: assembly.SystemMatrices,
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
-def _row_variables(model: assembly.DriveTrain, matrices: assembly.SystemMatrices,
+def _row_variables(model: DriveTrain, matrices: assembly.SystemMatrices,
                    solution: StaticSolution) -> dict:
     """Mesh rows (one per single-point mesh, one per slice of a distributed mesh)."""
     pos = np.concatenate([np.zeros(1) if m.slices is None else m.slices.positions

@@ -252,10 +252,10 @@ def test_numbers_without_a_dot_pass_through_snakemake(tmp_path):
 
 
 def test_bevel_axes_within_the_apex_tolerance_build_a_model():
-    """One tolerance for 'the bevel axes intersect' (``fem.assembly.APEX_TOLERANCE``): axes
+    """One tolerance for 'the bevel axes intersect' (``fem.builder.APEX_TOLERANCE``): axes
     that miss by half of it pass the configuration check *and* build the drive train (the
     model used to refuse, with a plain ValueError, what the check had accepted)."""
-    from pipeline.fem.assembly import APEX_TOLERANCE
+    from pipeline.fem.builder import APEX_TOLERANCE
     from pipeline.model import build_drive_train
 
     c = default_config()

@@ -52,7 +52,7 @@ FUNCTION_IMPORTS = {
     "config.py::_check_analytic: from pipeline.gears.analytic import loaded_ste":
         "deferred, not a cycle: the tooth-contact model is loaded only by studies that use "
         "the analytic excitation (the config is imported by every job)",
-    "config.py::_check_bevel_placement: from pipeline.fem.assembly import APEX_TOLERANCE":
+    "config.py::_check_bevel_placement: from pipeline.fem.builder import APEX_TOLERANCE":
         "deferred, not a cycle: the finite-element package loads scipy.sparse (0.2 s) and the "
         "config is imported by every job; only bevel studies need the tolerance",
     "spectra.py::main: from pipeline.export import export_case":

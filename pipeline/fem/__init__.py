@@ -8,7 +8,9 @@ disk         rigid disks / gear bodies (6×6 M, G) and annulus inertias
 bearing      6×6 bearing/coupling matrices, to ground or between two nodes
 mesh_vector  gear-mesh coupling vector D (cylindrical and spiral bevel)
 distributed_mesh  mesh element distributed over the face width (slices D_s, lead gaps)
-assembly     frozen-dataclass drive-train description and sparse assembly (M, K, C, G_s, D)
+model        frozen-dataclass drive-train description (nodes, elements, meshes, DriveTrain)
+builder      DriveTrainBuilder: a DriveTrain by shaft names and stations; mesh damping
+assembly     DoF table and sparse assembly (M, K, C, G_s, D, SystemMatrices)
 static       static solution with the kinematic mode(s) removed by projection; mesh and
              bearing loads
 
@@ -17,32 +19,20 @@ Nodal DoFs: u, v, w, θX, θY, θZ in the housing frame (small rotations).
 """
 
 from .assembly import (
-    DOF_NAMES,
-    BeamElement,
-    Bearing,
-    Disk,
     DofTable,
-    DriveTrain,
-    DriveTrainBuilder,
-    Inertia,
-    Material,
-    Mesh,
-    Node,
-    Shaft,
     SystemMatrices,
     assemble,
     damping_matrix,
     dof_table,
     gyroscopic_matrices,
     mass_matrix,
-    mesh_damping,
-    mesh_equivalent_mass,
     mesh_rows,
     mesh_vectors,
     stiffness_matrix,
 )
 from .beam import HollowSection, ShaftMesh, beam_matrices, cowper_shear_factor, mesh_shaft
 from .bearing import bearing_matrix, bearing_to_housing, link_element
+from .builder import DriveTrainBuilder, mesh_damping, mesh_equivalent_mass
 from .disk import annulus_inertia, disk_gyroscopic, disk_mass
 from .distributed_mesh import MeshSlices, distributed_mesh, face_slices, lead_gaps
 from .frames import local_frame
@@ -52,6 +42,18 @@ from .mesh_vector import (
     bevel_thrust_case,
     cylindrical_mesh,
     mesh_vector_from,
+)
+from .model import (
+    DOF_NAMES,
+    BeamElement,
+    Bearing,
+    Disk,
+    DriveTrain,
+    Inertia,
+    Material,
+    Mesh,
+    Node,
+    Shaft,
 )
 from .static import (
     SingularSupportError,

@@ -31,7 +31,6 @@ import numpy as np
 import scipy.sparse as sp
 
 from .assembly import (
-    DriveTrain,
     _bearing_blocks,
     _Triplets,
     damping_matrix,
@@ -40,6 +39,7 @@ from .assembly import (
     shaft_stiffness,
 )
 from .bearing import link_element
+from .model import DriveTrain
 
 GROUP_KINDS = ("shaft", "mesh", "bearing")
 

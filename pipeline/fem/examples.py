@@ -13,10 +13,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .assembly import DriveTrain, DriveTrainBuilder, Material
 from .bearing import bearing_matrix
+from .builder import DriveTrainBuilder
 from .frames import unit
 from .mesh_vector import cylindrical_mesh
+from .model import DriveTrain, Material
 
 STEEL = Material(youngs_modulus=210e9, poisson_ratio=0.3, density=7850.0)
 

@@ -1,6 +1,6 @@
 """Exact JSON records of the finite-element model, so that a result file carries its model.
 
-The model stage stores the drive train it assembled (:class:`pipeline.fem.assembly.DriveTrain`,
+The model stage stores the drive train it assembled (:class:`pipeline.fem.model.DriveTrain`,
 with its group damping, slices and bearing matrices) and each mesh's geometry
 (:class:`pipeline.fem.mesh_vector.MeshGeometry`) as JSON attributes of the model file; the
 ``modes`` and ``response`` stages rebuild them from the file alone (issue #12: the model file
@@ -23,9 +23,9 @@ from typing import Any
 
 import numpy as np
 
-from .assembly import BeamElement, Bearing, Disk, DriveTrain, Inertia, Material, Mesh, Node, Shaft
 from .distributed_mesh import MeshSlices
 from .mesh_vector import MeshGeometry
+from .model import BeamElement, Bearing, Disk, DriveTrain, Inertia, Material, Mesh, Node, Shaft
 
 #: the dataclasses a record may hold, by name
 TYPES = {cls.__name__: cls for cls in (BeamElement, Bearing, Disk, DriveTrain, Inertia,

@@ -34,9 +34,10 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import ArrayLike
 
-from .assembly import DofTable, DriveTrain, dofs_of
+from .assembly import DofTable, dofs_of
 from .bearing import link_transform
 from .frames import local_frame
+from .model import DriveTrain
 
 
 class SingularSupportError(ValueError):

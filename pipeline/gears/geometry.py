@@ -142,7 +142,7 @@ def axes_intersection(point_1, axis_1, point_2, axis_2) -> tuple[np.ndarray, flo
     With â_i = a_i/|a_i|, w = p₁ − p₂, b = â₁·â₂, d = â₁·w and e = â₂·w, the closest points are
     q₁ = p₁ + s â₁ and q₂ = p₂ + t â₂ with s = (b e − d)/(1 − b²), t = (e − b d)/(1 − b²) (the
     normal equations of min |q₁ − q₂|²). The one apex of the pipeline: the configuration check
-    and the drive-train builder (:class:`pipeline.fem.assembly.DriveTrainBuilder`) both call it.
+    and the drive-train builder (:class:`pipeline.fem.builder.DriveTrainBuilder`) both call it.
 
     Parameters
     ----------

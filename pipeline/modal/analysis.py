@@ -15,7 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pipeline.fem.assembly import DriveTrain, SystemMatrices
+from pipeline.fem.assembly import SystemMatrices
+from pipeline.fem.model import DriveTrain
 
 from .campbell import Campbell, CriticalSpeed, campbell, critical_speeds, speed_ratios
 from .eigen import ModalBasis, mean_modes

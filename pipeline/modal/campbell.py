@@ -56,8 +56,9 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 from scipy.optimize import linear_sum_assignment
 
-from pipeline.fem.assembly import DriveTrain, SystemMatrices, sum_rows_by_mesh
+from pipeline.fem.assembly import SystemMatrices, sum_rows_by_mesh
 from pipeline.fem.frames import local_frame
+from pipeline.fem.model import DriveTrain
 from pipeline.fem.static import mesh_frequency_per_rpm, shaft_speed_ratios
 
 from .eigen import ModalBasis, ModalError

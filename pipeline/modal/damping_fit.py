@@ -30,12 +30,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import nnls
 
-from pipeline.fem.assembly import (
-    DriveTrain,
-    SystemMatrices,
-    node_rigid_motions,
-)
+from pipeline.fem.assembly import SystemMatrices, node_rigid_motions
 from pipeline.fem.damping import DampingGroup, damping_groups, group_stiffness
+from pipeline.fem.model import DriveTrain
 
 from .eigen import mean_modes
 

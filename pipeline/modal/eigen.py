@@ -39,7 +39,8 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from pipeline.fem.assembly import DriveTrain, SystemMatrices
+from pipeline.fem.assembly import SystemMatrices
+from pipeline.fem.model import DriveTrain
 from pipeline.fem.static import expected_rigid_modes, rigid_modes, zero_energy_motions
 
 TWO_PI = 2.0 * np.pi

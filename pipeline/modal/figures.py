@@ -24,8 +24,9 @@ import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 
-from pipeline.fem.assembly import DriveTrain, SystemMatrices  # noqa: E402
+from pipeline.fem.assembly import SystemMatrices  # noqa: E402
 from pipeline.fem.frames import local_frame  # noqa: E402
+from pipeline.fem.model import DriveTrain  # noqa: E402
 from pipeline.fem.static import mesh_frequency_per_rpm  # noqa: E402
 
 from .campbell import Campbell, CriticalSpeed, driver_teeth_in_order  # noqa: E402

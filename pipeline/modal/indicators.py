@@ -28,15 +28,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 import scipy.sparse as sp
 
-from pipeline.fem.assembly import (
-    DriveTrain,
-    SystemMatrices,
-    dofs_of,
-    stiffness_matrix,
-    sum_rows_by_mesh,
-)
+from pipeline.fem.assembly import SystemMatrices, dofs_of, stiffness_matrix, sum_rows_by_mesh
 from pipeline.fem.bearing import link_transform
 from pipeline.fem.frames import local_frame
+from pipeline.fem.model import DriveTrain
 from pipeline.fem.static import bearing_load_operators, solve_static
 
 from .eigen import ModalBasis

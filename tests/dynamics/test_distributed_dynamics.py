@@ -18,10 +18,10 @@ from pipeline.dynamics import (
 )
 from pipeline.dynamics.newmark import solve_newmark
 from pipeline.fem import assemble, bearing_load_operators, static
-from pipeline.fem.assembly import Bearing, Disk, DriveTrain, Mesh, Node, Shaft
 from pipeline.fem.distributed_mesh import distributed_mesh, tilt_axis
 from pipeline.fem.examples import two_shaft_helical
 from pipeline.fem.mesh_vector import cylindrical_mesh
+from pipeline.fem.model import Bearing, Disk, DriveTrain, Mesh, Node, Shaft
 
 AN = np.radians(20.0)
 BIG = 1e13     # [N/m, N·m/rad] "rigid" supports (1e4 × k̄, 1e8 × k̄ b²/12)

@@ -5,8 +5,10 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
-from pipeline.fem.assembly import DriveTrainBuilder, Material, assemble
+from pipeline.fem.assembly import assemble
+from pipeline.fem.builder import DriveTrainBuilder
 from pipeline.fem.frames import local_frame
+from pipeline.fem.model import Material
 
 STEEL = Material(youngs_modulus=210e9, poisson_ratio=0.3, density=7850.0)
 

@@ -6,21 +6,11 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from pipeline.fem.assembly import (
-    DOF_NAMES,
-    Disk,
-    DriveTrain,
-    Mesh,
-    Node,
-    Shaft,
-    assemble,
-    damping_matrix,
-    mesh_damping,
-    mesh_equivalent_mass,
-    stiffness_matrix,
-)
+from pipeline.fem.assembly import assemble, damping_matrix, stiffness_matrix
+from pipeline.fem.builder import mesh_damping, mesh_equivalent_mass
 from pipeline.fem.examples import gear_chain, two_shaft_helical
 from pipeline.fem.mesh_vector import cylindrical_mesh
+from pipeline.fem.model import DOF_NAMES, Disk, DriveTrain, Mesh, Node, Shaft
 from pipeline.fem.static import rigid_modes, solve_static
 
 from .fem_helpers import STEEL, frequencies, reduce
@@ -187,7 +177,8 @@ def test_one_material_for_contact_and_shafts():
     """Kind: input check + closed form. The shaft elements take the gears' Material: G is
     E/(2(1 + ν)) unless given (exact), a contact-only material (no density) is refused by a
     shaft element, and a negative density or non-positive shear modulus by the material."""
-    from pipeline.fem.assembly import BeamElement, DriveTrainBuilder, Material
+    from pipeline.fem.builder import DriveTrainBuilder
+    from pipeline.fem.model import BeamElement, Material
     from pipeline.gears.spec import Material as GearMaterial
 
     assert Material is GearMaterial

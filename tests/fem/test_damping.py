@@ -28,6 +28,7 @@ from pipeline.fem.damping import (
     with_group_damping,
 )
 from pipeline.fem.examples import two_shaft_helical
+from pipeline.fem.model import Bearing
 from pipeline.modal.damping_fit import fit_modal_ratio
 from pipeline.modal.eigen import mean_modes
 
@@ -44,9 +45,8 @@ def train():
                 for b in model.bearings]
     a = model.node_index("pinion", 0.0)
     b = model.node_index("wheel", 0.0)
-    coupling = assembly.Bearing(a, np.diag([0.0, 0.0, 1e6, 1e3, 1e3, 0.0]),
-                                np.diag([0.0, 0.0, 10.0, 0.1, 0.1, 0.0]), other=b,
-                                name="coupling")
+    coupling = Bearing(a, np.diag([0.0, 0.0, 1e6, 1e3, 1e3, 0.0]),
+                       np.diag([0.0, 0.0, 10.0, 0.1, 0.1, 0.0]), other=b, name="coupling")
     meshes = [dataclasses.replace(m, damping=500.0) for m in model.meshes]
     return dataclasses.replace(model, bearings=(*bearings, coupling), meshes=tuple(meshes))
 

@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 
 from pipeline.fem import assembly, examples, static
-from pipeline.fem.assembly import Bearing, DriveTrain, Mesh, Node, Shaft
 from pipeline.fem.distributed_mesh import (
     distributed_mesh,
     face_slices,
@@ -16,6 +15,7 @@ from pipeline.fem.distributed_mesh import (
     open_slices,
     tilt_axis,
 )
+from pipeline.fem.model import Bearing, DriveTrain, Mesh, Node, Shaft
 
 from .test_mesh_vector import bevel, helical, rigid_motions
 

@@ -24,8 +24,10 @@ import numpy as np
 import pytest
 import scipy.linalg as sla
 
-from pipeline.fem.assembly import DriveTrainBuilder, Material, assemble
+from pipeline.fem.assembly import assemble
 from pipeline.fem.bearing import bearing_matrix
+from pipeline.fem.builder import DriveTrainBuilder
+from pipeline.fem.model import Material
 
 RPM = np.pi / 30.0  # rad/s per rev/min
 

@@ -5,11 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pipeline.fem.assembly import DriveTrainBuilder, Material, assemble
+from pipeline.fem.assembly import assemble
 from pipeline.fem.beam import cowper_shear_factor
 from pipeline.fem.bearing import bearing_matrix, bearing_to_housing, link_element
+from pipeline.fem.builder import DriveTrainBuilder
 from pipeline.fem.disk import annulus_inertia, disk_gyroscopic, disk_mass
 from pipeline.fem.frames import local_frame
+from pipeline.fem.model import Material
 
 from .fem_helpers import STEEL, frequencies, local_dof_rows, reduce, state_space_modes
 

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from pipeline.fem.assembly import DriveTrainBuilder, assemble, dof_table, stiffness_matrix
+from pipeline.fem.assembly import assemble, dof_table, stiffness_matrix
 from pipeline.fem.bearing import bearing_matrix
+from pipeline.fem.builder import DriveTrainBuilder
 from pipeline.fem.frames import unit
 from pipeline.fem.mesh_vector import bevel_mesh, cylindrical_mesh
 from pipeline.fem.static import (
@@ -284,7 +285,7 @@ def test_builder_meshes_speed_ratios_and_balanced_load():
     speed ratios of a 5-shaft chain are (−R_p/R_w)^k = (−1/2)^k (1e-9); the balanced output torque
     is −T_in/ratio and the static mesh loads are T_in (R_w/R_p)^k / r_b,p along the chain
     (1e-8); mesh damping from ζ_m matches 2ζ√(k̄ m_eq)."""
-    from pipeline.fem.assembly import mesh_damping
+    from pipeline.fem.builder import mesh_damping
     from pipeline.fem.examples import gear_chain
     from pipeline.fem.static import balanced_torque_load, shaft_speed_ratios
 

@@ -6,21 +6,11 @@ from dataclasses import replace
 
 import numpy as np
 
-from pipeline.fem.assembly import (
-    Bearing,
-    Disk,
-    DofTable,
-    DriveTrain,
-    DriveTrainBuilder,
-    Material,
-    Mesh,
-    Node,
-    Shaft,
-    SystemMatrices,
-    assemble,
-)
+from pipeline.fem.assembly import DofTable, SystemMatrices, assemble
 from pipeline.fem.bearing import bearing_matrix, bearing_to_housing
+from pipeline.fem.builder import DriveTrainBuilder
 from pipeline.fem.mesh_vector import cylindrical_mesh
+from pipeline.fem.model import Bearing, Disk, DriveTrain, Material, Mesh, Node, Shaft
 
 STEEL = Material(youngs_modulus=210e9, poisson_ratio=0.3, density=7850.0)
 

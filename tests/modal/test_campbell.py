@@ -7,10 +7,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from pipeline.fem.assembly import Bearing, DriveTrainBuilder, Material, assemble
+from pipeline.fem.assembly import assemble
 from pipeline.fem.beam import cowper_shear_factor
 from pipeline.fem.bearing import bearing_matrix
+from pipeline.fem.builder import DriveTrainBuilder
 from pipeline.fem.examples import two_shaft_helical
+from pipeline.fem.model import Bearing, Material
 from pipeline.fem.static import mesh_frequency_per_rpm
 from pipeline.modal.campbell import (
     RPM,

@@ -8,9 +8,10 @@ import numpy as np
 import pytest
 import scipy.linalg as sla
 
-from pipeline.fem.assembly import DriveTrainBuilder, assemble
+from pipeline.fem.assembly import assemble
 from pipeline.fem.beam import cowper_shear_factor
 from pipeline.fem.bearing import bearing_matrix
+from pipeline.fem.builder import DriveTrainBuilder
 from pipeline.fem.examples import two_shaft_helical
 from pipeline.fem.static import SingularSupportError
 from pipeline.modal.eigen import ModalError, mean_modes

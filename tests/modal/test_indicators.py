@@ -7,9 +7,11 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from pipeline.fem.assembly import Bearing, DriveTrainBuilder, assemble
+from pipeline.fem.assembly import assemble
 from pipeline.fem.bearing import bearing_matrix, bearing_to_housing
+from pipeline.fem.builder import DriveTrainBuilder
 from pipeline.fem.examples import two_shaft_helical
+from pipeline.fem.model import Bearing
 from pipeline.modal.eigen import mean_modes
 from pipeline.modal.indicators import (
     critical_modes,

@@ -28,8 +28,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pipeline.fem.assembly import DriveTrainBuilder, Material, assemble
+from pipeline.fem.assembly import assemble
 from pipeline.fem.bearing import bearing_matrix
+from pipeline.fem.builder import DriveTrainBuilder
+from pipeline.fem.model import Material
 from pipeline.modal.eigen import mean_modes
 
 from .modal_helpers import restrict
