@@ -80,7 +80,7 @@ LINE_FLOOR = 1e-10
 
 
 def concatenate_responses(parts: list):
-    """One :class:`pipeline.dynamics.harmonic_balance.Response` from responses of consecutive
+    """One :class:`pipeline.dynamics.result.Response` from responses of consecutive
     speed chunks (same lattice of lines)."""
     if len(parts) == 1:
         return parts[0]

@@ -5,6 +5,9 @@ Modules
 model             linear system, mesh excitations, output operators, modal basis (+ residual)
 lattice           frequency lattice (mesh and shaft orders) and exact physical-line grouping
 placement         excitation lines on the lattice (mesh and shaft orders, sidebands)
+reduced_problem   speed-independent reduced balance on the lattice (coupling T, forcing f)
+receptances       mesh and output receptances H, G of the mean system (modal or direct)
+result            Response (line spectra), SolverTrouble, lines of a solved lattice
 harmonic_balance  default solver: harmonic balance reduced to the mesh deflections
 newmark           reference solver: Newmark average acceleration with Woodbury updates
 spectral          spectral iterative method (Perret-Liaudet 1996) with direct fallback
@@ -14,12 +17,7 @@ convergence       convergence checks (harmonics, modal truncation)
 """
 
 from .convergence import ConvergenceReport, check_convergence
-from .harmonic_balance import (
-    DEFAULT_HARMONICS,
-    Response,
-    SolverTrouble,
-    solve_harmonic_balance,
-)
+from .harmonic_balance import DEFAULT_HARMONICS, solve_harmonic_balance
 from .model import (
     LinearSystem,
     MeshExcitation,
@@ -34,6 +32,7 @@ from .model import (
 )
 from .monodromy import floquet_margin
 from .newmark import solve_newmark
+from .result import Response, SolverTrouble
 from .spectral import solve_spectral
 from .stability import (
     ParametricInstability,

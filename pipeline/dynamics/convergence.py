@@ -14,8 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .harmonic_balance import DEFAULT_HARMONICS, Response, solve_harmonic_balance
+from .harmonic_balance import DEFAULT_HARMONICS, solve_harmonic_balance
 from .model import MeshExcitation, ModalBasis, OutputOperator
+from .result import Response
 
 __all__ = ["ConvergenceReport", "check_convergence", "compare_responses"]
 

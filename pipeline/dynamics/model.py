@@ -38,7 +38,7 @@ from pipeline.registry import COMPONENTS
 __all__ = [
     "LinearSystem", "MeshExcitation", "ModalBasis", "OutputOperator", "bearing_output", "clocked",
     "displacement_output", "distribute", "linear_system", "mesh_damping_force",
-    "mesh_excitations", "mesh_frequencies", "modal_basis", "row_dimensions",
+    "mesh_excitations", "mesh_frequencies", "modal_basis", "output_stack", "row_dimensions",
     "static_pinv",
 ]
 
@@ -400,6 +400,17 @@ def bearing_output(name: str, dofs: Sequence[int], stiffness: np.ndarray, n_dof:
 
     return OutputOperator(name, block(stiffness), None if damping is None else block(damping),
                           tuple(labels), "N or N·m")
+
+
+def output_stack(outputs: Sequence[OutputOperator],
+                 n_dof: int) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+    """The output operators stacked row-wise: displacement part A (n_out, n_dof) and velocity
+    part B (n_out, n_dof), so that the outputs are y = A q + B q̇ [output units]. An output
+    without a velocity part contributes zero rows to B; no outputs give (0, n_dof) matrices."""
+    a = sp.vstack([o.displacement for o in outputs] or [sp.csr_matrix((0, n_dof))]).tocsr()
+    b = sp.vstack([o.velocity if o.velocity is not None else sp.csr_matrix(o.displacement.shape)
+                   for o in outputs] or [sp.csr_matrix((0, n_dof))]).tocsr()
+    return a, b
 
 
 def static_pinv(system, rhs: np.ndarray, rigid: np.ndarray | None = None) -> np.ndarray:

@@ -27,14 +27,6 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .harmonic_balance import (
-    Response,
-    line_response,
-    modal_damping,
-    output_stack,
-    reduced_problem,
-    static_offset,
-)
 from .lattice import as_speed_mesh, common_period, mesh_frequency_ratios
 from .model import (
     MeshExcitation,
@@ -42,9 +34,13 @@ from .model import (
     OutputOperator,
     mesh_damping_force,
     modal_basis,
+    output_stack,
     row_dimensions,
     static_pinv,
 )
+from .receptances import modal_damping
+from .reduced_problem import reduced_problem
+from .result import Response, line_response, static_offset
 from .stability import ParametricInstability, unstable_speeds
 
 __all__ = ["DEFAULT_STEPS_PER_PERIOD", "solve_newmark", "transient_time"]
@@ -96,7 +92,7 @@ def solve_newmark(
     periodic_tol: float = 0.05,
 ) -> Response:
     """Periodic steady state by Newmark time integration, as line spectra (same
-    :class:`~pipeline.dynamics.harmonic_balance.Response` as the harmonic balance).
+    :class:`~pipeline.dynamics.result.Response` as the harmonic balance).
 
     Parameters
     ----------

@@ -12,16 +12,11 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from .harmonic_balance import (
-    DEFAULT_HARMONICS,
-    Response,
-    apply_coupling,
-    finish_response,
-    prepare,
-    receptance_chunks,
-    solve_reduced,
-)
+from .harmonic_balance import DEFAULT_HARMONICS, prepare, solve_reduced
 from .model import MeshExcitation, ModalBasis, OutputOperator
+from .receptances import receptance_chunks
+from .reduced_problem import apply_coupling
+from .result import Response, finish_response
 
 __all__ = ["neumann_iteration", "solve_spectral"]
 

@@ -1,6 +1,6 @@
 """Meshes distributed over the face width with shaft-order (sideband) excitation: slice rows
 on a mesh dimension that owns a shaft dimension (pipeline.dynamics.model.distribute,
-harmonic_balance.reduced_problem with ``dimensions`` and ``shaft_harmonics``, newmark).
+reduced_problem.reduced_problem with ``dimensions`` and ``shaft_harmonics``, newmark).
 """
 
 from __future__ import annotations
@@ -12,9 +12,9 @@ import pytest
 import scipy.sparse as sp
 
 from pipeline.dynamics import OutputOperator, modal_basis, solve_harmonic_balance
-from pipeline.dynamics.harmonic_balance import reduced_problem
 from pipeline.dynamics.model import MeshExcitation, clocked, distribute
 from pipeline.dynamics.newmark import solve_newmark
+from pipeline.dynamics.reduced_problem import reduced_problem
 from pipeline.fem import assemble, bearing_load_operators
 from pipeline.fem.distributed_mesh import distributed_mesh
 from pipeline.fem.examples import two_shaft_helical

@@ -183,7 +183,7 @@ def test_complex_mode_transfer_equals_dense_solves():
     """Reference: batched dense solves of (Λ − ω²I + iωC_m(Ω)) Q = b. The complex-mode path
     (used beyond 40 distinct frequencies) on the projected B4 modal system at 2000 rad/s
     (modes ≤ 40 kHz, 61 frequencies incl. negative ones) agrees within 1e-8 relative."""
-    from pipeline.dynamics.harmonic_balance import _modal_dense_transfer, modal_damping
+    from pipeline.dynamics.receptances import _modal_dense_transfer, modal_damping
 
     model, _ = two_shaft_helical()
     system = assemble(model, rayleigh_mass=100.0, rayleigh_stiffness=1.6e-6)

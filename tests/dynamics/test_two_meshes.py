@@ -15,8 +15,8 @@ from pipeline.dynamics import (
     modal_basis,
     solve_harmonic_balance,
 )
-from pipeline.dynamics.harmonic_balance import two_sided
 from pipeline.dynamics.newmark import solve_newmark
+from pipeline.dynamics.reduced_problem import two_sided
 from pipeline.dynamics.spectral import solve_spectral
 
 INERTIA = np.array([0.01, 0.05, 0.2])         # kg·m²

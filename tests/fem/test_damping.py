@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from pipeline.dynamics.harmonic_balance import receptances
 from pipeline.dynamics.model import OutputOperator
+from pipeline.dynamics.receptances import receptances
 from pipeline.fem import assembly, static
 from pipeline.fem.bearing import bearing_matrix, bearing_to_housing
 from pipeline.fem.damping import (

@@ -1,0 +1,281 @@
+"""Mesh and output receptances of the mean system (docs/solvers.md §2, §3).
+
+H(ω) = D Z(ω)⁻¹ Dᵀ [m/N] (n_row × n_row) and G(ω) = (A + iωB) Z(ω)⁻¹ Dᵀ [output/N] for the
+outputs y = A q + B q̇, with Z(ω) = K̄ − ω²M + iωC(Ω) and C(Ω) = C + Σ_s Ω_s G_s
+(docs/equations.md §1), from
+
+* the modal basis of the mean system (``method="modal"``, docs/solvers.md §3): modal sums with
+  diagonal damping 2ζ_jω_j, or with the projected damping and gyroscopic matrices through the
+  complex modes of the modal state matrix, plus the static residual
+  K̄⁺Dᵀ − Σ_kept φ_j b_jᵀ/ω_j²;
+* sparse LU factors of Z(ω) per distinct |ω| (``method="direct"``), with the Woodbury identity
+  when relative-mass shaft damping makes C dense over a shaft (C = S + U W Uᵀ); at ω = 0 K̄⁺Dᵀ,
+  M-orthogonal to the rigid kinematic mode (docs/equations.md §2).
+
+On a lattice (:func:`point_receptances`, :func:`receptance_chunks`) the receptances are taken
+at every lattice point's ω_k [rad/s]; with real matrices x_{−k} = conj x_k, so the
+diagonal-damping path computes half the lattice.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from .model import ModalBasis, OutputOperator, output_stack, static_pinv
+from .reduced_problem import ReducedProblem, lattice_omegas
+from .result import SolverTrouble
+
+__all__ = ["modal_damping", "point_receptances", "receptance_chunks", "receptances"]
+
+
+def modal_damping(basis: ModalBasis, speeds: Mapping[str, float] | None) -> np.ndarray | None:
+    """Modal damping matrix C_m(Ω) = C₀ + Σ_s Ω_s Φᵀ G_s Φ (m × m) [1/s], with C₀ the basis'
+    projected damping Φᵀ C Φ (``damping_matrix``) or diag(2ζ_j ω_j), at the shaft speeds
+    ``speeds`` (shaft name → Ω_s [rad/s]; shafts without a gyroscopic block, or at rest, add
+    nothing). None when C_m is the diagonal 2ζω (no ``damping_matrix``, no spinning shaft)."""
+    gyro = {k: v for k, v in (speeds or {}).items() if k in basis.gyroscopic and v != 0}
+    if basis.damping_matrix is None and not gyro:
+        return None
+    c = (np.diag(2.0 * basis.damping_ratios * basis.omega) if basis.damping_matrix is None
+         else basis.damping_matrix.copy())
+    for name, om in gyro.items():
+        c = c + float(om) * basis.gyroscopic[name]
+    return c
+
+
+def _modal_dense_transfer(lam: np.ndarray, cm: np.ndarray, b: np.ndarray,
+                          omega: np.ndarray) -> np.ndarray:
+    """Q(ω) = (Λ − ω²I + iωC_m)⁻¹ b for many ω (n,) [rad/s] → (n, m, M).
+
+    Complex modes of the first-order form A = [[0, I], [−Λ, −C_m]] (one eigendecomposition per
+    speed; docs/solvers.md §3): (iωI − A)⁻¹ = V diag(1/(iω − λ)) V⁻¹, so
+    Q = V_top diag(1/(iω − λ)) (V⁻¹)_{:, m:} b. Used beyond 40 distinct |ω| (below, batched
+    dense m × m solves are cheaper); checked against one dense solve at the largest |ω|; if the
+    eigenvectors are too ill-conditioned (near-defective crossing, relative error > 1e-8) the
+    dense solves are used instead.
+    """
+    m = lam.size
+    nm = b.shape[1]
+    if m == 0 or omega.size == 0:
+        return np.zeros((omega.size, m, nm), complex)
+    uniq, inv = np.unique(np.abs(omega), return_inverse=True)
+    ok = False
+    # flop estimate: eigendecomposition of the 2m state matrix ≈ 100 m³ against ≈ 3 m³ per
+    # dense complex solve: complex modes pay off beyond ~40 distinct frequencies
+    if uniq.size > 40:
+        try:
+            a = np.block([[np.zeros((m, m)), np.eye(m)], [-np.diag(lam), -cm]])
+            ev, v = np.linalg.eig(a)
+            right = np.linalg.solve(v, np.vstack([np.zeros_like(b), b]))   # V⁻¹ [0; b]
+            top = v[:m]
+            w0 = float(omega[np.argmax(np.abs(omega))])
+            ref = np.linalg.solve(np.diag(lam - w0**2) + 1j * w0 * cm, b)
+            test = top @ (right / (1j * w0 - ev)[:, None])
+            ok = bool(np.all(np.isfinite(test))) and (
+                np.abs(test - ref).max() <= 1e-8 * max(np.abs(ref).max(), 1e-300))
+        except np.linalg.LinAlgError:
+            ok = False
+    if ok:
+        d = 1.0 / (1j * omega[:, None] - ev[None])                   # (n, 2m)
+        x = (d[:, :, None] * right[None]).transpose(1, 0, 2).reshape(2 * m, -1)
+        return (top @ x).reshape(m, omega.size, nm).transpose(1, 0, 2)
+    qu = np.empty((uniq.size, m, nm), complex)
+    step = max(1, int(1e8 // (16 * m * m)))                           # batch of dense solves
+    eye = np.eye(m)
+    for i0 in range(0, uniq.size, step):
+        w_ = uniq[i0:i0 + step, None, None]
+        z = np.diag(lam)[None] - w_**2 * eye + 1j * w_ * cm
+        qu[i0:i0 + step] = np.linalg.solve(z, np.broadcast_to(b, (z.shape[0],) + b.shape))
+    q = qu[inv]
+    neg = omega < 0
+    q[neg] = np.conj(q[neg])
+    return q
+
+
+def _damping_low_rank(system):
+    """(S, U, W) with C = S + U W Uᵀ from ``system.damping_low_rank`` when present and equal to
+    ``system.damping`` (to 1e-12 of its largest entry), else None (C used as it is)."""
+    factors = getattr(system, "damping_low_rank", None)
+    if factors is None:
+        return None
+    s, u, w = factors
+    c = sp.csr_matrix(system.damping)
+    gap = sp.csr_matrix(s + u @ sp.csr_matrix(w) @ u.T - c)
+    scale = abs(c).max() if c.nnz else 0.0
+    if gap.nnz and abs(gap).max() > 1e-12 * max(scale, 1e-300):
+        return None
+    return factors
+
+
+def receptances(system, omega: np.ndarray, outputs: Sequence[OutputOperator],
+                method: str = "modal", basis: ModalBasis | None = None,
+                shaft_speeds: Mapping[str, float] | None = None,
+                static: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Mesh and output receptances at angular frequencies ``omega`` (…,) [rad/s].
+
+    Returns H = D Z(ω)⁻¹ Dᵀ (…, M, M) [m/N] and G = (A + iωB) Z(ω)⁻¹ Dᵀ (…, R, M) [output/N],
+    R the stacked rows of ``outputs``. ``shaft_speeds``: Ω_s [rad/s] for the gyroscopic terms
+    (one speed point). ``static``: precomputed K̄⁺Dᵀ (direct method, ω = 0). The direct
+    method factorises the sparse part A of Z(ω) only when the damping comes as C = S + U W Uᵀ
+    (``system.damping_low_rank``, relative-mass shaft damping, dense over a shaft) and applies
+    the Woodbury identity Z⁻¹ = A⁻¹ − A⁻¹U ((iωW)⁻¹ + Uᵀ A⁻¹ U)⁻¹ Uᵀ A⁻¹.
+    """
+    omega = np.asarray(omega, float)
+    d = sp.csr_matrix(system.mesh_vectors)
+    nm, n = d.shape
+    a, bv = output_stack(outputs, n)
+    if method == "modal":
+        if basis is None:
+            raise ValueError("method='modal' needs a ModalBasis")
+        b = basis.mesh_modal
+        lam = basis.omega**2
+        cm = modal_damping(basis, shaft_speeds)
+        w = omega[..., None]
+        if cm is None:
+            s = lam - w**2 + 2j * basis.damping_ratios * basis.omega * w      # (…, m)
+            q = b / s[..., None]                                              # (…, m, M)
+        else:
+            q = _modal_dense_transfer(lam, cm, b, omega.ravel())
+            q = q.reshape(omega.shape + b.shape)
+        h = np.einsum("jm,...jn->...mn", b, q) + d @ basis.residual
+        aphi = a @ basis.shapes
+        g = aphi @ q + (a @ basis.residual)
+        if bv.nnz:
+            bphi = bv @ basis.shapes
+            g = g + 1j * omega[..., None, None] * (bphi @ q + bv @ basis.residual)
+        return h, g
+    if method != "direct":
+        raise ValueError(f"method must be 'modal' or 'direct', got {method!r}")
+    k = sp.csc_matrix(system.stiffness)
+    mm = sp.csc_matrix(system.mass)
+    low_rank = _damping_low_rank(system)
+    c = sp.csc_matrix(system.damping if low_rank is None else low_rank[0])
+    for name, om in (shaft_speeds or {}).items():
+        c = c + float(om) * sp.csc_matrix(system.gyroscopic[name])
+    dt = d.toarray().T
+    if low_rank is not None:
+        lr_u = low_rank[1].toarray()
+        lr_winv = np.linalg.inv(low_rank[2])
+    if static is None:
+        static = static_pinv(system, dt)
+    flat = omega.ravel()
+    h = np.empty(flat.shape + (nm, nm), complex)
+    g = np.empty(flat.shape + (a.shape[0], nm), complex)
+    cache: dict[float, np.ndarray] = {}
+    for i, om in enumerate(flat):
+        key = abs(float(om))
+        if key not in cache:
+            if key == 0.0:
+                u = static.astype(complex)
+            else:
+                z = sp.csc_matrix(k - key**2 * mm + 1j * key * c)
+                try:
+                    lu = spla.splu(z)
+                except RuntimeError as err:
+                    raise SolverTrouble(f"Z(ω) singular at ω = {key:.6g} rad/s: {err}") from err
+                if low_rank is None:
+                    u = lu.solve(dt.astype(complex))
+                else:  # Woodbury: Z = A + iω U W Uᵀ, A sparse
+                    both = lu.solve(np.hstack([dt, lr_u]).astype(complex))
+                    au, ab = both[:, dt.shape[1]:], both[:, :dt.shape[1]]
+                    cap = lr_winv / (1j * key) + lr_u.T @ au
+                    u = ab - au @ np.linalg.solve(cap, lr_u.T @ ab)
+            cache[key] = u
+        u = cache[key] if om >= 0 else np.conj(cache[key])
+        h[i] = d @ u
+        g[i] = a @ u + 1j * om * (bv @ u)
+    return h.reshape(omega.shape + (nm, nm)), g.reshape(omega.shape + (a.shape[0], nm))
+
+
+def _mirror(half: np.ndarray) -> np.ndarray:
+    """Full lattice (axis 1, P points) from the points c…P−1 (c the origin): x_{−k} = conj x_k
+    (real system matrices and real outputs)."""
+    return np.concatenate([np.conj(half[:, :0:-1]), half], axis=1)
+
+
+def _modal_lattice(prob: ReducedProblem, om: np.ndarray, basis: ModalBasis, a, bv,
+                   mesh_vectors):
+    """Diagonal modal damping, no gyroscopics: H on the lattice and the output map, computed on
+    the half lattice (conjugate symmetry), vectorised over speeds (2-D BLAS products)."""
+    c = prob.lattice.size // 2
+    oh = om[:, c:]                                                    # (n_s, P_h)
+    ns, ph = oh.shape
+    b = basis.mesh_modal
+    m, nm = b.shape
+    re = basis.omega**2 - oh[..., None] ** 2
+    im = (2.0 * basis.damping_ratios * basis.omega) * oh[..., None]
+    den = re * re + im * im
+    inv_re = (re / den).reshape(ns * ph, m)               # 1 / (ω_j² − ω² + 2iζω_jω) = re − i im
+    inv_im = (im / den).reshape(ns * ph, m)
+    bb = np.einsum("jm,jn->jmn", b, b).reshape(m, nm * nm)
+    hres = np.asarray(mesh_vectors @ basis.residual)
+    h = ((inv_re @ bb) - 1j * (inv_im @ bb)).reshape(ns, ph, nm, nm) + hres
+    aphi = np.asarray(a @ basis.shapes)
+    ares = np.asarray(a @ basis.residual)
+    has_v = bv.nnz > 0
+    bphi = np.asarray(bv @ basis.shapes) if has_v else None
+    bres = np.asarray(bv @ basis.residual) if has_v else None
+
+    def out_fn(w: np.ndarray) -> np.ndarray:
+        wh = w.reshape(ns, prob.lattice.size, nm)[:, c:].reshape(ns * ph, nm)
+        eta = (wh @ b.T) * (inv_re - 1j * inv_im)                     # (n_s·P_h, m)
+        y = eta @ aphi.T + wh @ ares.T
+        if has_v:
+            y = y + 1j * oh.reshape(-1, 1) * (eta @ bphi.T + wh @ bres.T)
+        return _mirror(y.reshape(ns, ph, -1))
+
+    return _mirror(h), out_fn
+
+
+def point_receptances(system, prob: ReducedProblem, mesh_frequencies: np.ndarray,
+                      outputs: Sequence[OutputOperator], method: str, basis: ModalBasis | None,
+                      shaft_speeds: Mapping[str, np.ndarray] | None, static=None):
+    """H (n_s, P, M, M) [m/N] on the lattice and a map w ↦ output coefficients (n_s, P, R)
+    from the mesh-force coefficients w = f − T y (n_s, P·M) [N]."""
+    om = lattice_omegas(prob, mesh_frequencies)
+    om[np.abs(om) < 1e-9 * max(np.abs(om).max(), 1e-300)] = 0.0
+    per_speed = method == "direct" or bool(shaft_speeds) or (
+        basis is not None and basis.damping_matrix is not None)
+    if not per_speed:
+        a, bv = output_stack(outputs, system.mass.shape[0])
+        return _modal_lattice(prob, om, basis, a, bv, sp.csr_matrix(system.mesh_vectors))
+    hs, gs = [], []
+    for i in range(om.shape[0]):
+        sp_i = {k: float(np.asarray(v).ravel()[i]) for k, v in (shaft_speeds or {}).items()}
+        h, g = receptances(system, om[i], outputs, method, basis, sp_i, static)
+        hs.append(h)
+        gs.append(g)
+    g = np.stack(gs)
+    nm = prob.n_row
+
+    def out_fn(w: np.ndarray) -> np.ndarray:
+        return np.einsum("sprm,spm->spr", g, w.reshape(w.shape[0], -1, nm))
+
+    return np.stack(hs), out_fn
+
+
+def _speed_chunks(n_speed: int, size_per_speed: int, budget_bytes: float = 2e8):
+    step = max(1, int(budget_bytes // max(size_per_speed * 16, 1)))
+    for start in range(0, n_speed, step):
+        yield slice(start, min(n_speed, start + step))
+
+
+def receptance_chunks(system, prob: ReducedProblem, fe: np.ndarray,
+                      outputs: Sequence[OutputOperator], method: str,
+                      basis: ModalBasis | None, shaft_speeds, static,
+                      budget_bytes: float = 2e8):
+    """Yield (speed slice, H, output map) over chunks of speeds (memory ≤ ~``budget_bytes``;
+    see :func:`point_receptances`)."""
+    nm = prob.n_row
+    n_rows = sum(o.n_rows for o in outputs)
+    size = prob.lattice.size * nm * (prob.lattice.size * nm + n_rows + 8) + 1
+    if basis is not None:
+        size += prob.lattice.size * basis.n_modes * nm
+    for sl in _speed_chunks(fe.shape[0], size, budget_bytes):
+        sub = {k: np.asarray(v).ravel()[sl] for k, v in (shaft_speeds or {}).items()}
+        h, g = point_receptances(system, prob, fe[sl], outputs, method, basis, sub, static)
+        yield sl, h, g
