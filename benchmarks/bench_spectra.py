@@ -1,9 +1,9 @@
 """Benchmark of the spectra stage and the exports.
 
 Run: ``python benchmarks/bench_spectra.py``. Prints the wall time [s] (best of 3) of
-:func:`pipeline.spectra.compute_spectra` on a two-mesh lattice response (|k_m| ≤ 4, fe2/fe1 =
-61/23, 6 bearings, 60 speeds) and of :func:`pipeline.export.export_case` (CSV, NetCDF and
-Nastran for every speed) (targets < 2 s and < 10 s).
+:func:`pipeline.signal.line_spectra.compute_spectra` on a two-mesh lattice response
+(|k_m| ≤ 4, fe2/fe1 = 61/23, 6 bearings, 60 speeds) and of :func:`pipeline.export.export_case`
+(CSV, NetCDF and Nastran for every speed) (targets < 2 s and < 10 s).
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import xarray as xr
 
 from pipeline.export import export_case
 from pipeline.registry import COMPONENTS
-from pipeline.spectra import compute_spectra
+from pipeline.signal.line_spectra import compute_spectra
 
 
 def response(n_speed: int = 60, harmonics: int = 4, n_bearing: int = 6) -> xr.Dataset:

@@ -1,7 +1,7 @@
 """Export of the bearing load lines (housing frame) per case, torque and speed.
 
-Three files per speed, built from the merged spectra (:func:`pipeline.spectra.compute_spectra`;
-coincident lattice lines summed once):
+Three files per speed, built from the merged spectra
+(:func:`pipeline.signal.line_spectra.compute_spectra`; coincident lattice lines summed once):
 
 **CSV** (UTF-8, ``,``-separated). Header comment lines ``# key: value`` (title, case, torque,
 speed, status, conventions, units of each column, provenance), then one column-name row and
@@ -58,7 +58,7 @@ import xarray as xr
 from pipeline import __version__, registry
 from pipeline.canonical import number_label
 from pipeline.io import read_dataset, write_dataset
-from pipeline.spectra import compute_spectra
+from pipeline.signal.line_spectra import compute_spectra
 
 __all__ = [
     "CSV_COLUMNS",

@@ -1,7 +1,7 @@
 # Stage spectra: magnitude/phase/level spectra, time histories, dominant lines and order
-# tracks of one response file (pipeline/spectra.py), and in the same job the export of the
-# bearing loads for housing FE/BEM models as CSV, NetCDF and Nastran bulk data, one set of
-# files per speed (pipeline/export.py).
+# tracks of one response file (pipeline/spectra.py, built on pipeline/signal/), and in the
+# same job the export of the bearing loads for housing FE/BEM models as CSV, NetCDF and
+# Nastran bulk data, one set of files per speed (pipeline/export.py).
 rule spectra:
     input:
         response=wf.PATTERNS["response"],

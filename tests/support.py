@@ -93,7 +93,7 @@ def module_file(name: str) -> str | None:
 def import_targets(node: ast.Import | ast.ImportFrom, path: Path) -> set[str]:
     """Files of ``pipeline`` (relative to the package) that one import statement of the file
     ``path`` names: ``from pipeline.gears import geometry`` needs geometry.py, not the package;
-    ``from pipeline.spectra import compute_spectra`` needs spectra.py."""
+    ``from pipeline.signal.lines import order_label`` needs signal/lines.py."""
     package = path.parent.relative_to(PACKAGE_DIR).parts
     names = []
     if isinstance(node, ast.ImportFrom):

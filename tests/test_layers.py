@@ -29,7 +29,8 @@ from support import import_targets, imported_files
 INFRASTRUCTURE = frozenset({"__init__.py", "canonical.py", "io.py", "registry.py",
                             "provenance.py", "cli.py", "paths.py"})
 #: Physics: packages (every file under them) and the top-level Fourier module.
-PHYSICS = ("gears/", "fem/", "modal/", "dynamics/", "excitation/", "plots/", "fourier.py")
+PHYSICS = ("gears/", "fem/", "modal/", "dynamics/", "excitation/", "signal/", "plots/",
+           "fourier.py")
 #: Top-level stage modules, with the configuration boundary (``config``, ``damping``) and the
 #: schema documentation tool.
 STAGES = frozenset({"config.py", "model.py", "modes.py", "response.py", "ste.py",
@@ -55,17 +56,10 @@ FUNCTION_IMPORTS = {
     "config.py::_check_bevel_placement: from pipeline.fem.assembly import APEX_TOLERANCE":
         "deferred, not a cycle: the finite-element package loads scipy.sparse (0.2 s) and the "
         "config is imported by every job; only bevel studies need the tolerance",
-    "spectra.py::main: from pipeline.export import export_case":
-        "cycle spectra ↔ export (export computes spectra from a response file): cut by the "
-        "spectra split into a line library / result file and the stage's main()",
 }
 
 #: Known layer violations ``rule: importer → imported`` → why, still to be removed.
-LAYER_VIOLATIONS = {
-    "physics imports a stage: plots/spectra.py → spectra.py":
-        "the spectra figures recompute the merged lines with spectra.compute_spectra; it "
-        "moves out of the stage module in the spectra split",
-}
+LAYER_VIOLATIONS: dict[str, str] = {}
 
 
 def _files() -> list[Path]:

@@ -79,7 +79,7 @@ def test_designed_case_shows_sidebands_in_the_spectra(study):
     exports' labels) name them fe1+f_input, fe1−f_input, ASCII fe1-f_input; their
     frequencies are fe1 ± fe1/31; at B1 the first sidebands are within 20 dB of fe1."""
     from pipeline.export import ascii_label
-    from pipeline.spectra import compute_spectra
+    from pipeline.signal.line_spectra import compute_spectra
 
     case = study.case("designed")
     _, model = _model(case, "955")

@@ -1,4 +1,4 @@
-"""Figures of the line spectra (:func:`pipeline.spectra.compute_spectra` datasets).
+"""Figures of the line spectra (datasets of :func:`pipeline.signal.line_spectra.compute_spectra`).
 
 Magnitude and phase stems per bearing and component with order labels; reconstructed time
 histories over one common period (the paper's figures 12–13 style); order tracks vs speed
@@ -27,7 +27,7 @@ import xarray as xr  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from pipeline.io import read_dataset  # noqa: E402
-from pipeline.spectra import compute_spectra  # noqa: E402
+from pipeline.signal.line_spectra import compute_spectra  # noqa: E402
 
 __all__ = [
     "campbell_map_figure",

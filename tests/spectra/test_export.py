@@ -20,7 +20,7 @@ from pipeline.export import (
     write_csv,
 )
 from pipeline.io import check_metadata, read_dataset
-from pipeline.spectra import compute_spectra
+from pipeline.signal.line_spectra import compute_spectra
 
 from .helpers import make_response
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 
 from pipeline.plots import spectra as P
-from pipeline.spectra import compute_spectra
+from pipeline.signal.line_spectra import compute_spectra
 
 from .helpers import make_response
 

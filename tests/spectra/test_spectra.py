@@ -1,4 +1,5 @@
-"""Tests of pipeline.spectra: line merging, levels, labels, time histories, flags, units."""
+"""Tests of the line spectra (pipeline.signal.lines, pipeline.signal.line_spectra) and of the
+spectra stage: line merging, levels, labels, time histories, flags, units."""
 
 from __future__ import annotations
 
@@ -8,17 +9,19 @@ import numpy as np
 import pytest
 
 from pipeline.io import check_metadata, read_dataset, write_dataset
-from pipeline.spectra import (
-    base_frequency,
-    choose_window,
+from pipeline.signal.line_spectra import (
     compute_spectra,
     dominant_lines_table,
     format_dominant_table,
+    order_tracks,
+)
+from pipeline.signal.lines import (
+    base_frequency,
+    choose_window,
     group_coincident_lines,
     level_db,
     line_rms,
     order_label,
-    order_tracks,
     phase_deg,
 )
 

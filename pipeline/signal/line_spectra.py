@@ -1,0 +1,351 @@
+"""Line spectra of a response file: merged lines, levels, order labels, time histories.
+
+Input (one case, torque and speed block, docs/conventions.md §5): coordinates ``speed`` [rpm],
+``line``, ``mesh``, ``bearing``, ``component`` (Fx Fy Fz Mx My Mz, housing frame); variables
+``frequency`` (speed, line) [Hz], ``mesh_order`` (line, mesh) [1], optionally
+``shaft_order`` (line, shaft) [1] (sidebands), ``mesh_frequency`` (speed, mesh) [Hz],
+the complex one-sided peak amplitudes ``bearing_load`` (speed, bearing, component, line)
+[N or N*m], ``dynamic_transmission_error`` (speed, mesh, line) [m], ``mesh_force``
+(speed, mesh, line) [N], ``bearing_position`` (bearing, xyz) [m] and ``stable`` (speed)
+int8.
+
+Signal, coincident lines, magnitude, phase, level, order labels and the common period follow
+the conventions of :mod:`pipeline.signal.lines`, whose functions build the spectra here; the
+``spectra`` stage (:mod:`pipeline.spectra`) writes :func:`compute_spectra` of its response file.
+
+- **Unstable speeds** (``stable`` = 0, parametric instability): no steady-state spectrum
+  exists. Every derived variable (magnitudes, levels, phases, time histories, RMS, peak-to-
+  peak, dominant lines) is NaN / −1 there, the complex merged amplitudes too, and ``stable``
+  is carried through; the dataset attribute ``unstable_speeds_rpm`` lists them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+import xarray as xr
+
+from pipeline.signal.lines import (
+    choose_window,
+    dominant_lines,
+    group_coincident_lines,
+    level_db,
+    line_rms,
+    magnitude,
+    merge_groups,
+    order_label,
+    phase_deg,
+    representative_orders,
+    synthesize,
+)
+
+__all__ = [
+    "CARRIED",
+    "SIGNALS",
+    "compute_spectra",
+    "dominant_lines_table",
+    "format_dominant_table",
+    "order_tracks",
+]
+
+#: complex line variables of the response stage: (units, level reference or None, what)
+SIGNALS: dict[str, tuple[str, str | None, str]] = {
+    "bearing_load": ("N or N*m", "1 N (Fx Fy Fz) / 1 N*m (Mx My Mz)",
+                     "load of the shaft on the housing at the bearing"),
+    "mesh_force": ("N", "1 N", "dynamic mesh force"),
+    "dynamic_transmission_error": ("m", None, "dynamic transmission error"),
+}
+
+#: per-speed checks of the response stage carried unchanged into the spectra file (the
+#: report reads them there): contact-loss margin and flags, parametric stability margin
+CARRIED = ("minimum_mesh_force", "contact_margin", "contact_loss", "stability_margin")
+
+
+def _masked(values: np.ndarray, stable: np.ndarray, fill=np.nan) -> np.ndarray:
+    """Set the entries of unstable speeds (first axis) to ``fill``."""
+    out = np.array(values, copy=True)
+    out[~stable] = fill
+    return out
+
+
+def _a(units: str, long_name: str, **extra) -> dict[str, str]:
+    return {"units": units, "long_name": long_name, **extra}
+
+
+def compute_spectra(
+    response: xr.Dataset,
+    *,
+    rtol: float = 1e-9,
+    n_dominant: int = 5,
+    samples_per_cycle: int = 16,
+    max_samples: int = 4096,
+    include_mean_in_dominant: bool = False,
+) -> xr.Dataset:
+    """Spectra of one response block (see the module docstring for every convention).
+
+    Parameters
+    ----------
+    response : response-stage dataset (docs/conventions.md §5)
+    rtol : relative tolerance of coincident line frequencies and of commensurability
+    n_dominant : number of dominant lines per bearing/component (and per mesh)
+    samples_per_cycle, max_samples : sampling of the reconstructed time histories
+    include_mean_in_dominant : rank the 0 Hz line among the dominant lines (default no)
+
+    Returns
+    -------
+    xarray.Dataset with coordinates ``speed``, ``line`` (merged), ``order_label`` (line),
+    ``mesh``, ``bearing``, ``component``, ``cycle_fraction``, ``rank``; variables
+    ``frequency``, ``mesh_order``, ``mesh_frequency``, ``line_multiplicity``,
+    ``order_aliases``, ``stable``, ``base_frequency``, ``period``, ``period_is_exact``,
+    ``time``, ``bearing_position`` and, for each signal S of :data:`SIGNALS` present, ``S``
+    (merged complex), ``S_magnitude``, ``S_phase``, ``S_level`` (loads only), ``S_time``,
+    ``S_rms``, ``S_peak_to_peak``, ``S_dominant_line``, ``S_dominant_magnitude``,
+    ``S_dominant_frequency``.
+    """
+    freq = np.asarray(response["frequency"].transpose("speed", "line").values, float)
+    stable = np.asarray(response["stable"].values).astype(bool).reshape(-1)
+    n_speed = freq.shape[0]
+    meshes = [str(m) for m in response["mesh"].values]
+    valid = np.all(np.isfinite(freq), axis=1)
+    if not valid.any():
+        raise ValueError("no speed with finite line frequencies")
+    groups = group_coincident_lines(freq[valid], rtol=rtol)
+    n_line = len(groups)
+    orders_in = np.asarray(response["mesh_order"].transpose("line", "mesh").values)
+    orders_in = np.rint(orders_in).astype(int)
+    nm = orders_in.shape[1]
+    shafts: list[str] = []
+    if "shaft_order" in response:
+        so = np.rint(response["shaft_order"].transpose("line", "shaft").values).astype(int)
+        used = np.any(so != 0, axis=0)        # shafts carrying sideband orders
+        shafts = [str(v) for v in np.asarray(response["shaft"].values)[used]]
+        orders_in = np.concatenate([orders_in, so[:, used]], axis=1)
+    rep_all = np.array([representative_orders(orders_in[mem])
+                        for mem in groups]).reshape(n_line, -1)
+    rep = rep_all[:, :nm]
+
+    def label_of(o):                          # mesh + shaft orders → label
+        return order_label(o[:nm], o[nm:], shafts)
+
+    mf = np.stack([freq[:, mem].mean(axis=1) for mem in groups], axis=1)
+    fmax = freq[valid].max(axis=1, keepdims=True)
+    is_mean = np.all(mf[valid] <= rtol * fmax, axis=0)
+    mf[:, is_mean] = 0.0
+    labels = ["mean" if is_mean[i] else label_of(rep_all[i]) for i in range(n_line)]
+    aliases = []
+    for i, mem in enumerate(groups):
+        first = "mean" if is_mean[i] else label_of(rep_all[i])
+        names = list(dict.fromkeys([first] + [label_of(o) for o in orders_in[mem]]))
+        aliases.append(" = ".join(names))
+    if len(set(labels)) != len(labels):
+        raise ValueError("two merged lines have the same order label; check mesh_order")
+
+    fe = np.asarray(response["mesh_frequency"].transpose("speed", "mesh").values, float)
+    windows = [choose_window(mf[s], fe[s, 0], rtol=rtol, samples_per_cycle=samples_per_cycle,
+                             max_samples=max_samples) if valid[s] else (np.nan, 1, False)
+               for s in range(n_speed)]
+    n_samp = max(w[1] for w in windows)
+    frac = np.arange(n_samp) / n_samp
+    period = np.array([w[0] for w in windows])
+    exact = np.array([w[2] for w in windows], dtype=np.int8)
+    f0 = np.where(exact.astype(bool), 1.0 / period, np.nan)
+    time = period[:, None] * frac[None, :]
+
+    coords = {
+        "speed": ("speed", response["speed"].values, dict(response["speed"].attrs) or
+                  _a("rpm", "input shaft speed")),
+        "line": ("line", np.arange(n_line), _a("1", "merged spectral line index")),
+        "order_label": ("line", np.array(labels, dtype=object),
+                        _a("1", "order label of the line (fe1 = first mesh, ...)")),
+        "mesh": ("mesh", np.array(meshes, dtype=object), _a("1", "gear mesh name")),
+        "cycle_fraction": ("cycle_fraction", frac,
+                           _a("1", "fraction of the reconstruction window (time/period)")),
+        "rank": ("rank", np.arange(n_dominant), _a("1", "rank of the line by magnitude")),
+    }
+    if shafts:      # sidebands: shaft orders of the representative lattice point
+        coords["sideband_shaft"] = ("sideband_shaft", np.array(shafts, dtype=object),
+                                    _a("1", "shafts whose rotation orders label sidebands "
+                                       "(f_<shaft> in the labels)"))
+    for name in ("bearing", "component"):
+        if name in response.coords:
+            coords[name] = (name, np.array([str(v) for v in response[name].values],
+                                           dtype=object),
+                            _a("1", "bearing name" if name == "bearing" else
+                               "load component in the housing frame (Fx Fy Fz Mx My Mz)"))
+    data: dict[str, tuple] = {
+        "frequency": (("speed", "line"), mf, _a("Hz", "frequency of the spectral line")),
+        "mesh_order": (("line", "mesh"), rep,
+                       _a("1", "mesh order of the spectral line for each mesh "
+                          "(representative lattice point)")),
+        "mesh_frequency": (("speed", "mesh"), fe, _a("Hz", "mesh frequency")),
+        **({"shaft_order": (("line", "sideband_shaft"), rep_all[:, nm:],
+                            _a("1", "shaft rotation order of the spectral line for each "
+                               "sideband shaft (representative lattice point)"))}
+           if shafts else {}),
+        "line_multiplicity": (("line",), np.array([m.size for m in groups]),
+                              _a("1", "number of lattice lines summed into the line")),
+        "order_aliases": (("line",), np.array(aliases, dtype=object),
+                          _a("1", "order labels of every lattice line summed into the line")),
+        "stable": (("speed",), stable.astype(np.int8),
+                   _a("1", "1 = stable steady state; 0 = parametrically unstable, "
+                      "no valid spectrum (derived values NaN)")),
+        "base_frequency": (("speed",), f0,
+                           _a("Hz", "base frequency f0 (gcd of the line frequencies); NaN "
+                              "when not commensurate within tolerance")),
+        "period": (("speed",), period,
+                   _a("s", "reconstruction window: one common period 1/f0, or the long "
+                      "window when period_is_exact = 0")),
+        "period_is_exact": (("speed",), exact,
+                            _a("1", "1 = window is one exact common period of all lines")),
+        "time": (("speed", "cycle_fraction"), time,
+                 _a("s", "time of the reconstructed histories (t = 0 at pinion angle 0)")),
+    }
+    if "bearing_position" in response:
+        bp = response["bearing_position"]
+        xyz_dim = [d for d in bp.dims if d != "bearing"][0]
+        data["bearing_position"] = (("bearing", "xyz"), bp.transpose("bearing", xyz_dim).values,
+                                    _a("m", "bearing centre in the housing frame"))
+        coords["xyz"] = ("xyz", np.array(["x", "y", "z"], dtype=object),
+                         _a("1", "housing frame axis"))
+
+    for name in CARRIED:                       # per-speed checks of the response, as written
+        if name in response:
+            var = response[name]
+            data[name] = (var.dims, var.values, dict(var.attrs))
+
+    for name, (units, ref, what) in SIGNALS.items():
+        if name not in response:
+            continue
+        var = response[name]
+        dims = [d for d in var.dims if d != "line"]
+        if dims[0] != "speed":
+            dims = ["speed"] + [d for d in dims if d != "speed"]
+        X = np.asarray(var.transpose(*dims, "line").values).astype(complex)
+        Xm = merge_groups(X, groups, axis=-1)
+        Xm[..., is_mean] = Xm[..., is_mean].real
+        Xm = _masked(Xm, stable, np.nan + 0j)
+        fb = mf.reshape((n_speed,) + (1,) * (len(dims) - 1) + (n_line,))
+        mag = magnitude(Xm)
+        d_line = tuple(dims) + ("line",)
+        extra = ({"component_units": "Fx Fy Fz: N; Mx My Mz: N*m"}
+                 if name == "bearing_load" else {})
+        data[name] = (d_line, Xm, _a(units, f"{what} (merged line amplitude, one-sided complex "
+                                     "peak)", **extra))
+        data[f"{name}_magnitude"] = (d_line, mag, _a(units, f"{what}: line magnitude |X| "
+                                                     "(peak)", **extra))
+        data[f"{name}_phase"] = (d_line, phase_deg(Xm),
+                                 _a("degree", f"{what}: line phase arg X at t = 0"))
+        if ref is not None:
+            data[f"{name}_level"] = (d_line, level_db(Xm, fb),
+                                     _a("dB", f"{what}: line level 20 log10(X_rms/X_ref), "
+                                        f"re {ref} RMS", reference=ref, amplitude="rms"))
+        hist = np.full(Xm.shape[:-1] + (n_samp,), np.nan)
+        for s in range(n_speed):
+            if stable[s] and valid[s]:
+                hist[s] = synthesize(Xm[s], mf[s], time[s])
+        d_t = tuple(dims) + ("cycle_fraction",)
+        data[f"{name}_time"] = (d_t, hist, _a(units, f"{what}: reconstructed time history "
+                                              "over the window"))
+        rms = np.sqrt(np.sum(line_rms(Xm, fb) ** 2, axis=-1))
+        data[f"{name}_rms"] = (tuple(dims), rms,
+                               _a(units, f"{what}: RMS over the common period (from the lines, "
+                                  "mean included)"))
+        data[f"{name}_peak_to_peak"] = (tuple(dims), hist.max(axis=-1) - hist.min(axis=-1),
+                                        _a(units, f"{what}: peak-to-peak of the reconstructed "
+                                           "history over the window"))
+        idx, dmag = dominant_lines(mag, n_dominant, None if include_mean_in_dominant
+                                   else is_mean)
+        d_r = tuple(dims) + ("rank",)
+        dfreq = np.where(idx >= 0, np.take_along_axis(
+            np.broadcast_to(fb, mag.shape), np.maximum(idx, 0), axis=-1), np.nan)
+        data[f"{name}_dominant_line"] = (d_r, idx, _a("1", f"{what}: merged line index of the "
+                                                      "dominant lines (−1 = none/unstable)"))
+        data[f"{name}_dominant_magnitude"] = (d_r, dmag, _a(units, f"{what}: magnitude of the "
+                                                            "dominant lines"))
+        data[f"{name}_dominant_frequency"] = (d_r, dfreq, _a("Hz", f"{what}: frequency of the "
+                                                             "dominant lines"))
+
+    out = xr.Dataset({k: (v[0], v[1], v[2]) for k, v in data.items()},
+                     coords={k: (v[0], v[1], v[2]) for k, v in coords.items()})
+    out.attrs.update({
+        "order_label_meshes": "; ".join([f"fe{i + 1} = {m}" for i, m in enumerate(meshes)]
+                                        + [f"f_{s} = speed of shaft {s}" for s in shafts]),
+        "merge_rtol": rtol,
+        "amplitude_convention": "x(t) = Re sum_l X_l exp(i 2 pi f_l t), one-sided complex peak "
+                                "amplitudes, phase at t = 0; 0 Hz line = mean (real)",
+        "level_convention": "L = 20 log10(X_rms / X_ref) dB, X_rms = |X|/sqrt(2) (f > 0), |X| "
+                            "(mean); X_ref = 1 N for forces, 1 N*m for moments",
+        "unstable_speeds_rpm": ", ".join(f"{v:g}" for v in
+                                         np.asarray(response["speed"].values)[~stable]) or "none",
+    })
+    for key in ("config_hash", "pipeline_version", "case", "input_torque", "torque"):
+        if key in response.attrs:
+            out.attrs[f"source_{key}"] = response.attrs[key]
+    return out
+
+
+def dominant_lines_table(
+    spectra: xr.Dataset, speed: float, *, signal: str = "bearing_load"
+) -> list[dict[str, object]]:
+    """Rows of the dominant-line table at the speed nearest ``speed`` [rpm].
+
+    Each row: bearing (or mesh), component (loads), rank, order_label, frequency_Hz,
+    magnitude, level_dB (when defined), phase_deg; an unstable speed gives rows with
+    ``status = "UNSTABLE"`` and no values.
+    """
+    s = int(np.argmin(np.abs(spectra["speed"].values - speed)))
+    sp = spectra.isel(speed=s)
+    idx = sp[f"{signal}_dominant_line"]
+    rows: list[dict[str, object]] = []
+    other = [d for d in idx.dims if d != "rank"]
+    for pos in np.ndindex(*idx.shape[:-1]):
+        sel = dict(zip(other, pos, strict=True))
+        base = {d: str(sp[d].values[p]) for d, p in sel.items()}
+        if not bool(sp["stable"]):
+            rows.append({**base, "status": "UNSTABLE"})
+            continue
+        for r in range(idx.shape[-1]):
+            li = int(idx.values[pos + (r,)])
+            if li < 0:
+                continue
+            X = complex(sp[signal].isel(**sel).values[li])
+            row = {**base, "rank": r + 1, "order_label": str(sp["order_label"].values[li]),
+                   "frequency_Hz": float(sp["frequency"].values[li]), "magnitude": abs(X),
+                   "phase_deg": float(np.degrees(np.angle(X))), "status": "stable"}
+            if f"{signal}_level" in sp:
+                row["level_dB"] = float(sp[f"{signal}_level"].isel(**sel).values[li])
+            rows.append(row)
+    return rows
+
+
+def format_dominant_table(rows: Sequence[Mapping[str, object]]) -> str:
+    """Plain-text table of :func:`dominant_lines_table` rows (one line per row; units in the
+    header: Hz, N or N*m, dB re 1 N / 1 N*m RMS, deg)."""
+    head = (f"{'where':<14}{'rank':>5}  {'order':<14}{'f [Hz]':>12}{'|X| [N, N*m]':>15}"
+            f"{'L [dB]':>9}{'phase [deg]':>13}")
+    out = [head, "-" * len(head)]
+    for r in rows:
+        where = " ".join(str(r[k]) for k in ("bearing", "mesh", "component") if k in r)
+        if r.get("status") != "stable":
+            out.append(f"{where:<14}  UNSTABLE: no valid spectrum")
+            continue
+        level = f"{r['level_dB']:9.2f}" if "level_dB" in r else f"{'':>9}"
+        out.append(f"{where:<14}{r['rank']:>5}  {r['order_label']:<14}{r['frequency_Hz']:12.3f}"
+                   f"{r['magnitude']:15.5g}{level}{r['phase_deg']:13.2f}")
+    return "\n".join(out)
+
+
+def order_tracks(
+    spectra: xr.Dataset, labels: Sequence[str] | None = None, *, signal: str = "bearing_load",
+    quantity: str = "magnitude",
+) -> xr.DataArray:
+    """Amplitude (``quantity`` = magnitude, level or phase) of each order label vs speed.
+
+    Returns the variable ``{signal}_{quantity}`` with its ``line`` dimension replaced by
+    ``order_label`` (selected ``labels``, all by default); NaN at unstable speeds.
+    """
+    var = spectra[f"{signal}_{quantity}"].swap_dims(line="order_label")
+    if labels is not None:
+        var = var.sel(order_label=list(labels))
+    return var
