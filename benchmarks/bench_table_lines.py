@@ -10,7 +10,7 @@ falls between two rows). Prints, for mesh orders 1–4, the error of the stiffne
 - ``spline/DFT N``: the former way, the periodic spline sampled at N points per period and
   its DFT (N = ``ste.points_per_period``), against the spline's exact lines;
 - ``linear/exact`` and ``spline/exact``: the lines of each interpolant by
-  :func:`pipeline.fourier.piecewise_lines` (what the ste stage stores, for any N), against
+  :func:`pipeline.signal.fourier.piecewise_lines` (what the ste stage stores, for any N), against
   the exact lines of the continuous stiffness (quadrature with the true jump angles as
   breakpoints): the table's own resolution limit, with the convergence figure, the nodes
   per period and the seconds.
@@ -30,7 +30,7 @@ import numpy as np
 
 from pipeline.excitation.lines import central_difference_stiffness
 from pipeline.excitation.table import breakpoints, interpolate_ste, read_ste_table
-from pipeline.fourier import line_amplitudes, piecewise_lines
+from pipeline.signal.fourier import line_amplitudes, piecewise_lines
 
 TEETH, RADIUS, POINTS = 23, 0.05, 1000
 SPAN = 2 * np.pi / TEETH

@@ -10,7 +10,7 @@ for bevel pairs). The stage also keeps the loaded STE at T₁ (and, when the ste
 the analytic model's thin-slice loads, the slice form of eq. 5, ``face_stiffness``
 k_j = ΔW_j/ΔSTE, with ``face_load`` W_j at T₁, for the distributed mesh element,
 :mod:`pipeline.excitation.face`), and expresses both as Fourier
-series in mesh order (:mod:`pipeline.fourier`) so that speed enters only at the response
+series in mesh order (:mod:`pipeline.signal.fourier`) so that speed enters only at the response
 stage: at input speed N the mesh frequency is fe = z₁ N₁ / 60 with N₁ the driver's speed.
 
 The lines are those the ste stage computed from the excitation's own STE function when it
@@ -40,8 +40,8 @@ import xarray as xr
 from pipeline import registry
 from pipeline.cli import run_stage, stage_parser
 from pipeline.excitation.lines import central_difference_stiffness
-from pipeline.fourier import line_amplitudes, sampled_line_convergence
 from pipeline.io import read_dataset
+from pipeline.signal.fourier import line_amplitudes, sampled_line_convergence
 
 LOG = logging.getLogger("pipeline.stiffness")
 

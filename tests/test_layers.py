@@ -28,9 +28,8 @@ from support import import_targets, imported_files
 #: Infrastructure: loading, I/O, result names, fingerprints, command line, result paths.
 INFRASTRUCTURE = frozenset({"__init__.py", "canonical.py", "io.py", "registry.py",
                             "provenance.py", "cli.py", "paths.py"})
-#: Physics: packages (every file under them) and the top-level Fourier module.
-PHYSICS = ("gears/", "fem/", "modal/", "dynamics/", "excitation/", "signal/", "plots/",
-           "fourier.py")
+#: Physics: packages (every file under them).
+PHYSICS = ("gears/", "fem/", "modal/", "dynamics/", "excitation/", "signal/", "plots/")
 #: Top-level stage modules, with the configuration boundary (``config``, ``damping``) and the
 #: schema documentation tool.
 STAGES = frozenset({"config.py", "model.py", "modes.py", "response.py", "ste.py",

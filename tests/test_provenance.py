@@ -53,5 +53,5 @@ def test_fingerprint_changes_with_the_code(tmp_path, monkeypatch):
         (copy / rel).write_bytes((PACKAGE_DIR / rel).read_bytes())
     monkeypatch.setattr(prov, "PACKAGE_DIR", copy)
     before = code_fingerprint("stiffness")
-    (copy / "fourier.py").write_text((copy / "fourier.py").read_text() + "\n# edit\n")
+    (copy / "signal/fourier.py").write_text((copy / "signal/fourier.py").read_text() + "\n# edit\n")
     assert code_fingerprint("stiffness") != before

@@ -10,7 +10,7 @@ import pytest
 
 from pipeline import config as cfg
 from pipeline.excitation.synthetic import linear_mesh_ste, synthetic_stiffness
-from pipeline.fourier import line_amplitudes, synthesize
+from pipeline.signal.fourier import line_amplitudes, synthesize
 from pipeline.ste import compute_ste, mesh_geometry
 from pipeline.stiffness import StiffnessError, central_difference_stiffness, compute_stiffness
 

@@ -1,5 +1,6 @@
 """Fourier lines of tabulated and synthetic excitation from the excitation's own STE function
-(pipeline.excitation.lines, pipeline.fourier.piecewise_lines), not from the stored samples."""
+(pipeline.excitation.lines, pipeline.signal.fourier.piecewise_lines), not from the stored
+samples."""
 
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ from scipy.integrate import quad
 from pipeline import config as cfg
 from pipeline.excitation.lines import ExcitationLineError, mesh_lines
 from pipeline.excitation.table import breakpoints, interpolate_ste, read_ste_table
-from pipeline.fourier import piecewise_lines, sampled_line_convergence
+from pipeline.signal.fourier import piecewise_lines, sampled_line_convergence
 from pipeline.ste import compute_ste, mesh_geometry
 from pipeline.stiffness import FOURIER_FROM_SAMPLES, compute_stiffness
 

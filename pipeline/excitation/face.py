@@ -51,7 +51,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pipeline.fourier import line_amplitudes
+from pipeline.signal.fourier import line_amplitudes
 
 #: floor of a row stiffness in the division W_s/k_s, relative to k/S [1]
 STIFFNESS_FLOOR = 1e-9
@@ -81,7 +81,7 @@ class FaceRows:
 
     def lines(self, mesh_periods: int = 1) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Orders [1], stiffness lines (S, N) [N/m] and STE lines (S, N) [m] of the rows (DFT
-        of the samples, one-sided complex peak amplitudes, :func:`pipeline.fourier.
+        of the samples, one-sided complex peak amplitudes, :func:`pipeline.signal.fourier.
         line_amplitudes`; the same lines as the stiffness stage takes for the whole mesh)."""
         orders, k = line_amplitudes(self.stiffness, mesh_periods)
         _, s = line_amplitudes(self.ste, mesh_periods)

@@ -9,7 +9,7 @@ with r = r_b1 (eq. 4) or rm₁ (bevel, eq. 6). k is a nonlinear function (1/ΔST
 so the lines of k are not those of the STE's lines: for an excitation known as a function of
 the angle (an STE table's interpolant, the synthetic signals) :func:`mesh_lines` computes the
 lines of the functions k(θ₁) and STE(T₁, θ₁) themselves by quadrature between the
-breakpoints of the interpolant (:func:`pipeline.fourier.piecewise_lines`), independently of
+breakpoints of the interpolant (:func:`pipeline.signal.fourier.piecewise_lines`), independently of
 the angle grid of the stored curves. For a piecewise-linear table interpolant the STE lines
 would have a closed form segment by segment, but those of 1/ΔSTE (a reciprocal of a linear
 function) do not, whereas the Gauss–Legendre quadrature serves both, and a spline or PCHIP
@@ -22,7 +22,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from pipeline.fourier import PiecewiseLines, piecewise_lines
+from pipeline.signal.fourier import PiecewiseLines, piecewise_lines
 
 #: Refinement stops when no line changes by more than this fraction of the largest
 #: fluctuating line of its signal.

@@ -39,7 +39,7 @@ start. Both interpolants hold such jumps exactly:
   attenuated by about (π n / N)² / 3 (lines 1–4 off by 0.6–9 % at N = 24, 0.2–2 % at 48).
 
 :func:`breakpoints` gives the angles where the interpolant may kink or jump, so that
-:func:`pipeline.fourier.piecewise_lines` integrates it exactly segment by segment.
+:func:`pipeline.signal.fourier.piecewise_lines` integrates it exactly segment by segment.
 """
 
 from __future__ import annotations
