@@ -30,11 +30,11 @@ INFRASTRUCTURE = frozenset({"__init__.py", "canonical.py", "io.py", "registry.py
                             "provenance.py", "cli.py", "paths.py"})
 #: Physics: packages (every file under them).
 PHYSICS = ("gears/", "fem/", "modal/", "dynamics/", "excitation/", "signal/", "plots/")
-#: Top-level stage modules, with the configuration boundary (``config``, ``damping``) and the
-#: schema documentation tool.
+#: Top-level stage modules, with the configuration boundary (``config``, ``damping``), the
+#: export's Nastran deck writer and the schema documentation tool.
 STAGES = frozenset({"config.py", "model.py", "modes.py", "response.py", "ste.py",
-                    "stiffness.py", "spectra.py", "export.py", "report.py", "damping.py",
-                    "schema_doc.py"})
+                    "stiffness.py", "spectra.py", "export.py", "export_nastran.py",
+                    "report.py", "damping.py", "schema_doc.py"})
 #: The Snakemake workflow helpers (top of the stack: nothing below imports them).
 WORKFLOW = frozenset({"workflow.py"})
 

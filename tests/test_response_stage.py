@@ -78,8 +78,8 @@ def test_designed_case_shows_sidebands_in_the_spectra(study):
     fe1 ± k·f_input with their mesh and shaft orders; the spectra (the report's and the
     exports' labels) name them fe1+f_input, fe1−f_input, ASCII fe1-f_input; their
     frequencies are fe1 ± fe1/31; at B1 the first sidebands are within 20 dB of fe1."""
-    from pipeline.export import ascii_label
     from pipeline.signal.line_spectra import compute_spectra
+    from pipeline.signal.lines import ascii_label
 
     case = study.case("designed")
     _, model = _model(case, "955")

@@ -27,7 +27,7 @@ import xarray as xr  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from pipeline.io import read_dataset  # noqa: E402
-from pipeline.signal.line_spectra import compute_spectra  # noqa: E402
+from pipeline.signal.line_spectra import as_spectra  # noqa: E402
 
 __all__ = [
     "campbell_map_figure",
@@ -344,7 +344,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--output", required=True, help="file stem; _spectrum.png etc. appended")
     a = p.parse_args(argv)
     ds = read_dataset(a.dataset)
-    spectra = ds if "order_label" in ds.coords else compute_spectra(ds)
+    spectra = as_spectra(ds)
     figs = {"spectrum": spectrum_figure(spectra, a.speed, a.bearing),
             "time": time_history_figure(spectra, a.speed),
             "tracks": order_track_figure(spectra, a.bearing, a.component),

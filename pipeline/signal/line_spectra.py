@@ -43,10 +43,13 @@ from pipeline.signal.lines import (
 __all__ = [
     "CARRIED",
     "SIGNALS",
+    "as_spectra",
+    "bearing_positions",
     "compute_spectra",
     "dominant_lines_table",
     "format_dominant_table",
     "order_tracks",
+    "speed_index",
 ]
 
 #: complex line variables of the response stage: (units, level reference or None, what)
@@ -349,3 +352,25 @@ def order_tracks(
     if labels is not None:
         var = var.sel(order_label=list(labels))
     return var
+
+
+def as_spectra(ds: xr.Dataset) -> xr.Dataset:
+    """``ds`` itself when it is a spectra dataset (it has the ``order_label`` coordinate), else
+    :func:`compute_spectra` of the response dataset ``ds`` with the default options."""
+    return ds if "order_label" in ds.coords else compute_spectra(ds)
+
+
+def speed_index(spectra: xr.Dataset, speed: float) -> int:
+    """Index of ``speed`` [rpm] (relative match 1e-9) in ``spectra``; KeyError otherwise."""
+    sp = np.asarray(spectra["speed"].values, float)
+    hit = np.flatnonzero(np.abs(sp - speed) <= 1e-9 * max(abs(speed), 1.0))
+    if hit.size == 0:
+        raise KeyError(f"speed {speed:g} rpm is not in the dataset ({sp.tolist()})")
+    return int(hit[0])
+
+
+def bearing_positions(spectra: xr.Dataset) -> np.ndarray:
+    """Bearing centres (bearing, xyz) [m] in the housing frame; NaN when the dataset has none."""
+    if "bearing_position" in spectra:
+        return np.asarray(spectra["bearing_position"].values, float)
+    return np.full((spectra.sizes["bearing"], 3), np.nan)

@@ -47,6 +47,7 @@ from fractions import Fraction
 import numpy as np
 
 __all__ = [
+    "ascii_label",
     "base_frequency",
     "choose_window",
     "dominant_lines",
@@ -101,7 +102,7 @@ def order_label(orders: Sequence[int], shaft_orders: Sequence[int] = (),
     """Label of lattice orders: mesh orders k (e.g. (2, 0) → ``2·fe1``, (−1, 1) → ``fe2−fe1``)
     and shaft orders j of the shafts ``shafts`` (sidebands, e.g. k = (1, 0), j = (−2,) on
     shaft ``input`` → ``fe1−2·f_input``). The one label function of every format (ASCII forms
-    by :func:`pipeline.export.ascii_label`: · → *, − → -).
+    by :func:`ascii_label`: · → *, − → -).
 
     Positive terms first (meshes, then shafts), then the negative ones; all zero → ``mean``.
     """
@@ -132,6 +133,11 @@ def order_labels(orders: np.ndarray, shaft_orders: np.ndarray | None = None,
     j = (np.zeros((o.shape[0], 0), int) if shaft_orders is None
          else np.asarray(shaft_orders, int).reshape(o.shape[0], -1))
     return [order_label(a, b, shafts) for a, b in zip(o, j, strict=True)]
+
+
+def ascii_label(label: str) -> str:
+    """Order label of :func:`order_label` in ASCII (· → *, − → -), for Nastran comments."""
+    return label.replace(DOT, "*").replace(MINUS, "-")
 
 
 def representative_orders(orders: np.ndarray) -> np.ndarray:

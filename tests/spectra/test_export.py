@@ -1,5 +1,5 @@
-"""Tests of pipeline.export: CSV round trip, Nastran bulk data read back by an independent
-strict fixed-field reader, NetCDF with units, unstable speeds flagged."""
+"""Tests of pipeline.export and pipeline.export_nastran: CSV round trip, Nastran bulk data read
+back by an independent strict fixed-field reader, NetCDF with units, unstable speeds flagged."""
 
 from __future__ import annotations
 
@@ -8,16 +8,13 @@ import re
 import numpy as np
 import pytest
 
-from pipeline.export import (
-    CSV_COLUMNS,
+from pipeline.export import CSV_COLUMNS, export_case, read_csv, write_csv
+from pipeline.export_nastran import (
     NastranIds,
     UnstableSpeedError,
     check_ids,
-    export_case,
     format_large_real,
     nastran_bulk,
-    read_csv,
-    write_csv,
 )
 from pipeline.io import check_metadata, read_dataset
 from pipeline.signal.line_spectra import compute_spectra
