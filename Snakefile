@@ -28,6 +28,7 @@ wildcard_constraints:
 include: "rules/ste.smk"
 include: "rules/stiffness.smk"
 include: "rules/model.smk"
+include: "rules/basis.smk"
 include: "rules/modes.smk"
 include: "rules/response.smk"
 include: "rules/spectra.smk"

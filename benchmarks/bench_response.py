@@ -116,6 +116,7 @@ def main() -> None:
 def response_stage(n_speed: int = 64) -> tuple[float, int]:
     """Seconds (best of 3) of :func:`pipeline.response.compute_response` on the default study."""
     from pipeline import config as cfg
+    from pipeline.basis import compute_basis
     from pipeline.model import compute_model
     from pipeline.response import compute_response
     from pipeline.ste import compute_ste
@@ -127,12 +128,13 @@ def response_stage(n_speed: int = 64) -> tuple[float, int]:
     lines = {m: compute_stiffness(compute_ste(cfg.ste_slice(case, m, "955")))
              for m in case.meshes}
     model_ds = compute_model(case.config, lines, 955.0, case.name)
+    basis_ds = compute_basis(cfg.basis_slice(case, "955"), model_ds)
     piece = cfg.response_slice(case, "955", case.speed_blocks[-1].name)
     piece["block"] = {**piece["block"], "num": n_speed}
     best = np.inf
     for _ in range(3):
         start = time.perf_counter()
-        compute_response(piece, model_ds)
+        compute_response(piece, model_ds, basis_ds)
         best = min(best, time.perf_counter() - start)
     return best, n_speed
 

@@ -22,6 +22,7 @@ import numpy as np
 
 def main(argv=None) -> int:
     from pipeline import config as cfg
+    from pipeline.basis import compute_basis
     from pipeline.model import compute_model
     from pipeline.response import compute_response
     from pipeline.ste import compute_ste
@@ -41,6 +42,7 @@ def main(argv=None) -> int:
         lines = {m: compute_stiffness(compute_ste(cfg.ste_slice(case, m, "955")))
                  for m in case.meshes}
         model_ds = compute_model(case.config, lines, 955.0, case.name)
+        basis_ds = compute_basis(cfg.basis_slice(case, "955"), model_ds)
         print(f"{name}: ste + stiffness + model {time.perf_counter() - start:.1f} s; orders "
               f"stored {model_ds['order'].size} (max {float(model_ds['order'].max()):.4g}, "
               f"step {float(np.diff(model_ds['order'].values).min()):.4g})")
@@ -52,7 +54,7 @@ def main(argv=None) -> int:
             best, ds = np.inf, None
             for _ in range(2):
                 t0 = time.perf_counter()
-                ds = compute_response(piece, model_ds)
+                ds = compute_response(piece, model_ds, basis_ds)
                 best = min(best, time.perf_counter() - t0)
             shafts = int((np.abs(ds["shaft_order"].values).max(axis=0) > 0).sum()) \
                 if "shaft_order" in ds else 0

@@ -85,6 +85,7 @@ def part1(dop853: bool) -> None:
 
 def part2() -> None:
     from pipeline import config as cfg
+    from pipeline.basis import compute_basis
     from pipeline.dynamics import harmonic_balance as hb
     from pipeline.model import compute_model
     from pipeline.response import compute_response
@@ -97,6 +98,7 @@ def part2() -> None:
     lines = {m: compute_stiffness(compute_ste(cfg.ste_slice(case, m, "955")))
              for m in case.meshes}
     model_ds = compute_model(case.config, lines, 955.0, case.name)
+    basis_ds = compute_basis(cfg.basis_slice(case, "955"), model_ds)
     piece = cfg.response_slice(case, "955", case.speed_blocks[-1].name)
     piece["block"] = {**piece["block"], "num": 32}
     spent, solved = [], []
@@ -117,7 +119,7 @@ def part2() -> None:
     stab.check_stability, hb.solve_harmonic_balance = timed, timed_solve
     try:
         start = time.perf_counter()
-        ds = compute_response(piece, model_ds)
+        ds = compute_response(piece, model_ds, basis_ds)
         total = time.perf_counter() - start
     finally:
         stab.check_stability, hb.solve_harmonic_balance = original, solver

@@ -945,18 +945,21 @@ def stiffness_slice(case: Case, mesh: str, torque_label: str) -> dict:
 
 
 #: Keys of a case the ``model`` stage reads (meshes without their excitation: the mean
-#: stiffness comes from the stiffness stage's files).
-MODEL_KEYS = ("materials", "shafts", "gears", "disks", "bearings", "couplings", "inertias",
-              "damping")
+#: stiffness comes from the stiffness stage's files; of ``damping`` only the mesh ratio, the
+#: group damping is the basis stage's, :data:`BASIS_DAMPING_KEYS`).
+MODEL_KEYS = ("materials", "shafts", "gears", "disks", "bearings", "couplings", "inertias")
+
+#: ``damping`` keys of the ``basis`` stage (group damping of the whole train)
+BASIS_DAMPING_KEYS = ("modal_ratio", "rayleigh_stiffness", "rayleigh_mass")
 
 
-#: the fit band's top speed is the sweep's top speed rounded up to a multiple of this [rpm]:
-#: refining or extending a sweep within it refits no damping (and so reruns no model stage)
+#: the band's top speed is the sweep's top speed rounded up to a multiple of this [rpm]:
+#: refining or extending a sweep within it reruns no basis stage (and so no existing response)
 DAMPING_BAND_STEP_RPM = 1000.0
 
 
 def damping_band(config: Mapping) -> dict:
-    """What the model stage's modal-ratio fit needs to place its band
+    """What the basis stage needs to place its band (modes and modal-ratio fit)
     (:func:`pipeline.modal.eigen.band_top`): the top input speed of the sweep rounded up to a
     multiple of :data:`DAMPING_BAND_STEP_RPM` [rpm] (the fit is a property of the structure;
     the band only has to cover the sweep's mesh lines, with margin), the response's mesh
@@ -985,6 +988,8 @@ def model_slice(case: Case, torque_label: str) -> dict:
     ``slices`` ≥ 2 carries its lead terms as ``lead``, :func:`mesh_lead_terms`)."""
     config = case.config
     piece = {key: copy.deepcopy(config.get(key, {})) for key in MODEL_KEYS}
+    piece["damping"] = {k: v for k, v in config.get("damping", {}).items()
+                        if k not in BASIS_DAMPING_KEYS}
     piece["meshes"] = {name: {k: v for k, v in mesh.items()
                               if k not in ("excitation", "clocking_deg")}
                        for name, mesh in config["meshes"].items()}
@@ -994,10 +999,18 @@ def model_slice(case: Case, torque_label: str) -> dict:
     operating = config["operating"]
     piece["operating"] = {k: copy.deepcopy(operating[k]) for k in ("input", "output", "rotation")
                           if k in operating}
-    out = {"case": case.name, "input_torque": case.torque(torque_label), "case_config": piece}
-    if config.get("damping", {}).get("modal_ratio", 0.0) > 0:
-        out["damping_band"] = damping_band(config)
-    return out
+    return {"case": case.name, "input_torque": case.torque(torque_label), "case_config": piece}
+
+
+def basis_slice(case: Case, torque_label: str) -> dict:
+    """Config slice of the ``basis`` stage: the group damping keys (``damping.modal_ratio``,
+    ``damping.rayleigh_stiffness``), the band (:func:`damping_band`) and ``modal.num_modes``;
+    the model comes from the model file."""
+    damping = case.config.get("damping", {})
+    return {"case": case.name, "torque": torque_label,
+            "damping": {k: damping[k] for k in BASIS_DAMPING_KEYS if k in damping},
+            "band": damping_band(case.config),
+            "num_modes": case.config.get("modal", {}).get("num_modes")}
 
 
 def modes_slice(case: Case, torque_label: str) -> dict:

@@ -11,7 +11,7 @@ never on an inertial ground, so that the bearing loads balance the inertia of th
 - ``damping.rayleigh_stiffness`` β: β K̄ written as β on every element group (each shaft's
   elements, each mesh, each bearing or coupling), so that its bearing share β K_B is bearing
   damping and appears in the bearing loads;
-- ``damping.modal_ratio`` ζ: fitted once per torque by the model stage as internal damping
+- ``damping.modal_ratio`` ζ: fitted once per torque by the basis stage as internal damping
   per element group, stiffness-proportional β_g K_g and, for the shafts, relative-mass
   α_s M̃_s (:func:`pipeline.modal.damping_fit.fit_modal_ratio`), so that the undamped modes of
   the mean system up to the band's top get added ratios close to ζ (on top of the bearing and
@@ -20,9 +20,9 @@ never on an inertial ground, so that the bearing loads balance the inertia of th
 - ``damping.rayleigh_mass`` α: refused (α M acts on the inertial ground: a force that no
   bearing carries, so the bearing loads would not balance the inertia of the train).
 
-The model stage stores the coefficients per group, and the damped drive train itself in the
-model file (:func:`pipeline.model.stored_drive_train`), so that every stage and both response
-reductions use the same damping matrix.
+The basis stage (:mod:`pipeline.basis`) stores the coefficients per group and the damped drive
+train itself in its file (:func:`pipeline.basis.damped_drive_train`), so that every stage and
+both response reductions use the same damping matrix.
 """
 
 from __future__ import annotations

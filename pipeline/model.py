@@ -35,7 +35,6 @@ the mean root diameter to the bore (bevel gears), teeth neglected.
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import logging
 import math
@@ -57,7 +56,6 @@ from pipeline.fem.disk import annulus_inertia
 from pipeline.fem.distributed_mesh import face_slices, open_slices
 from pipeline.gears import geometry
 from pipeline.io import read_dataset
-from pipeline.modal.eigen import band_top
 
 LOG = logging.getLogger("pipeline.model")
 
@@ -395,7 +393,9 @@ def check_supports(config: dict, case: str | None = None) -> None:
 # --------------------------------------------------------------------------------------------
 
 
-def _triplets(prefix: str, matrix: sp.spmatrix, units: str, long_name: str) -> dict:
+def triplets(prefix: str, matrix: sp.spmatrix, units: str, long_name: str) -> dict:
+    """COO triplet variables ``prefix_row/col/value`` of a sparse matrix (the encoding of
+    every matrix of the model and basis files)."""
     coo = sp.coo_matrix(matrix)
     dim = f"{prefix}_entry"
     return {
@@ -469,10 +469,10 @@ def model_dataset(built: BuiltModel, matrices: assembly.SystemMatrices,
     names_shaft = [s.name for s in model.shafts]
     mixed = "SI (kg, kg*m, kg*m^2 by DoF pair)"
     data = {}
-    data.update(_triplets("mass", matrices.mass, mixed, "mass matrix M"))
-    data.update(_triplets("stiffness", matrices.stiffness, "SI (N/m, N/rad, N*m/rad by DoF "
+    data.update(triplets("mass", matrices.mass, mixed, "mass matrix M"))
+    data.update(triplets("stiffness", matrices.stiffness, "SI (N/m, N/rad, N*m/rad by DoF "
                           "pair)", "mean stiffness matrix K (mean mesh stiffness included)"))
-    data.update(_triplets("damping", matrices.damping, "SI (N*s/m, N*s/rad, N*m*s/rad by DoF "
+    data.update(triplets("damping", matrices.damping, "SI (N*s/m, N*s/rad, N*m*s/rad by DoF "
                           "pair)", "damping matrix C (bearings, meshes, internal group "
                           "damping)"))
     gyro = sp.vstack([sp.coo_matrix(matrices.gyroscopic[s]) for s in names_shaft]).tocoo() \
@@ -480,7 +480,7 @@ def model_dataset(built: BuiltModel, matrices: assembly.SystemMatrices,
     n = matrices.mass.shape[0]
     gyro_shaft = (gyro.row // n).astype(np.int32)
     gyro = sp.coo_matrix((gyro.data, (gyro.row % n, gyro.col)), shape=(n, n))
-    data.update(_triplets("gyroscopic", gyro, "SI (kg*m^2 per rad/s of shaft speed)",
+    data.update(triplets("gyroscopic", gyro, "SI (kg*m^2 per rad/s of shaft speed)",
                           "gyroscopic matrix per unit speed of its shaft"))
     data["gyroscopic_shaft"] = ("gyroscopic_entry", gyro_shaft, {"units": "1", "long_name":
                                 "index into the shaft coordinate of each gyroscopic entry"})
@@ -637,10 +637,10 @@ def _row_variables(model: assembly.DriveTrain, matrices: assembly.SystemMatrices
 
 
 def compute_model(case_config: dict, stiffness: dict[str, xr.Dataset], input_torque: float,
-                  case: str | None = None, band: dict | None = None) -> xr.Dataset:
-    """The ``model`` stage: build, assemble, solve the statics, fit the damping, collect the
-    result. ``band``: the modal-ratio fit's band (:func:`pipeline.config.damping_band`; taken
-    from ``case_config`` when it is a whole case configuration)."""
+                  case: str | None = None) -> xr.Dataset:
+    """The ``model`` stage: build, assemble, solve the statics, collect the result. The model
+    holds the bearing and mesh damping; the group damping of ``damping.rayleigh_stiffness``
+    and ``damping.modal_ratio`` is the ``basis`` stage's (:mod:`pipeline.basis`)."""
     mean = {name: float(ds["mean_mesh_stiffness"]) for name, ds in stiffness.items()}
     face = face_contact(case_config, stiffness)
     built = build_drive_train(case_config, mean, case,
@@ -650,8 +650,6 @@ def compute_model(case_config: dict, stiffness: dict[str, xr.Dataset], input_tor
                  "static separations %s m", name, rows.shares.size,
                  np.array2string(rows.shares, precision=4),
                  np.array2string(rows.gaps, precision=3))
-    damping = case_config.get("damping", {})
-    physical.check_damping(case_config, case)
     matrices = assembly.assemble(built.model)
     LOG.info("model: %d nodes, %d DoF, %d bearings, %d meshes; nnz(K) = %d",
              len(built.model.nodes), built.model.n_dof, len(built.model.bearings),
@@ -659,24 +657,8 @@ def compute_model(case_config: dict, stiffness: dict[str, xr.Dataset], input_tor
     solution = solve_static(built, matrices, input_torque)
     LOG.info("static: output torque %.6g N*m, mesh forces %s N", solution.output_torque,
              np.array2string(solution.mesh_force, precision=6))
-    top = None
-    if damping.get("modal_ratio", 0.0) > 0:
-        per_rpm = static.mesh_frequency_per_rpm(
-            built.model, solution.speed_ratio,
-            [int(stiffness[m.name]["pinion_teeth"]) for m in built.model.meshes])
-        band = band if band is not None else cfg.damping_band(case_config)
-        top = band_top(band["harmonics"], per_rpm, band["top_speed_rpm"],
-                       band.get("max_frequency"))
-    damped, beta, alpha, fit = physical.physical_damping(built.model, matrices, damping, top,
-                                                         case)
-    built = dataclasses.replace(built, model=damped)
-    matrices = assembly.assemble(damped)
-    leak = physical.check_internal(damped, matrices.damping)
-    if fit is not None:
-        LOG.info("damping: %s", fit.summary())
-    ds = model_dataset(built, matrices, solution, stiffness, input_torque, face)
-    data, coords, attrs = physical.damping_variables(damped, beta, alpha, fit, leak)
-    return ds.assign_coords(coords).assign(data).assign_attrs(attrs)
+    physical.check_internal(built.model, matrices.damping)
+    return model_dataset(built, matrices, solution, stiffness, input_torque, face)
 
 
 def stored_drive_train(model_ds: xr.Dataset, source: str = "the model file") -> BuiltModel:
@@ -724,8 +706,7 @@ def main(argv: list[str] | None = None) -> int:
         name, path = item.split("=", 1)
         stiffness[name] = read_dataset(path)
     run_stage("model", args, lambda piece: compute_model(
-        piece["case_config"], stiffness, piece["input_torque"], piece["case"],
-        piece.get("damping_band")), LOG)
+        piece["case_config"], stiffness, piece["input_torque"], piece["case"]), LOG)
     return 0
 
 

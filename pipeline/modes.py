@@ -1,14 +1,15 @@
 """Stage ``modes``: modes of the mean system, mode indicators, Campbell diagram, critical speeds.
 
-For one case at one torque, the drive train is read from the ``model`` stage's file alone
-(:func:`pipeline.model.stored_drive_train`: the exact record of the assembled model, group
-damping included, checked against the stored matrices; the stage reads no train key of the
-configuration) and the modal core (:mod:`pipeline.modal`) gives
+For one case at one torque, the drive train is read from the ``model`` and ``basis`` stages'
+files alone (:func:`pipeline.basis.damped_drive_train`: the exact record of the damped model,
+checked against the stored matrices; the stage reads no train key of the configuration) and
+the modal core (:mod:`pipeline.modal`) gives
 
 - the modes of the mean system (K̄, M) up to ``modal.max_frequency`` (default: twice the
   highest mesh harmonic ``solver.harmonics`` · fe of the sweep, so that the response stage
   truncates with a known error) or ``modal.num_modes``, mass-normalised, with the rigid
-  kinematic mode set apart;
+  kinematic mode set apart: the basis stage's modes (:func:`pipeline.basis.stored_modes`),
+  the same the response stage uses;
 - per mode: the mesh strain-energy ratio ρ_j,m (docs/modes.md §2), strain-energy fractions of
   each shaft, bearing and mesh, kinetic-energy fractions, a label and the modal bearing loads;
 - the Campbell diagram over ``modal.campbell_speeds_rpm`` (complex modes with gyroscopic
@@ -18,7 +19,8 @@ configuration) and the modal core (:mod:`pipeline.modal`) gives
 
 Command line::
 
-    python -m pipeline.modes --slice JSON --model results/.../model/T955.nc --output ...nc
+    python -m pipeline.modes --slice JSON --model results/.../model/T955.nc
+        --basis results/.../basis/T955.nc --output ...nc
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ import numpy as np
 import xarray as xr
 
 from pipeline import registry
+from pipeline.basis import damped_drive_train, stored_modes
 from pipeline.cli import run_stage, stage_parser
 from pipeline.config import speed_block
 from pipeline.fem import assembly
@@ -38,7 +41,6 @@ from pipeline.io import read_dataset
 from pipeline.modal.analysis import modal_analysis
 from pipeline.modal.eigen import band_top
 from pipeline.modal.figures import mode_shape_figure, save_figure
-from pipeline.model import stored_drive_train
 
 LOG = logging.getLogger("pipeline.modes")
 
@@ -60,11 +62,13 @@ def campbell_speeds(piece: dict) -> np.ndarray:
     return np.linspace(0.0, 1.2 * top, CAMPBELL_POINTS)
 
 
-def compute_modes(piece: dict, model_ds: xr.Dataset, figure: str | None = None) -> xr.Dataset:
-    """The ``modes`` stage for one config slice and its model-stage result; with ``figure``
-    (a PNG path), also draws the shapes of the (up to three) most critical modes."""
-    built = stored_drive_train(model_ds)
-    matrices = assembly.assemble(built.model)  # the model file's physical damping
+def compute_modes(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset,
+                  figure: str | None = None) -> xr.Dataset:
+    """The ``modes`` stage for one config slice, its model-stage and basis-stage results;
+    with ``figure`` (a PNG path), also draws the shapes of the (up to three) most critical
+    modes."""
+    built = damped_drive_train(model_ds, basis_ds)
+    matrices = assembly.assemble(built.model)  # the basis file's physical damping
     teeth = {name: int(z) for name, z in zip(model_ds["mesh"].values,
                                               model_ds["pinion_teeth"].values, strict=True)}
     ratios_file = dict(zip(model_ds["shaft"].values.tolist(),
@@ -86,7 +90,8 @@ def compute_modes(piece: dict, model_ds: xr.Dataset, figure: str | None = None) 
                             harmonics=range(1, modal["harmonics"] + 1),
                             campbell_limit=needed,
                             input_sense=built.drive_sense[
-                                built.model.nodes[built.input_node].shaft])
+                                built.model.nodes[built.input_node].shaft],
+                            basis=stored_modes(basis_ds, limit, count))
     basis, indicators, diagram = result.basis, result.indicators, result.campbell
     LOG.info("%d modes up to %.6g Hz (%s), rigid: %s", basis.n_modes, basis.frequencies.max(),
              basis.method, basis.rigid_report)
@@ -230,10 +235,12 @@ def main(argv: list[str] | None = None) -> int:
     """Command-line entry point (see the module docstring)."""
     parser = stage_parser("pipeline.modes", __doc__)
     parser.add_argument("--model", required=True, help="result of the model stage")
+    parser.add_argument("--basis", required=True, help="result of the basis stage")
     parser.add_argument("--figure", default=None, help="PNG of the critical mode shapes")
     args = parser.parse_args(argv)
     run_stage("modes", args,
-              lambda piece: compute_modes(piece, read_dataset(args.model), args.figure), LOG)
+              lambda piece: compute_modes(piece, read_dataset(args.model),
+                                          read_dataset(args.basis), args.figure), LOG)
     return 0
 
 

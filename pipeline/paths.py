@@ -11,6 +11,7 @@ input torque label, :func:`pipeline.config.format_torque`) and ``{block}`` (a sp
     results/{case}/stiffness/{mesh}/T{torque}.nc
     results/{case}/model/T{torque}.nc
     results/{case}/model/drivetrain.png              the drive-train figure of the case
+    results/{case}/basis/T{torque}.nc                group damping and mean-system modes
     results/{case}/modes/T{torque}.nc
     results/{case}/modes/T{torque}_critical_modes.png  shapes of the most critical modes
     results/{case}/response/T{torque}/{block}.nc
@@ -31,6 +32,7 @@ PATTERNS = {
     "stiffness": "results/{case}/stiffness/{mesh}/T{torque}.nc",
     "model": "results/{case}/model/T{torque}.nc",
     "model_figure": "results/{case}/model/drivetrain.png",
+    "basis": "results/{case}/basis/T{torque}.nc",
     "ste_figure": "results/{case}/stiffness/{mesh}/ste_stiffness.png",
     "modes": "results/{case}/modes/T{torque}.nc",
     "modes_figure": "results/{case}/modes/T{torque}_critical_modes.png",

@@ -18,15 +18,16 @@ is solved for its periodic steady state at every speed of the block by the solve
 - ``spectral_iteration``: the spectral iterative method with a fallback to the direct
   reduced solve where it diverges.
 
-The drive train is read from the model stage's file alone (:func:`pipeline.model.
-stored_drive_train`, group damping included, checked against the stored matrices) and its
-modes are computed here up to
-``modal.max_frequency`` (default: 2 × ``solver.harmonics`` × the highest mesh frequency of
-the block, the rule of docs/solvers.md §3, with the static residual correction); the
+The drive train is read from the model and basis stages' files alone
+(:func:`pipeline.basis.damped_drive_train`, group damping included, checked against the stored
+matrices) and its modes are the basis stage's (:func:`pipeline.basis.stored_modes`, the same
+modes as the modes stage's) up to ``modal.max_frequency`` (default: 2 × ``solver.harmonics``
+× the highest mesh frequency of the block, the rule of docs/solvers.md §3, with the static
+residual correction); the
 fluctuations k_m and the loaded STE δ_s,m are
 the stiffness stage's Fourier lines stored in the model file, each pinion clocked by
 ``meshes.<name>.clocking_deg`` (mesh phasing). Damping: the physical damping
-matrix of the model stage (bearings, meshes, and the internal group damping that stands for
+matrix of the basis stage (bearings, meshes, and the internal group damping that stands for
 ``damping.rayleigh_stiffness`` and ``damping.modal_ratio``, :mod:`pipeline.damping`), the same
 for both reductions (the modal one projects it); nothing acts on an inertial ground, so the
 bearing loads balance the inertia of the train. Bearing loads are written in both forms of
@@ -38,7 +39,8 @@ presented as a steady state.
 
 Command line::
 
-    python -m pipeline.response --slice JSON --model results/.../model/T955.nc --output ...nc
+    python -m pipeline.response --slice JSON --model results/.../model/T955.nc
+        --basis results/.../basis/T955.nc --output ...nc
 """
 
 from __future__ import annotations
@@ -52,6 +54,7 @@ import numpy as np
 import xarray as xr
 
 from pipeline import registry
+from pipeline.basis import damped_drive_train, stored_modes
 from pipeline.cli import run_stage, stage_parser
 from pipeline.config import speed_block
 from pipeline.dynamics.contact import minimum_over_period
@@ -69,7 +72,6 @@ from pipeline.dynamics.stability import mark_unstable
 from pipeline.fem import assembly, static
 from pipeline.io import read_dataset
 from pipeline.modal.eigen import band_top
-from pipeline.model import stored_drive_train
 
 LOG = logging.getLogger("pipeline.response")
 
@@ -199,15 +201,15 @@ def _spread(lines: np.ndarray, periods: int) -> np.ndarray:
     return out
 
 
-def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
+def compute_response(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset) -> xr.Dataset:
     """The ``response`` stage for one config slice (see :func:`pipeline.config.response_slice`)
-    and its model-stage result."""
+    and its model-stage and basis-stage results."""
 
     started = time.perf_counter()
     names = model_ds["mesh"].values.tolist()
-    built = stored_drive_train(model_ds)
+    built = damped_drive_train(model_ds, basis_ds)
     model = built.model
-    matrices = assembly.assemble(model)  # the model file's physical damping
+    matrices = assembly.assemble(model)  # the basis file's physical damping
     if [m.name for m in model.meshes] != names:
         raise RuntimeError("mesh order of the rebuilt model differs from the model file")
     meshes = mesh_lines(model_ds, model, matrices, piece.get("clocking_deg", {}))
@@ -237,8 +239,10 @@ def compute_response(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
                              piece["modal"].get("max_frequency"))
     method = solver["method"]
     reduction = solver.get("reduction", "modal")
-    # modes of the mean system with the projected physical damping (the model file's C)
-    basis = modal_basis(matrices, max_frequency=max_frequency, damping_ratio=None)
+    # the basis stage's modes of the mean system up to the block's limit (the modes stage
+    # keeps the same modes up to the sweep's), with the projected physical damping
+    basis = modal_basis(matrices, max_frequency=max_frequency, damping_ratio=None,
+                        eigen=stored_modes(basis_ds, max_frequency))
     LOG.info("block %s: %d speeds %.6g–%.6g rpm, fe = %s Hz at the top, %d modes up to %.6g Hz,"
              " %s (%s), %d harmonics", block.name, speeds.size, speeds.min(), speeds.max(),
              np.array2string(fe[-1], precision=6), basis.n_modes,
@@ -401,9 +405,11 @@ def main(argv: list[str] | None = None) -> int:
     """Command-line entry point (see the module docstring)."""
     parser = stage_parser("pipeline.response", __doc__)
     parser.add_argument("--model", required=True, help="result of the model stage")
+    parser.add_argument("--basis", required=True, help="result of the basis stage")
     args = parser.parse_args(argv)
     run_stage("response", args,
-              lambda piece: compute_response(piece, read_dataset(args.model)), LOG)
+              lambda piece: compute_response(piece, read_dataset(args.model),
+                                             read_dataset(args.basis)), LOG)
     return 0
 
 

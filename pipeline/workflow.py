@@ -128,6 +128,8 @@ def slice_json(stage: str, study: cfg.Study, wildcards) -> str:
     case = _case(study, wildcards)
     if stage == "model":
         return cfg.canonical_json(cfg.model_slice(case, wildcards.torque))
+    if stage == "basis":
+        return cfg.canonical_json(cfg.basis_slice(case, wildcards.torque))
     if stage == "modes":
         return cfg.canonical_json(cfg.modes_slice(case, wildcards.torque))
     if stage == "response":

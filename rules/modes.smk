@@ -3,6 +3,7 @@
 rule modes:
     input:
         model=wf.PATTERNS["model"],
+        basis=wf.PATTERNS["basis"],
     output:
         modes=wf.PATTERNS["modes"],
         figure=report(wf.PATTERNS["modes_figure"], caption="captions/critical_modes.rst",
@@ -14,5 +15,6 @@ rule modes:
         code=wf.code("modes"),
     shell:
         wf.PYTHON + " -m pipeline.modes --slice {params.slice:q} --code {params.code}"
-        " --model {input.model:q} --output {output.modes:q} --figure {output.figure:q}"
+        " --model {input.model:q} --basis {input.basis:q} --output {output.modes:q}"
+        " --figure {output.figure:q}"
         " 2> {log:q}"

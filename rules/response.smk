@@ -3,6 +3,7 @@
 rule response:
     input:
         model=wf.PATTERNS["model"],
+        basis=wf.PATTERNS["basis"],
     output:
         wf.PATTERNS["response"],
     log:
@@ -12,4 +13,4 @@ rule response:
         code=wf.code("response"),
     shell:
         wf.PYTHON + " -m pipeline.response --slice {params.slice:q} --code {params.code}"
-        " --model {input.model:q} --output {output:q} 2> {log:q}"
+        " --model {input.model:q} --basis {input.basis:q} --output {output:q} 2> {log:q}"

@@ -12,6 +12,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from pipeline.basis import compute_basis
+from pipeline.config import basis_slice
 from pipeline.provenance import PACKAGE_DIR
 
 REPO = Path(__file__).resolve().parents[1]
@@ -119,3 +121,13 @@ def imported_files(path: Path) -> set[str]:
         if isinstance(node, ast.Import | ast.ImportFrom):
             found |= import_targets(node, path)
     return found
+
+
+def basis_of(case, label: str, model_ds, max_frequency: float | None = None):
+    """The basis stage's result for a model-stage result (``pipeline.basis.compute_basis`` on
+    the case's basis slice; ``max_frequency`` [Hz] widens or narrows its band, as
+    ``modal.max_frequency`` would, for tests that ask the response for other modes)."""
+    piece = basis_slice(case, label)
+    if max_frequency is not None:
+        piece["band"]["max_frequency"] = float(max_frequency)
+    return compute_basis(piece, model_ds)

@@ -22,7 +22,7 @@ from pipeline.response import compute_response
 from pipeline.ste import compute_ste
 from pipeline.stiffness import compute_stiffness
 
-from support import default_config
+from support import basis_of, default_config
 
 
 def _study(config):
@@ -63,7 +63,7 @@ def test_coast_response_mean_mesh_force_is_the_static_one(drive_and_coast):
     _, (case, coast) = drive_and_coast
     piece = cfg.response_slice(case, "955", case.speed_blocks[0].name)
     piece["block"] = {"name": "test", "values": [6000.0]}
-    ds = compute_response(piece, coast)
+    ds = compute_response(piece, coast, basis_of(case, "955", coast))
     zero = int(np.flatnonzero(ds["frequency"].values[0] == 0)[0])
     mean = ds["mesh_force"].values[0, :, zero].real
     np.testing.assert_allclose(mean, coast["mean_mesh_force"].values, rtol=1e-6)

@@ -26,6 +26,7 @@ import pytest
 import scipy.sparse as sp
 
 from pipeline import config as cfg
+from pipeline.basis import damped_drive_train
 from pipeline.dynamics.harmonic_balance import solve_harmonic_balance
 from pipeline.dynamics.model import OutputOperator, displacement_output, modal_basis
 from pipeline.fem import assembly, static
@@ -34,6 +35,8 @@ from pipeline.model import compute_model, stored_drive_train
 from pipeline.response import compute_response, mesh_lines
 from pipeline.ste import compute_ste
 from pipeline.stiffness import compute_stiffness
+
+from support import basis_of
 
 SPEEDS = (4400.0, 6000.0)
 #: lines below this share of the speed's largest bearing force (−140 dB; far lattice corners
@@ -51,8 +54,8 @@ def study():
     case = study.case("optimal")
     stiffness = {m: compute_stiffness(compute_ste(cfg.ste_slice(case, m, TORQUE)))
                  for m in case.meshes}
-    return case, stiffness, compute_model(case.config, stiffness, case.torque(TORQUE),
-                                          case.name)
+    model_ds = compute_model(case.config, stiffness, case.torque(TORQUE), case.name)
+    return case, stiffness, model_ds, basis_of(case, TORQUE, model_ds)
 
 
 def _piece(case, reduction, max_frequency=None):
@@ -64,10 +67,13 @@ def _piece(case, reduction, max_frequency=None):
     return piece
 
 
-def _solve(piece, model_ds, basis_hook=None):
+def _solve(piece, model_ds, basis_ds, basis_hook=None):
     """The response stage's system (pipeline.response.compute_response) solved with every DoF
-    as an extra output. Returns (response, drive train, matrices, shaft speeds, static load)."""
-    built = stored_drive_train(model_ds)
+    as an extra output, with its own modes of the same matrices; ``basis_ds`` None: the model
+    file's train without group damping (bearings and meshes only). Returns (response, drive
+    train, matrices, shaft speeds, static load)."""
+    built = (stored_drive_train(model_ds) if basis_ds is None
+             else damped_drive_train(model_ds, basis_ds))
     model = built.model
     matrices = assembly.assemble(model)
     meshes = mesh_lines(model_ds, model, matrices, piece["clocking_deg"])
@@ -139,8 +145,8 @@ def _check_balance(resp, tol: float = 1e-6) -> None:
 
 @pytest.fixture(scope="module")
 def solved(study):
-    case, _, model_ds = study
-    return {name: _solve(_piece(case, reduction, top), model_ds)
+    case, _, model_ds, basis_ds = study
+    return {name: _solve(_piece(case, reduction, top), model_ds, basis_ds)
             for name, reduction, top in (("direct", "direct", None), ("modal", "modal", None),
                                          ("modal_all", "modal", 1e9))}
 
@@ -166,20 +172,18 @@ def test_modal_damping_on_the_supported_modes_breaks_the_balance(study):
     """Negative control: the former damping (modal ratio 0.02 as diag(2ζω) on the modes of the
     supported train, i.e. M Φ diag(2ζω) Φᵀ M) on the model without the fitted group damping
     leaves the bearing loads off eq. (1) by more than 1 % at some line."""
-    case, stiffness, _ = study
-    config = {**case.config, "damping": {**case.config["damping"], "modal_ratio": 0.0}}
-    undamped = compute_model(config, stiffness, case.torque(TORQUE), case.name)
+    case, _, undamped, _ = study   # the model file's train: bearing and mesh damping only
 
     def old(basis):
         return dataclasses.replace(basis, damping_matrix=basis.damping_matrix
                                    + np.diag(2.0 * 0.02 * basis.omega))
 
     piece = _piece(case, "modal", 1e9)
-    rel, share = _imbalance(*_solve(piece, undamped, basis_hook=old))
+    rel, share = _imbalance(*_solve(piece, undamped, None, basis_hook=old))
     assert rel[share >= FLOOR][:, 0].max() > 1e-2
     # without it, the same model balances (the control is about the damping only)
     piece["solver"] = {**piece["solver"], "reduction": "direct"}
-    _check_balance(_solve(piece, undamped))
+    _check_balance(_solve(piece, undamped, None))
 
 
 @pytest.mark.parametrize("reduction", ["direct", "modal"])
@@ -187,8 +191,8 @@ def test_the_stage_writes_both_bearing_load_forms_of_this_system(study, solved, 
     """The response stage solves this very system (1e-9) and writes both forms of
     docs/equations.md §6: bearing_load = K_B X + iω C_B X and bearing_load_elastic = K_B X
     (independently from X)."""
-    case, _, model_ds = study
-    ds = compute_response(_piece(case, reduction), model_ds)
+    case, _, model_ds, basis_ds = study
+    ds = compute_response(_piece(case, reduction), model_ds, basis_ds)
     resp, model, *_ = solved[reduction]
     nb = len(model.bearings)
     ns, _, nl = resp.outputs["bearings"].shape
@@ -208,11 +212,14 @@ def test_the_stage_writes_both_bearing_load_forms_of_this_system(study, solved, 
     assert np.abs(velocity).max() > 1e-3 * np.abs(want).max()  # the forms do differ
 
 
-def test_model_file_carries_the_fitted_group_damping(study):
-    """The model file: β_g, α_s ≥ 0 per group, the fit's ratios and spread, no ground leak;
-    its damping matrix is that of the stored model (pipeline.model.stored_drive_train
-    checks it and refuses a file whose matrix was altered)."""
-    case, _, model_ds = study
+def test_basis_file_carries_the_fitted_group_damping(study):
+    """The basis file (not the model file, so that a damping edit reruns no model stage):
+    β_g, α_s ≥ 0 per group, the fit's ratios and spread, no ground leak; its damping matrix
+    is that of its stored damped train (pipeline.basis.damped_drive_train checks it and
+    refuses a file whose matrix was altered)."""
+    case, _, model_ds, basis_ds = study
+    assert model_ds.attrs.get("damping_fit_target") is None   # the fit is the basis stage's
+    model_ds = basis_ds
     assert model_ds.attrs["damping_ground_leak"] < 1e-12
     assert model_ds.attrs["damping_fit_target"] == 0.02
     ratios = model_ds["damping_fit_ratio"].values
@@ -223,14 +230,14 @@ def test_model_file_carries_the_fitted_group_damping(study):
     assert np.all(model_ds["damping_mass_coefficient"].values[kinds != "shaft"] == 0)
     broken = model_ds.copy()
     broken["damping_value"] = broken["damping_value"] * 1.001
-    with pytest.raises(RuntimeError, match="damping matrix.*rerun the model stage"):
-        stored_drive_train(broken)
-    assert sp.issparse(assembly.assemble(stored_drive_train(model_ds).model).damping)
+    with pytest.raises(RuntimeError, match="damping matrix.*rerun the basis stage"):
+        damped_drive_train(study[2], broken)
+    assert sp.issparse(assembly.assemble(damped_drive_train(study[2], basis_ds).model).damping)
 
 
 def test_rayleigh_mass_is_refused(study):
     """damping.rayleigh_mass > 0 acts on the inertial ground: a ConfigError naming the key."""
-    case, _, _ = study
+    case, _, _, _ = study
     raw = cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH)
     raw["damping"]["rayleigh_mass"] = 5.0
     with pytest.raises(cfg.ConfigError, match="damping.rayleigh_mass.*inertial ground"):

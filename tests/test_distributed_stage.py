@@ -14,6 +14,8 @@ from pipeline.response import compute_response
 from pipeline.ste import compute_ste
 from pipeline.stiffness import compute_stiffness
 
+from support import basis_of
+
 
 def _case(slices, misalignment=None):
     raw = copy.deepcopy(cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH))
@@ -33,7 +35,7 @@ def _model(case, label="955"):
 def _response(case, speeds, model, label="955"):
     piece = cfg.response_slice(case, label, case.speed_blocks[0].name)
     piece["block"] = {"name": "test", "values": list(speeds)}
-    return compute_response(piece, model)
+    return compute_response(piece, model, basis_of(case, label, model))
 
 
 @pytest.fixture(scope="module")
@@ -147,7 +149,8 @@ def test_modes_stage_sums_the_slice_energies(runs):
     out = {}
     for key in ("point", "sliced"):
         case, _, model = runs[key]
-        out[key] = compute_modes(cfg.modes_slice(case, "955"), model)
+        out[key] = compute_modes(cfg.modes_slice(case, "955"), model,
+                                 basis_of(case, "955", model))
     sliced, point = out["sliced"], out["point"]
     assert sliced.sizes["mesh"] == 2
     assert float(sliced["mesh_coverage"].max()) <= 1.0 + 1e-9

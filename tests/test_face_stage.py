@@ -16,7 +16,7 @@ from pipeline.response import compute_response
 from pipeline.ste import compute_ste
 from pipeline.stiffness import compute_stiffness
 
-from support import default_config
+from support import basis_of, default_config
 
 FACE_VARS = ["face_stiffness", "face_load", "face_position"]
 
@@ -45,7 +45,7 @@ def run(config, speeds=(3000.0,), uniform=False):
     model = compute_model(case.config, stiffness, case.torque(label), case.name)
     piece = cfg.response_slice(case, label, case.speed_blocks[0].name)
     piece["block"] = {"name": "test", "values": list(speeds)}
-    return case, stiffness, model, compute_response(piece, model)
+    return case, stiffness, model, compute_response(piece, model, basis_of(case, label, model))
 
 
 @pytest.fixture(scope="module")

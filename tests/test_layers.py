@@ -32,7 +32,7 @@ INFRASTRUCTURE = frozenset({"__init__.py", "canonical.py", "io.py", "registry.py
 PHYSICS = ("gears/", "fem/", "modal/", "dynamics/", "excitation/", "plots/", "fourier.py")
 #: Top-level stage modules, with the configuration boundary (``config``, ``damping``) and the
 #: schema documentation tool.
-STAGES = frozenset({"config.py", "model.py", "modes.py", "response.py", "ste.py",
+STAGES = frozenset({"config.py", "model.py", "basis.py", "modes.py", "response.py", "ste.py",
                     "stiffness.py", "spectra.py", "export.py", "report.py", "damping.py",
                     "schema_doc.py"})
 #: The Snakemake workflow helpers (top of the stack: nothing below imports them).

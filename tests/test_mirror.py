@@ -23,7 +23,7 @@ from pipeline.response import compute_response
 from pipeline.ste import compute_ste
 from pipeline.stiffness import compute_stiffness
 
-from support import default_config
+from support import basis_of, default_config
 
 MIRROR = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])   # Fx Fy Fz Mx My Mz
 SWAP = {"left": "right", "right": "left", "none": "none"}
@@ -51,8 +51,9 @@ def _run(config: dict, case_name: str, speeds):
     model = compute_model(case.config, stiffness, case.torque(label), case.name)
     piece = cfg.response_slice(case, label, case.speed_blocks[0].name)
     piece["block"] = {"name": "test", "values": list(speeds)}
-    modes = compute_modes(cfg.modes_slice(case, label), model)
-    return model, modes, compute_response(piece, model)
+    basis = basis_of(case, label, model)
+    modes = compute_modes(cfg.modes_slice(case, label), model, basis)
+    return model, modes, compute_response(piece, model, basis)
 
 
 @pytest.fixture(scope="module")

@@ -14,6 +14,8 @@ from pipeline.response import compute_response
 from pipeline.ste import compute_ste
 from pipeline.stiffness import compute_stiffness
 
+from support import basis_of
+
 
 @pytest.fixture(scope="module")
 def study():
@@ -30,7 +32,7 @@ def _model(case, label):
 def _response(case, label, speeds, model):
     piece = cfg.response_slice(case, label, case.speed_blocks[0].name)
     piece["block"] = {"name": "test", "values": list(speeds)}
-    return compute_response(piece, model)
+    return compute_response(piece, model, basis_of(case, label, model))
 
 
 def _line(ds, orders, shaft_orders=None):
@@ -182,7 +184,8 @@ def test_harmonic_balance_agrees_with_newmark_on_the_default_study(study):
         piece["solver"].update(method=method, gyroscopic=False, richardson=True)
         # the balance: modes to 25 kHz and the static residual correction; Newmark: every mode
         piece["modal"]["max_frequency"] = 25000.0 if method == "harmonic_balance" else 1e9
-        results[method] = compute_response(piece, model)
+        results[method] = compute_response(
+            piece, model, basis_of(case, "955", model, piece["modal"]["max_frequency"]))
     hb, nm = results["harmonic_balance"], results["newmark"]
     # both periodic and stable; the same stability check (margin per speed) for both solvers
     assert hb["stable"].values.all() and nm["stable"].values.all()
@@ -210,7 +213,7 @@ def test_resonance_peak_sits_at_the_top_critical_speed(study):
     stiffness, model = _model(case, "955")
     piece = cfg.modes_slice(case, "955")
     piece["modal"]["campbell_speeds_rpm"] = list(np.linspace(3500.0, 6500.0, 31))
-    modes = compute_modes(piece, model)
+    modes = compute_modes(piece, model, basis_of(case, "955", model))
     top = 0
     mesh = str(modes["critical_mesh"].values[top])
     h = int(modes["critical_harmonic"][top])

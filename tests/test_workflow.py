@@ -109,6 +109,46 @@ def test_clocking_edit_reruns_neither_model_nor_modes(copy_of_run):
     assert stages == {"response", "spectra", "export", "report"}
 
 
+def _stages(paths) -> set[str]:
+    return {path.split("/")[1] if "/report/" in path else path.split("/")[2] for path in paths}
+
+
+def test_modal_ratio_edit_reruns_no_model(copy_of_run):
+    """Kind: invariant of the data flow (issue #12). The group damping is the basis stage's:
+    editing ``damping.modal_ratio`` plans the basis and everything that reads it, never ste,
+    stiffness or model."""
+    study = yaml.safe_load((copy_of_run / "study.yaml").read_text())
+    study["damping"]["modal_ratio"] = 0.03
+    write_yaml(study, copy_of_run / "study.yaml")
+    assert _stages(planned(copy_of_run)) == {"basis", "modes", "response", "spectra", "export",
+                                             "report"}
+
+
+def test_bearing_stiffness_edit_reruns_from_the_model(copy_of_run):
+    """Kind: invariant of the data flow (issue #12). A bearing stiffness changes the model:
+    model (and its figure), basis, modes, response and what follows rerun, never ste or
+    stiffness."""
+    study = yaml.safe_load((copy_of_run / "study.yaml").read_text())
+    study["bearings"]["B1"]["stiffness"]["radial"] *= 1.1
+    write_yaml(study, copy_of_run / "study.yaml")
+    assert _stages(planned(copy_of_run)) == {"model", "basis", "modes", "response", "spectra",
+                                             "export", "report"}
+
+
+def test_added_speed_block_reruns_no_existing_response(copy_of_run):
+    """Kind: invariant of the data flow (issue #12). A new speed block within the basis band
+    (the sweep's top speed rounded up to 1000 rpm) plans its own response, spectra and export,
+    the modes (their Campbell range and critical-speed window follow the sweep) and the
+    report, but no existing response job and no model or basis."""
+    study = yaml.safe_load((copy_of_run / "study.yaml").read_text())
+    study["operating"]["speeds_rpm"].append({"name": "extra", "start": 6150.0, "stop": 6250.0,
+                                             "num": 2})
+    write_yaml(study, copy_of_run / "study.yaml")
+    paths = planned(copy_of_run)
+    assert _stages(paths) == {"modes", "response", "spectra", "export", "report"}
+    assert all(p.endswith("extra.nc") for p in paths if "/response/" in p)
+
+
 def test_logs_are_written(small_run):
     logs = list((small_run / "results").glob("*/logs/ste/*/*.log"))
     assert logs and "wrote" in logs[0].read_text()

@@ -470,7 +470,7 @@ class ModalBasis:
 
 def modal_basis(system, n_modes: int | None = None, max_frequency: float | None = None,
                 damping_ratio: float | np.ndarray | None = None, residual: bool = True,
-                dense_limit: int = 3000) -> ModalBasis:
+                dense_limit: int = 3000, eigen=None) -> ModalBasis:
     """Modes of the mean system (K̄, M) with the static residual correction (docs/solvers.md §3).
 
     Parameters
@@ -483,6 +483,9 @@ def modal_basis(system, n_modes: int | None = None, max_frequency: float | None 
         ``system.damping`` (diagonal when its off-diagonal part is below 1e-8 of the diagonal, else
     kept dense) residual : add the static residual flexibility of the truncated modes at the meshes
     dense_limit : dense generalised eigensolver up to this size, sparse shift-invert above
+    eigen : modes already solved on these matrices (a :class:`pipeline.modal.eigen.ModalBasis`:
+        ``frequencies`` [Hz], mass-normalised ``shapes``), e.g. the basis stage's; they are
+        kept up to ``max_frequency`` / ``n_modes`` and projected, and no eigenproblem is solved
 
     Raises
     ------
@@ -494,7 +497,12 @@ def modal_basis(system, n_modes: int | None = None, max_frequency: float | None 
     n = k.shape[0]
     nb = null_space(k)  # the rigid kinematic mode(s), Euclid-orthonormal, count unchecked
     r = nb.shape[1]
-    if n <= dense_limit:
+    if eigen is not None:
+        lam = (2.0 * np.pi * np.asarray(eigen.frequencies, float)) ** 2
+        phi = np.asarray(eigen.shapes, float)
+        if phi.shape != (n, lam.size):
+            raise ValueError(f"eigen shapes {phi.shape} do not fit {n} DoFs and {lam.size} modes")
+    elif n <= dense_limit:
         lam, phi = sla.eigh(k.toarray(), m.toarray())
         lam, phi = lam[r:], phi[:, r:]
     else:

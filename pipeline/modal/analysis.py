@@ -59,6 +59,7 @@ def modal_analysis(
     method: str = "projected",
     rho_min: float = 0.0,
     input_sense: int = 1,
+    basis: ModalBasis | None = None,
 ) -> ModalResult:
     """Modes, indicators and (with speeds) the Campbell diagram and critical-speed table.
 
@@ -77,8 +78,12 @@ def modal_analysis(
     input_sense : +1 if the input shaft turns positively about its axis vector, −1 if not
         (``operating.rotation``); the shaft speed ratios, and so the gyroscopic terms and
         the whirl senses, are signed spins per unit input speed
+    basis : the mean-system modes when already solved on these matrices (the basis stage's,
+        :func:`pipeline.basis.stored_modes`); None solves them here
+        (:func:`pipeline.modal.eigen.mean_modes` with ``frequency_limit`` and ``count``)
     """
-    basis = mean_modes(matrices, frequency_limit=frequency_limit, count=count, model=model)
+    if basis is None:
+        basis = mean_modes(matrices, frequency_limit=frequency_limit, count=count, model=model)
     ind = mode_indicators(basis, matrices, model)
     rigid = basis.rigid_shapes if basis.rigid_shapes.shape[1] else None
     total = mesh_ratio_sum(matrices, rigid)

@@ -1,0 +1,16 @@
+# Stage basis: group damping (damping.modal_ratio, damping.rayleigh_stiffness) and the
+# mean-system modes of one case at one torque, read by the modes and response stages
+# (pipeline/basis.py).
+rule basis:
+    input:
+        model=wf.PATTERNS["model"],
+    output:
+        wf.PATTERNS["basis"],
+    log:
+        wf.log_pattern("basis"),
+    params:
+        slice=lambda w: wf.slice_json("basis", STUDY, w),
+        code=wf.code("basis"),
+    shell:
+        wf.PYTHON + " -m pipeline.basis --slice {params.slice:q} --code {params.code}"
+        " --model {input.model:q} --output {output:q} 2> {log:q}"
