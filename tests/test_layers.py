@@ -32,7 +32,7 @@ INFRASTRUCTURE = frozenset({"__init__.py", "canonical.py", "io.py", "registry.py
 PHYSICS = ("gears/", "fem/", "modal/", "dynamics/", "excitation/", "signal/", "plots/")
 #: Top-level stage modules, with the configuration boundary (``config``, ``damping``), the
 #: export's Nastran deck writer and the schema documentation tool.
-STAGES = frozenset({"config.py", "model.py", "modes.py", "response.py", "ste.py",
+STAGES = frozenset({"config.py", "model.py", "basis.py", "modes.py", "response.py", "ste.py",
                     "stiffness.py", "spectra.py", "export.py", "export_nastran.py",
                     "report.py", "damping.py", "schema_doc.py"})
 #: The Snakemake workflow helpers (top of the stack: nothing below imports them).
