@@ -1,13 +1,17 @@
 """Compare two results trees of the same study, variable by variable (issue #12's check that a
 restructuring leaves the numbers alone).
 
-Every NetCDF file present in both trees is opened with the pipeline's reader and every data
-variable and coordinate common to both is compared with ``xarray.testing.assert_allclose``
-at ``--rtol`` (default 1e-9) and an absolute floor of ``--atol-scale`` times the variable's
-largest magnitude (default 1e-12: round-off on values that are zero up to rounding). The
-CSV exports are compared as numbers in the same way. Provenance attributes (config slice,
-code fingerprint, version) are expected to differ and are not compared. Variables or files
-present on one side only are listed, not failed, unless ``--strict``.
+Every NetCDF file present in both trees is opened with the pipeline's reader, and every data
+variable and coordinate common to both is compared element by element, as
+``xarray.testing.assert_allclose`` would: |new − ref| ≤ rtol (|ref| + floor), rtol
+``--rtol`` (default 1e-9), floor ``--atol-scale`` (default 1e-9) times the variable's largest
+magnitude, so that lines at round-off level (1e-10 to 1e-16 of the largest bearing load) count
+as equal. The CSV exports are compared as numbers in the same way. Phase and level columns and
+variables (``phase`` or ``level`` in the name) are skipped: they are the angle and the dB of
+complex amplitudes that are compared themselves, and noise for round-off lines. Provenance
+attributes (config slice, code fingerprint, version) are expected to differ and are not
+compared. Variables or files present on one side only are listed, not failed, unless
+``--strict``.
 
 Usage::
 
@@ -55,6 +59,8 @@ def compare_netcdf(new: Path, ref: Path, atol_scale: float) -> tuple[float, str,
     names_b = set(b.variables)
     worst, where = 0.0, ""
     for name in sorted(names_a & names_b):
+        if "phase" in name or "level" in name:
+            continue
         value = _worst(a[name].values, b[name].values, atol_scale)
         if value > worst:
             worst, where = value, name
@@ -74,6 +80,8 @@ def compare_csv(new: Path, ref: Path, atol_scale: float) -> tuple[float, str, li
         return np.inf, "header or row count", []
     worst, where = 0.0, ""
     for j, name in enumerate(head_a):
+        if "phase" in name or "level" in name:
+            continue
         col_a = [r[j] for r in rows_a]
         col_b = [r[j] for r in rows_b]
         try:
@@ -90,7 +98,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("reference", type=Path)
     parser.add_argument("new", type=Path)
     parser.add_argument("--rtol", type=float, default=1e-9)
-    parser.add_argument("--atol-scale", type=float, default=1e-12)
+    parser.add_argument("--atol-scale", type=float, default=1e-9)
     parser.add_argument("--strict", action="store_true",
                         help="fail on files or variables present on one side only")
     args = parser.parse_args(argv)

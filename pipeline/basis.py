@@ -51,9 +51,12 @@ LOG = logging.getLogger("pipeline.basis")
 __all__ = ["compute_basis", "damped_drive_train", "stored_modes"]
 
 
-def compute_basis(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
+def compute_basis(piece: dict, model_ds: xr.Dataset,
+                  modes_up_to: float | None = None) -> xr.Dataset:
     """The ``basis`` stage for one config slice (:func:`pipeline.config.basis_slice`) and its
-    model-stage result."""
+    model-stage result. ``modes_up_to`` [Hz] keeps modes beyond the band's top (the damping
+    fit keeps the band): for studies of the modal truncation, e.g. a time integration on every
+    mode."""
     built = stored_drive_train(model_ds)
     matrices = assembly.assemble(built.model)
     ratios = dict(zip(model_ds["shaft"].values.tolist(),
@@ -72,13 +75,14 @@ def compute_basis(piece: dict, model_ds: xr.Dataset) -> xr.Dataset:
     if fit is not None:
         LOG.info("damping: %s", fit.summary())
     count = piece.get("num_modes")
-    basis = mean_modes(matrices, frequency_limit=top, model=damped)
+    extent = top if modes_up_to is None else max(top, float(modes_up_to))
+    basis = mean_modes(matrices, frequency_limit=extent, model=damped)
     if count is not None and basis.n_modes < count:
         basis = mean_modes(matrices, count=int(count), model=damped)
     LOG.info("%d modes up to %.6g Hz (band top %.6g Hz, %s), rigid: %s", basis.n_modes,
              basis.frequencies.max() if basis.n_modes else 0.0, top, basis.method,
              basis.rigid_report)
-    return basis_dataset(damped, matrices, basis, top, (beta, alpha, fit, leak))
+    return basis_dataset(damped, matrices, basis, extent, (beta, alpha, fit, leak))
 
 
 def basis_dataset(damped: assembly.DriveTrain, matrices: assembly.SystemMatrices,

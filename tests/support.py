@@ -123,11 +123,8 @@ def imported_files(path: Path) -> set[str]:
     return found
 
 
-def basis_of(case, label: str, model_ds, max_frequency: float | None = None):
+def basis_of(case, label: str, model_ds, modes_up_to: float | None = None):
     """The basis stage's result for a model-stage result (``pipeline.basis.compute_basis`` on
-    the case's basis slice; ``max_frequency`` [Hz] widens or narrows its band, as
-    ``modal.max_frequency`` would, for tests that ask the response for other modes)."""
-    piece = basis_slice(case, label)
-    if max_frequency is not None:
-        piece["band"]["max_frequency"] = float(max_frequency)
-    return compute_basis(piece, model_ds)
+    the case's basis slice; ``modes_up_to`` [Hz] keeps more modes than the band, for tests
+    that ask the response for more modes with the study's damping)."""
+    return compute_basis(basis_slice(case, label), model_ds, modes_up_to)

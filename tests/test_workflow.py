@@ -187,7 +187,7 @@ def test_changing_one_mesh_harmonics_plans_only_that_mesh(copy_of_run):
     expected = {f"results/realistic/{stage}/spur/T{t}.nc" for stage in ("ste", "stiffness")
                 for t in torques}
     downstream = {f"results/realistic/{stage}/T{t}.nc" for t in torques
-                  for stage in ("model", "modes")}
+                  for stage in ("model", "basis", "modes")}
     downstream |= {f"results/realistic/modes/T{t}_critical_modes.png" for t in torques}
     downstream |= {f"results/realistic/response/T{t}/nominal.nc" for t in torques}
     downstream |= _after_response("realistic", torques)
@@ -203,7 +203,7 @@ def test_adding_a_torque_plans_only_the_new_torque(copy_of_run):
     expected = {f"results/{case}/{stage}/{mesh}/T700.nc" for case in study["cases"]
                 for mesh in study["meshes"] for stage in ("ste", "stiffness")}
     expected |= {f"results/{case}/{stage}/T700.nc" for case in study["cases"]
-                 for stage in ("model", "modes")}
+                 for stage in ("model", "basis", "modes")}
     expected |= {f"results/{case}/modes/T700_critical_modes.png" for case in study["cases"]}
     expected |= {f"results/{case}/response/T700/nominal.nc" for case in study["cases"]}
     for case in study["cases"]:
@@ -222,7 +222,7 @@ def test_editing_the_table_file_plans_only_the_tabulated_mesh(copy_of_run):
     expected = {f"results/tabulated/{stage}/bevel/T{t}.nc" for stage in ("ste", "stiffness")
                 for t in torques}
     expected |= {f"results/tabulated/{stage}/T{t}.nc" for t in torques
-                 for stage in ("model", "modes")}
+                 for stage in ("model", "basis", "modes")}
     expected |= {f"results/tabulated/modes/T{t}_critical_modes.png" for t in torques}
     expected |= {f"results/tabulated/response/T{t}/nominal.nc" for t in torques}
     expected |= _after_response("tabulated", torques)
@@ -242,7 +242,7 @@ def test_default_study_dry_run_from_any_folder(tmp_path):
                  if line.split()[:1] in (["ste"], ["stiffness"]) and len(line.split()) == 2)
     assert stats == {"ste": str(count), "stiffness": str(count)}
     models = sum(len(c.torques) for c in default.cases.values())
-    for stage in ("model", "modes"):
+    for stage in ("model", "basis", "modes"):
         assert any(line.split() == [stage, str(models)] for line in result.stdout.splitlines())
     responses = sum(len(c.torques) * len(c.speed_blocks) for c in default.cases.values())
     for stage in ("response", "spectra"):
