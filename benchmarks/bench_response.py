@@ -23,7 +23,7 @@ import time
 
 import numpy as np
 
-from pipeline.dynamics import OutputOperator, mesh_excitations, modal_basis
+from pipeline.dynamics import OutputOperator, mesh_excitations, modal_reduction
 from pipeline.dynamics import solve_harmonic_balance as hbm
 from pipeline.dynamics.newmark import solve_newmark
 from pipeline.fem import assemble, bearing_load_operators
@@ -54,8 +54,8 @@ def main() -> None:
     print(f"model: {system.mass.shape[0]} DoF, {len(meshes)} meshes, "
           f"{outputs[0].n_rows} output rows; assembly {time.perf_counter() - t:.3f} s")
     t = time.perf_counter()
-    basis = modal_basis(system, damping_ratio=0.02)
-    print(f"modal basis: {basis.n_modes} modes + residual, {time.perf_counter() - t:.3f} s")
+    basis = modal_reduction(system, damping_ratio=0.02)
+    print(f"modal reduction: {basis.n_modes} modes + residual, {time.perf_counter() - t:.3f} s")
     f_shaft = np.linspace(5.0, 100.0, 1000)                     # Hz
     fe = f_shaft[:, None] * np.array(TEETH, float)[None]
     kw = dict(harmonics=6, basis=basis)

@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import brentq
 
-from pipeline.dynamics import mesh_excitations, modal_basis, solve_harmonic_balance
+from pipeline.dynamics import mesh_excitations, modal_reduction, solve_harmonic_balance
 from pipeline.dynamics import stability as stab
 from pipeline.dynamics.monodromy import floquet_margin
 from pipeline.fem import assemble
@@ -47,7 +47,7 @@ def spur60(n_lines: int = 40, eps: float = 0.3, bearing_c: float = 2e3):
     cs = np.fft.rfft(5e3 / k_t) / 512
     meshes = mesh_excitations(system, [np.concatenate([[kbar], 2 * ck[1:n_lines + 1]])],
                               [np.concatenate([[cs[0].real], 2 * cs[1:n_lines + 1]])])
-    basis = modal_basis(system)
+    basis = modal_reduction(system)
     basis = dataclasses.replace(basis, damping_matrix=basis.damping_matrix
                                 + np.diag(2 * 0.005 * basis.omega))
     return system, meshes, basis
@@ -139,7 +139,7 @@ def part3() -> None:
 
     system, meshes, fn, c = _pair()
     t = time.perf_counter()
-    lo, hi = _edges(system, modal_basis(system), meshes, 0.985, 0.94, 1.03, fn)
+    lo, hi = _edges(system, modal_reduction(system), meshes, 0.985, 0.94, 1.03, fn)
     t_m = time.perf_counter() - t
 
     def excess(x):

@@ -64,7 +64,7 @@ from pipeline.dynamics.model import (
     OutputOperator,
     clocked,
     distribute,
-    modal_basis,
+    modal_reduction,
 )
 from pipeline.dynamics.newmark import solve_newmark
 from pipeline.dynamics.spectral import solve_spectral
@@ -241,7 +241,7 @@ def compute_response(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset) ->
     reduction = solver.get("reduction", "modal")
     # the basis stage's modes of the mean system up to the block's limit (the modes stage
     # keeps the same modes up to the sweep's), with the projected physical damping
-    basis = modal_basis(matrices, max_frequency=max_frequency, damping_ratio=None,
+    basis = modal_reduction(matrices, max_frequency=max_frequency, damping_ratio=None,
                         eigen=stored_modes(basis_ds, max_frequency))
     LOG.info("block %s: %d speeds %.6g–%.6g rpm, fe = %s Hz at the top, %d modes up to %.6g Hz,"
              " %s (%s), %d harmonics", block.name, speeds.size, speeds.min(), speeds.max(),

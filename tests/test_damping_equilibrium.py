@@ -28,7 +28,7 @@ import scipy.sparse as sp
 from pipeline import config as cfg
 from pipeline.basis import damped_drive_train
 from pipeline.dynamics.harmonic_balance import solve_harmonic_balance
-from pipeline.dynamics.model import OutputOperator, displacement_output, modal_basis
+from pipeline.dynamics.model import OutputOperator, displacement_output, modal_reduction
 from pipeline.fem import assembly, static
 from pipeline.fem.damping import rigid_motions
 from pipeline.model import compute_model, stored_drive_train
@@ -93,7 +93,7 @@ def _solve(piece, model_ds, basis_ds, basis_hook=None):
                                           built.output_node)
     harmonics = piece["solver"]["harmonics"]
     top = piece["modal"].get("max_frequency") or 2.0 * harmonics * fe.max()
-    basis = modal_basis(matrices, max_frequency=top, damping_ratio=None)
+    basis = modal_reduction(matrices, max_frequency=top, damping_ratio=None)
     if basis_hook is not None:
         basis = basis_hook(basis)
     resp = solve_harmonic_balance(matrices, meshes, fe, outputs, harmonics, basis,

@@ -2,7 +2,7 @@
 
 Modules
 -------
-model             linear system, mesh excitations, output operators, modal basis (+ residual)
+model             linear system, mesh excitations, output operators, modal reduction (+ residual)
 lattice           frequency lattice (mesh and shaft orders) and exact physical-line grouping
 placement         excitation lines on the lattice (mesh and shaft orders, sidebands)
 reduced_problem   speed-independent reduced balance on the lattice (coupling T, forcing f)
@@ -21,14 +21,14 @@ from .harmonic_balance import DEFAULT_HARMONICS, solve_harmonic_balance
 from .model import (
     LinearSystem,
     MeshExcitation,
-    ModalBasis,
+    ModalReduction,
     OutputOperator,
     bearing_output,
     displacement_output,
     linear_system,
     mesh_excitations,
     mesh_frequencies,
-    modal_basis,
+    modal_reduction,
 )
 from .monodromy import floquet_margin
 from .newmark import solve_newmark
@@ -43,10 +43,10 @@ from .stability import (
 )
 
 __all__ = [
-    "DEFAULT_HARMONICS", "ConvergenceReport", "LinearSystem", "MeshExcitation", "ModalBasis",
+    "DEFAULT_HARMONICS", "ConvergenceReport", "LinearSystem", "MeshExcitation", "ModalReduction",
     "OutputOperator", "ParametricInstability", "Response", "SolverTrouble", "bearing_output",
     "check_convergence", "check_stability", "displacement_output", "floquet_margin",
     "floquet_multipliers", "linear_system",
-    "mesh_excitations", "mesh_frequencies", "modal_basis", "solve_harmonic_balance",
+    "mesh_excitations", "mesh_frequencies", "modal_reduction", "solve_harmonic_balance",
     "solve_newmark", "solve_spectral", "stability_screen", "unstable_speeds",
 ]

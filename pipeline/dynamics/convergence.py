@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .harmonic_balance import DEFAULT_HARMONICS, solve_harmonic_balance
-from .model import MeshExcitation, ModalBasis, OutputOperator
+from .model import MeshExcitation, ModalReduction, OutputOperator
 from .result import Response
 
 __all__ = ["ConvergenceReport", "check_convergence", "compare_responses"]
@@ -64,14 +64,14 @@ def compare_responses(a: Response, b: Response) -> dict:
 
 def check_convergence(system, meshes: Sequence[MeshExcitation], mesh_frequencies: np.ndarray,
                       outputs: Sequence[OutputOperator] = (), harmonics: int = DEFAULT_HARMONICS,
-                      basis: ModalBasis | None = None, factor: int = 2,
-                      reference_basis: ModalBasis | str | None = "direct",
+                      basis: ModalReduction | None = None, factor: int = 2,
+                      reference_basis: ModalReduction | str | None = "direct",
                       shaft_speeds: Mapping[str, np.ndarray] | None = None,
                       tolerance: float = 1e-3,
                       shaft_harmonics: int | None = None) -> ConvergenceReport:
     """Solve with N and ``factor``·N harmonics, and J and J + 2 shaft orders when
     ``shaft_harmonics`` J is given (and the basis against ``reference_basis``: "direct"
-    sparse solves, another :class:`ModalBasis`, or None to skip) at the speeds
+    sparse solves, another :class:`ModalReduction`, or None to skip) at the speeds
     ``mesh_frequencies`` [Hz]; relative tolerance ``tolerance`` [1]."""
     kw = dict(outputs=outputs, shaft_speeds=shaft_speeds, stability="none")
     base = solve_harmonic_balance(system, meshes, mesh_frequencies, harmonics=harmonics,

@@ -33,7 +33,7 @@ strong gyroscopic coupling). At ω = 0 (the mean, and commensurate lattice point
 
 Convergence controls (defaults): ``harmonics`` N = 6 per mesh (docs/solvers.md §2.3: N = 6 matches
 14 to 6–7 digits with 3 stiffness/STE lines); the box lattice |k_m| ≤ N; the modal basis as built
-by :func:`pipeline.dynamics.model.modal_basis` (all modes, residual correction on). Lines of the
+by :func:`pipeline.dynamics.model.modal_reduction` (all modes, residual correction on). Lines of the
 excitation above N are truncated. Check with
 :func:`pipeline.dynamics.convergence.check_convergence`.
 
@@ -55,9 +55,9 @@ import scipy.sparse.linalg as spla
 from .lattice import as_speed_mesh, mesh_frequency_ratios
 from .model import (
     MeshExcitation,
-    ModalBasis,
+    ModalReduction,
     OutputOperator,
-    modal_basis,
+    modal_reduction,
     row_dimensions,
     static_pinv,
 )
@@ -204,7 +204,7 @@ def _check_meshes(system, meshes: Sequence[MeshExcitation]) -> None:
 
 
 def prepare(system, meshes: Sequence[MeshExcitation], mesh_frequencies, harmonics: int,
-            basis: ModalBasis | None, method: str, shaft_harmonics: int | None = None):
+            basis: ModalReduction | None, method: str, shaft_harmonics: int | None = None):
     """Checks and speed-independent set-up shared by the lattice solvers: returns
     (fe (n_speed, n_dimension) [Hz], ReducedProblem, basis, K̄⁺Dᵀ or None)."""
     dims = row_dimensions(meshes)
@@ -215,7 +215,7 @@ def prepare(system, meshes: Sequence[MeshExcitation], mesh_frequencies, harmonic
     ratios = mesh_frequency_ratios(fe)
     prob = reduced_problem(meshes, ratios, harmonics, shaft_harmonics)
     if method == "modal" and basis is None:
-        basis = modal_basis(system)
+        basis = modal_reduction(system)
     static = None
     if method == "direct":
         static = static_pinv(system, sp.csr_matrix(system.mesh_vectors).toarray().T,
@@ -229,7 +229,7 @@ def solve_harmonic_balance(
     mesh_frequencies: np.ndarray,
     outputs: Sequence[OutputOperator] = (),
     harmonics: int = DEFAULT_HARMONICS,
-    basis: ModalBasis | None = None,
+    basis: ModalReduction | None = None,
     method: str = "modal",
     shaft_speeds: Mapping[str, np.ndarray] | None = None,
     static_load: np.ndarray | None = None,
@@ -249,7 +249,7 @@ def solve_harmonic_balance(
         the same at every speed
     outputs : :class:`OutputOperator` list (displacements, bearing loads, …)
     harmonics : N, |k_m| ≤ N per mesh (default 6)
-    basis : modal basis (method "modal"); None builds :func:`modal_basis` with all modes
+    basis : modal reduction (method "modal"); None builds :func:`modal_reduction` with all modes
     method : "modal" (default) or "direct" (sparse solves of Z(ω), physical C(Ω))
     shaft_speeds : Ω_s [rad/s] per shaft name, each (n_speed,), for the gyroscopic terms
     static_load : applied load F (n_dof,) [N, N·m]; adds Δ = K̄⁺(F − Σ W_m D_mᵀ) to the 0 Hz

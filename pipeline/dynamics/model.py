@@ -1,5 +1,5 @@
 """Inputs shared by every dynamic-response solver: the linear system, the mesh excitations,
-the output operators and the modal basis of the mean system.
+the output operators and the modal reduction of the mean system.
 
 Equation (docs/equations.md §1, §2)::
 
@@ -26,6 +26,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.linalg as sla
@@ -35,10 +36,13 @@ import scipy.sparse.linalg as spla
 from pipeline.fem.static import null_space
 from pipeline.registry import COMPONENTS
 
+if TYPE_CHECKING:
+    from pipeline.modal.eigen import ModalBasis
+
 __all__ = [
-    "LinearSystem", "MeshExcitation", "ModalBasis", "OutputOperator", "bearing_output", "clocked",
-    "displacement_output", "distribute", "linear_system", "mesh_damping_force",
-    "mesh_excitations", "mesh_frequencies", "modal_basis", "output_stack", "row_dimensions",
+    "LinearSystem", "MeshExcitation", "ModalReduction", "OutputOperator", "bearing_output",
+    "clocked", "displacement_output", "distribute", "linear_system", "mesh_damping_force",
+    "mesh_excitations", "mesh_frequencies", "modal_reduction", "output_stack", "row_dimensions",
     "static_pinv",
 ]
 
@@ -443,8 +447,11 @@ def static_pinv(system, rhs: np.ndarray, rigid: np.ndarray | None = None) -> np.
 
 
 @dataclass(frozen=True, eq=False)
-class ModalBasis:
-    """Modal basis of the mean system K̄, M (rigid modes removed), docs/solvers.md §3.
+class ModalReduction:
+    """The mean system projected on a modal basis: the elastic modes of K̄, M (rigid modes
+    removed) and the solver inputs projected on them, docs/solvers.md §3. The modes themselves
+    (the eigen-solution, with its rigid-mode report and residual) are a
+    :class:`pipeline.modal.eigen.ModalBasis`; this is what the dynamic solvers read.
 
     shapes : Φ (n_dof × m), mass-normalised (Φᵀ M Φ = I) [1/√kg …]
     frequencies : f_j (m,) [Hz], elastic modes only
@@ -479,10 +486,11 @@ class ModalBasis:
         return self.frequencies.size
 
 
-def modal_basis(system, n_modes: int | None = None, max_frequency: float | None = None,
-                damping_ratio: float | np.ndarray | None = None, residual: bool = True,
-                dense_limit: int = 3000, eigen=None) -> ModalBasis:
-    """Modes of the mean system (K̄, M) with the static residual correction (docs/solvers.md §3).
+def modal_reduction(system, n_modes: int | None = None, max_frequency: float | None = None,
+                    damping_ratio: float | np.ndarray | None = None, residual: bool = True,
+                    dense_limit: int = 3000, eigen: ModalBasis | None = None) -> ModalReduction:
+    """The mean system (K̄, M) reduced on its modes, with the static residual correction
+    (docs/solvers.md §3).
 
     Parameters
     ----------
@@ -490,13 +498,23 @@ def modal_basis(system, n_modes: int | None = None, max_frequency: float | None 
     n_modes : elastic modes kept (lowest first); None: all below ``max_frequency``
     max_frequency : keep modes with f_j ≤ this [Hz]; None with ``n_modes`` None keeps all modes.
         Rule (docs/solvers.md §3): ≥ 1.5–2 × (highest harmonic × fe_max), with the residual
-    correction damping_ratio : modal ratio ζ (scalar or per kept mode) [1]; None projects
-        ``system.damping`` (diagonal when its off-diagonal part is below 1e-8 of the diagonal, else
-    kept dense) residual : add the static residual flexibility of the truncated modes at the meshes
+        correction
+    damping_ratio : modal ratio ζ (scalar or per kept mode) [1]; None projects
+        ``system.damping`` (diagonal when its off-diagonal part is below 1e-8 of the diagonal,
+        else kept dense)
+    residual : add the static residual flexibility of the truncated modes at the meshes
     dense_limit : dense generalised eigensolver up to this size, sparse shift-invert above
-    eigen : modes already solved on these matrices (a :class:`pipeline.modal.eigen.ModalBasis`:
-        ``frequencies`` [Hz], mass-normalised ``shapes``), e.g. the basis stage's; they are
-        kept up to ``max_frequency`` / ``n_modes`` and projected, and no eigenproblem is solved
+        (only without ``eigen``)
+    eigen : modes already solved on these matrices, e.g. the basis stage's (a
+        :class:`pipeline.modal.eigen.ModalBasis`, the one modal basis type: ``frequencies``
+        [Hz], mass-normalised ``shapes``); they are kept up to ``max_frequency`` / ``n_modes``
+        and projected, and no eigenproblem is solved. The pipeline always passes them.
+
+    Without ``eigen`` the modes are solved here (dense ``scipy.linalg.eigh`` or sparse
+    shift-invert ``eigsh``), not by :func:`pipeline.modal.eigen.mean_modes`: the dynamics library
+    is also used on plain :class:`LinearSystem` test systems, which have no DoF table, and
+    ``mean_modes`` needs one (its rigid-mode count and report,
+    :func:`pipeline.modal.eigen.rigid_basis`).
 
     Raises
     ------
@@ -565,4 +583,4 @@ def modal_basis(system, n_modes: int | None = None, max_frequency: float | None 
         res = full - phi @ (b / lam[:, None])
     else:
         res = np.zeros((n, d.shape[0]))
-    return ModalBasis(phi, freq, zeta, cmat, gyro, b, res, nb, rho)
+    return ModalReduction(phi, freq, zeta, cmat, gyro, b, res, nb, rho)

@@ -64,7 +64,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from .lattice import as_speed_mesh, common_period
-from .model import MeshExcitation, ModalBasis
+from .model import MeshExcitation, ModalReduction
 
 __all__ = ["FloquetMargin", "floquet_margin", "residual_flexibility", "stability_modes"]
 
@@ -93,13 +93,13 @@ class FloquetMargin:
     note: tuple[str, ...]
 
 
-def _zeta(basis: ModalBasis) -> np.ndarray:
+def _zeta(basis: ModalReduction) -> np.ndarray:
     if basis.damping_matrix is None:
         return np.asarray(basis.damping_ratios, float)
     return np.diag(basis.damping_matrix) / (2.0 * basis.omega)
 
 
-def _modal_c(basis: ModalBasis, speeds: Mapping[str, float] | None) -> np.ndarray:
+def _modal_c(basis: ModalReduction, speeds: Mapping[str, float] | None) -> np.ndarray:
     """C_m(Ω) = Φᵀ C Φ + Σ_s Ω_s Φᵀ G_s Φ (m × m) [1/s]."""
     c = (np.diag(2.0 * basis.damping_ratios * basis.omega) if basis.damping_matrix is None
          else np.array(basis.damping_matrix, float))
@@ -109,7 +109,7 @@ def _modal_c(basis: ModalBasis, speeds: Mapping[str, float] | None) -> np.ndarra
     return c
 
 
-def stability_modes(basis: ModalBasis, meshes: Sequence[MeshExcitation],
+def stability_modes(basis: ModalReduction, meshes: Sequence[MeshExcitation],
                     shaft_speeds: Mapping[str, np.ndarray] | None = None,
                     strength: float = 0.1, max_modes: int = 24) -> np.ndarray:
     """Indices of the modes kept in the monodromy (see the module docstring), sorted.
@@ -140,7 +140,7 @@ def stability_modes(basis: ModalBasis, meshes: Sequence[MeshExcitation],
     return np.array(sorted(kept), int)
 
 
-def residual_flexibility(basis: ModalBasis, system_mesh_vectors, modes: np.ndarray
+def residual_flexibility(basis: ModalReduction, system_mesh_vectors, modes: np.ndarray
                          ) -> np.ndarray:
     """r = D (basis residual) + Σ_{left out, above the kept} b_j b_jᵀ/ω_j² (n_mesh²) [m/N]."""
     d = system_mesh_vectors
@@ -182,7 +182,7 @@ def _significant_order(lines: np.ndarray, rel: float = 1e-4) -> int:
     return int(np.flatnonzero(a >= rel * a.max())[-1]) + 1
 
 
-def _monodromy(basis: ModalBasis, modes: np.ndarray, r: np.ndarray,
+def _monodromy(basis: ModalReduction, modes: np.ndarray, r: np.ndarray,
                lines: Sequence[np.ndarray], fe: np.ndarray, period: np.ndarray, n: int,
                cs: np.ndarray) -> np.ndarray:
     """Magnus-4 monodromy (s, 2m, 2m), in the scaled state (ω_j η_j, η̇_j), of speeds fe (s, M)
@@ -220,7 +220,7 @@ def _monodromy(basis: ModalBasis, modes: np.ndarray, r: np.ndarray,
         return _product(sla.expm(om))
 
 
-def floquet_margin(basis: ModalBasis, meshes: Sequence[MeshExcitation], system_mesh_vectors,
+def floquet_margin(basis: ModalReduction, meshes: Sequence[MeshExcitation], system_mesh_vectors,
                    mesh_frequencies: np.ndarray,
                    shaft_speeds: Mapping[str, np.ndarray] | None = None,
                    modes: Sequence[int] | None = None, band: float = 3.0,
@@ -229,7 +229,7 @@ def floquet_margin(basis: ModalBasis, meshes: Sequence[MeshExcitation], system_m
                    budget_bytes: float = 1e8) -> FloquetMargin:
     """Floquet multipliers of the reduced modal system at every speed (module docstring).
 
-    basis : modal basis of the mean system (damping ratios or projected damping matrix,
+    basis : modal reduction of the mean system (damping ratios or projected damping matrix,
         projected gyroscopic matrices, static residual)
     meshes : one :class:`MeshExcitation` per mesh (only the stiffness lines are used)
     system_mesh_vectors : D (n_mesh × n_dof), for the residual flexibility

@@ -30,10 +30,10 @@ import scipy.sparse.linalg as spla
 from .lattice import as_speed_mesh, common_period, mesh_frequency_ratios
 from .model import (
     MeshExcitation,
-    ModalBasis,
+    ModalReduction,
     OutputOperator,
     mesh_damping_force,
-    modal_basis,
+    modal_reduction,
     output_stack,
     row_dimensions,
     static_pinv,
@@ -49,7 +49,7 @@ DEFAULT_STEPS_PER_PERIOD = 200
 BETA, GAMMA = 0.25, 0.5
 
 
-def transient_time(basis: ModalBasis, time_constants: float = 5.0,
+def transient_time(basis: ModalReduction, time_constants: float = 5.0,
                    rho_min: float = 1e-8) -> float:
     """Transient to discard [s]: time_constants / (ζ_j ω_j) of the lowest mode with mesh
     strain-energy ratio ρ_j > ``rho_min`` (docs/solvers.md §4 rule ≳ 5/(ζ ω_min))."""
@@ -78,7 +78,7 @@ def solve_newmark(
     mesh_frequencies: np.ndarray,
     outputs: Sequence[OutputOperator] = (),
     harmonics: int = 3,
-    basis: ModalBasis | None = None,
+    basis: ModalReduction | None = None,
     space: str = "modal",
     steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
     transient: float | None = None,
@@ -101,7 +101,7 @@ def solve_newmark(
     harmonics : N of the reported lattice lines (|k_m| ≤ N)
     shaft_harmonics : J of the reported shaft orders (|j_s| ≤ J; None: all the excitation
         carries); the integration itself uses every excitation line
-    basis : modal basis (``space="modal"``; None: all modes of the mean system); also sets the
+    basis : modal reduction (``space="modal"``; None: all modes of the mean system); also sets the
         transient length
     space : "modal" (modal coordinates, speeds integrated together) or "full" (sparse LU of the
         full system once per speed, physical C(Ω))
@@ -162,7 +162,7 @@ def solve_newmark(
     ratios = mesh_frequency_ratios(fe)
     prob = reduced_problem(meshes, ratios, harmonics, shaft_harmonics)
     if basis is None:
-        basis = modal_basis(system)
+        basis = modal_reduction(system)
     if steps_per_period < 8:
         raise ValueError("steps_per_period must be ≥ 8 (≥ 200 recommended)")
     if stability != "none":

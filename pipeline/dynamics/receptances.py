@@ -25,14 +25,14 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .model import ModalBasis, OutputOperator, output_stack, static_pinv
+from .model import ModalReduction, OutputOperator, output_stack, static_pinv
 from .reduced_problem import ReducedProblem, lattice_omegas
 from .result import SolverTrouble
 
 __all__ = ["modal_damping", "point_receptances", "receptance_chunks", "receptances"]
 
 
-def modal_damping(basis: ModalBasis, speeds: Mapping[str, float] | None) -> np.ndarray | None:
+def modal_damping(basis: ModalReduction, speeds: Mapping[str, float] | None) -> np.ndarray | None:
     """Modal damping matrix C_m(Ω) = C₀ + Σ_s Ω_s Φᵀ G_s Φ (m × m) [1/s], with C₀ the basis'
     projected damping Φᵀ C Φ (``damping_matrix``) or diag(2ζ_j ω_j), at the shaft speeds
     ``speeds`` (shaft name → Ω_s [rad/s]; shafts without a gyroscopic block, or at rest, add
@@ -112,7 +112,7 @@ def _damping_low_rank(system):
 
 
 def receptances(system, omega: np.ndarray, outputs: Sequence[OutputOperator],
-                method: str = "modal", basis: ModalBasis | None = None,
+                method: str = "modal", basis: ModalReduction | None = None,
                 shaft_speeds: Mapping[str, float] | None = None,
                 static: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Mesh and output receptances at angular frequencies ``omega`` (…,) [rad/s].
@@ -130,7 +130,7 @@ def receptances(system, omega: np.ndarray, outputs: Sequence[OutputOperator],
     a, bv = output_stack(outputs, n)
     if method == "modal":
         if basis is None:
-            raise ValueError("method='modal' needs a ModalBasis")
+            raise ValueError("method='modal' needs a ModalReduction")
         b = basis.mesh_modal
         lam = basis.omega**2
         cm = modal_damping(basis, shaft_speeds)
@@ -197,7 +197,7 @@ def _mirror(half: np.ndarray) -> np.ndarray:
     return np.concatenate([np.conj(half[:, :0:-1]), half], axis=1)
 
 
-def _modal_lattice(prob: ReducedProblem, om: np.ndarray, basis: ModalBasis, a, bv,
+def _modal_lattice(prob: ReducedProblem, om: np.ndarray, basis: ModalReduction, a, bv,
                    mesh_vectors):
     """Diagonal modal damping, no gyroscopics: H on the lattice and the output map, computed on
     the half lattice (conjugate symmetry), vectorised over speeds (2-D BLAS products)."""
@@ -232,7 +232,7 @@ def _modal_lattice(prob: ReducedProblem, om: np.ndarray, basis: ModalBasis, a, b
 
 
 def point_receptances(system, prob: ReducedProblem, mesh_frequencies: np.ndarray,
-                      outputs: Sequence[OutputOperator], method: str, basis: ModalBasis | None,
+                      outputs: Sequence[OutputOperator], method: str, basis: ModalReduction | None,
                       shaft_speeds: Mapping[str, np.ndarray] | None, static=None):
     """H (n_s, P, M, M) [m/N] on the lattice and a map w ↦ output coefficients (n_s, P, R)
     from the mesh-force coefficients w = f − T y (n_s, P·M) [N]."""
@@ -266,7 +266,7 @@ def _speed_chunks(n_speed: int, size_per_speed: int, budget_bytes: float = 2e8):
 
 def receptance_chunks(system, prob: ReducedProblem, fe: np.ndarray,
                       outputs: Sequence[OutputOperator], method: str,
-                      basis: ModalBasis | None, shaft_speeds, static,
+                      basis: ModalReduction | None, shaft_speeds, static,
                       budget_bytes: float = 2e8):
     """Yield (speed slice, H, output map) over chunks of speeds (memory ≤ ~``budget_bytes``;
     see :func:`point_receptances`)."""

@@ -24,7 +24,7 @@ import scipy.sparse as sp
 from .lattice import LineGroups
 from .model import (
     MeshExcitation,
-    ModalBasis,
+    ModalReduction,
     OutputOperator,
     mesh_damping_force,
     output_stack,
@@ -189,7 +189,7 @@ def static_offset(system, meshes, static_load, outputs, rigid) -> np.ndarray | N
 def finish_response(system, meshes: Sequence[MeshExcitation], prob: ReducedProblem,
                     y: np.ndarray, y_out: np.ndarray, fe: np.ndarray,
                     outputs: Sequence[OutputOperator], label: str, diagnostics: dict,
-                    basis: ModalBasis | None, static_load: np.ndarray | None, stability: str,
+                    basis: ModalReduction | None, static_load: np.ndarray | None, stability: str,
                     on_unstable: str, shaft_speeds) -> Response:
     """The lines of a solved lattice (:func:`assemble_response`) with the static offset of
     ``static_load`` on the 0 Hz line, then the stability check ``stability`` ("none",

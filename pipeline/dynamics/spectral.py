@@ -13,7 +13,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from .harmonic_balance import DEFAULT_HARMONICS, prepare, solve_reduced
-from .model import MeshExcitation, ModalBasis, OutputOperator
+from .model import MeshExcitation, ModalReduction, OutputOperator
 from .receptances import receptance_chunks
 from .reduced_problem import apply_coupling
 from .result import Response, finish_response
@@ -67,7 +67,7 @@ def solve_spectral(
     mesh_frequencies: np.ndarray,
     outputs: Sequence[OutputOperator] = (),
     harmonics: int = DEFAULT_HARMONICS,
-    basis: ModalBasis | None = None,
+    basis: ModalReduction | None = None,
     method: str = "modal",
     shaft_speeds: Mapping[str, np.ndarray] | None = None,
     static_load: np.ndarray | None = None,

@@ -32,7 +32,7 @@ import scipy.sparse as sp
 from scipy.integrate import solve_ivp
 
 from .lattice import as_speed_mesh, common_period
-from .model import MeshExcitation, ModalBasis, modal_basis, row_dimensions
+from .model import MeshExcitation, ModalReduction, modal_reduction, row_dimensions
 from .monodromy import floquet_margin
 
 __all__ = ["MODES", "ParametricInstability", "StabilityCheck", "check_stability",
@@ -44,7 +44,7 @@ class ParametricInstability(RuntimeError):
     """The linear time-periodic system has no stable steady state at some speed points."""
 
 
-def _damping(basis: ModalBasis, modes: np.ndarray, shaft_speeds: Mapping[str, float] | None):
+def _damping(basis: ModalReduction, modes: np.ndarray, shaft_speeds: Mapping[str, float] | None):
     if basis.damping_matrix is None:
         c = np.diag(2.0 * basis.damping_ratios * basis.omega)
     else:
@@ -55,7 +55,7 @@ def _damping(basis: ModalBasis, modes: np.ndarray, shaft_speeds: Mapping[str, fl
     return c[np.ix_(modes, modes)]
 
 
-def floquet_multipliers(basis: ModalBasis, meshes: Sequence[MeshExcitation],
+def floquet_multipliers(basis: ModalReduction, meshes: Sequence[MeshExcitation],
                         mesh_frequencies: np.ndarray, modes: Sequence[int] | None = None,
                         shaft_speeds: Mapping[str, float] | None = None,
                         rtol: float = 1e-11) -> np.ndarray:
@@ -104,7 +104,7 @@ def floquet_multipliers(basis: ModalBasis, meshes: Sequence[MeshExcitation],
     return np.linalg.eigvals(mono)
 
 
-def stability_screen(basis: ModalBasis, meshes: Sequence[MeshExcitation],
+def stability_screen(basis: ModalReduction, meshes: Sequence[MeshExcitation],
                      mesh_frequencies: np.ndarray, margin: float = 2.0,
                      min_width: float = 0.005) -> tuple[np.ndarray, list[list[tuple]]]:
     """First-order parametric-instability screen (see module docstring).
@@ -201,7 +201,7 @@ class StabilityCheck:
 MODES = ("monodromy", "screen", "floquet")
 
 
-def check_stability(basis: ModalBasis, meshes: Sequence[MeshExcitation],
+def check_stability(basis: ModalReduction, meshes: Sequence[MeshExcitation],
                     mesh_frequencies: np.ndarray, mode: str = "monodromy",
                     shaft_speeds: Mapping[str, np.ndarray] | None = None, tol: float = 1e-6,
                     floquet_modes: int = 12, mesh_vectors=None) -> StabilityCheck:
@@ -279,7 +279,7 @@ def check_stability(basis: ModalBasis, meshes: Sequence[MeshExcitation],
     return StabilityCheck(unstable, tuple(reasons), margin, kept)
 
 
-def unstable_speeds(basis: ModalBasis, meshes: Sequence[MeshExcitation],
+def unstable_speeds(basis: ModalReduction, meshes: Sequence[MeshExcitation],
                     mesh_frequencies: np.ndarray, mode: str = "monodromy",
                     shaft_speeds: Mapping[str, np.ndarray] | None = None, tol: float = 1e-6,
                     floquet_modes: int = 12) -> tuple[np.ndarray, list[str]]:
@@ -291,7 +291,7 @@ def unstable_speeds(basis: ModalBasis, meshes: Sequence[MeshExcitation],
     return chk.unstable, list(chk.reasons)
 
 
-def mark_unstable(resp, system, meshes: Sequence[MeshExcitation], basis: ModalBasis | None,
+def mark_unstable(resp, system, meshes: Sequence[MeshExcitation], basis: ModalReduction | None,
                   mode: str = "monodromy", on_unstable: str = "nan",
                   shaft_speeds: Mapping[str, np.ndarray] | None = None):
     """Return ``resp`` with ``stable``/``stability_reason``/``stability_margin`` filled in
@@ -302,7 +302,7 @@ def mark_unstable(resp, system, meshes: Sequence[MeshExcitation], basis: ModalBa
     if on_unstable not in ("nan", "keep", "raise"):
         raise ValueError(f"on_unstable must be 'nan', 'raise' or 'keep', got {on_unstable!r}")
     if basis is None:
-        basis = modal_basis(system)
+        basis = modal_reduction(system)
     chk = check_stability(basis, meshes, resp.mesh_frequencies, mode, shaft_speeds,
                           mesh_vectors=sp.csr_matrix(system.mesh_vectors))
     before = ~np.asarray(resp.stable, bool)

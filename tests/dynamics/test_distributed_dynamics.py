@@ -13,7 +13,7 @@ from scipy.integrate import solve_ivp
 from pipeline.dynamics import (
     OutputOperator,
     mesh_excitations,
-    modal_basis,
+    modal_reduction,
     solve_harmonic_balance,
 )
 from pipeline.dynamics.newmark import solve_newmark
@@ -52,7 +52,7 @@ def test_single_slice_reproduces_the_harmonic_balance_of_the_point_element():
         k, s = lines(system.mesh_stiffness[0], 5e3)
         meshes = mesh_excitations(system, [k], [s], mean_loads=[5e3])
         bk, bc = bearing_load_operators(mod)
-        basis = modal_basis(system)
+        basis = modal_reduction(system)
         out.append(solve_harmonic_balance(system, meshes, fe, [OutputOperator("b", bk, bc)],
                                           6, basis, stability="none"))
     a, r = out
@@ -147,7 +147,7 @@ def test_moment_line_of_a_misaligned_pair_matches_the_lumped_tilt_model():
         assert len(meshes) == max(count, 1)
         bk, _ = bearing_load_operators(model)
         outputs = [OutputOperator("b", bk)]
-        basis = modal_basis(system, damping_ratio=ZETA)
+        basis = modal_reduction(system, damping_ratio=ZETA)
         resp = solve_harmonic_balance(system, meshes, fe, outputs, 8, basis, stability="none")
         moment = np.einsum("c,scl->sl", t, resp.outputs["b"][:, 3:6])   # driver bearing, about t
         res[count] = (resp, moment, system, meshes, outputs, basis)
@@ -198,7 +198,7 @@ def test_static_slice_loads_agree_with_the_harmonic_balance_mean():
     ref = static.bearing_loads(model, q)[0, 3:6] @ t
     bk, _ = bearing_load_operators(model)
     resp = solve_harmonic_balance(system, meshes, [100.0], [OutputOperator("b", bk)], 2,
-                                  modal_basis(system, damping_ratio=ZETA), static_load=f,
+                                  modal_reduction(system, damping_ratio=ZETA), static_load=f,
                                   stability="none")
     got = (resp.outputs["b"][0, 3:6, resp.line(0)] @ t).real
     assert got == pytest.approx(ref, rel=1e-9)

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from pipeline.dynamics import OutputOperator, modal_basis, solve_harmonic_balance
+from pipeline.dynamics import OutputOperator, modal_reduction, solve_harmonic_balance
 from pipeline.dynamics.model import MeshExcitation, clocked, distribute
 from pipeline.dynamics.newmark import solve_newmark
 from pipeline.dynamics.reduced_problem import reduced_problem
@@ -62,7 +62,7 @@ def test_single_slice_with_sidebands_reproduces_the_point_element():
         meshes = distribute(system, [per_mesh(system, k, s, 5e3, 0.3)])
         bk, bc = bearing_load_operators(mod)
         out.append(solve_harmonic_balance(system, meshes, fe, [OutputOperator("b", bk, bc)],
-                                          4, modal_basis(system), stability="none",
+                                          4, modal_reduction(system), stability="none",
                                           shaft_harmonics=2))
     a, r = out
     assert a.shafts == r.shafts == ("p",)
@@ -95,7 +95,7 @@ def test_slices_on_a_shaft_dimension_against_newmark():
     assert prob.n_row == 3 and prob.lattice.n_mesh == 1 and prob.lattice.shafts == ("p",)
     bk, _ = bearing_load_operators(model)
     outputs = [OutputOperator("b", bk)]
-    basis = modal_basis(system, damping_ratio=ZETA)
+    basis = modal_reduction(system, damping_ratio=ZETA)
     wt = np.sqrt((kt + k * b**2 / 12.0) / inertia)
     fe = np.array([0.55 * wt / (2.0 * np.pi)])
     hb = solve_harmonic_balance(system, meshes, fe, outputs, 4, basis, shaft_harmonics=2)

@@ -12,7 +12,7 @@ from pipeline.dynamics import (
     OutputOperator,
     displacement_output,
     mesh_excitations,
-    modal_basis,
+    modal_reduction,
     solve_harmonic_balance,
 )
 from pipeline.dynamics.convergence import check_convergence
@@ -45,7 +45,7 @@ def geared():
     gear = model.node_index("pinion", 0.2)
     outputs = [OutputOperator("bearing", bk, bc),
                displacement_output("pinion_gear", 6 * gear + np.arange(6), model.n_dof)]
-    full = modal_basis(system)
+    full = modal_reduction(system)
     return dict(model=model, info=info, system=system, meshes=meshes, outputs=outputs,
                 basis=full)
 
@@ -74,7 +74,7 @@ def test_harmonic_balance_against_newmark(geared):
     _, f_hi, rho = _high_rho_mode(g["basis"])
     assert rho > 0.3
     fe = np.array([3000.0, 0.98 * f_hi])
-    trunc = modal_basis(g["system"], max_frequency=2 * 3 * fe.max())
+    trunc = modal_reduction(g["system"], max_frequency=2 * 3 * fe.max())
     assert trunc.n_modes < g["basis"].n_modes
     hb = solve_harmonic_balance(g["system"], g["meshes"], fe, g["outputs"], harmonics=6,
                                 basis=trunc)
@@ -142,7 +142,7 @@ def test_resonance_estimate(geared):
     2 % on all modes: |DTE₁|/|STE₁| at fe = f_j of the highest-ρ mode within ±35 % of
     ρ_j/(2ζ_j) (the rest of the modes add a background of order 1 − ρ_j)."""
     g = geared
-    basis = modal_basis(g["system"], damping_ratio=0.02)
+    basis = modal_reduction(g["system"], damping_ratio=0.02)
     j, f_j, rho = _high_rho_mode(basis)
     kbar = g["system"].mesh_stiffness[0]
     meshes = mesh_excitations(g["system"], [[kbar]], [[W / kbar, 1e-6]])
@@ -162,8 +162,8 @@ def test_static_residual_correction(geared):
     (measured 3e-3)."""
     g = geared
     fe = 3000.0
-    with_res = modal_basis(g["system"], max_frequency=30e3)
-    without = modal_basis(g["system"], max_frequency=30e3, residual=False)
+    with_res = modal_reduction(g["system"], max_frequency=30e3)
+    without = modal_reduction(g["system"], max_frequency=30e3, residual=False)
     ref = solve_harmonic_balance(g["system"], g["meshes"], fe, harmonics=6, method="direct")
     e = []
     for b in (with_res, without):
@@ -192,7 +192,7 @@ def test_parametric_instability_of_the_geared_model(geared):
     modal Floquet multipliers, fe = 0.8 × 2 f_j is not; with ε₁ = 0.15 (below threshold) no
     speed is unstable; the harmonic balance marks exactly the unstable speeds."""
     g = geared
-    basis = modal_basis(g["system"], damping_ratio=0.02)
+    basis = modal_reduction(g["system"], damping_ratio=0.02)
     _, f_j, rho = _high_rho_mode(basis)
     assert 4 * 0.02 / rho < 0.4
     kbar = g["system"].mesh_stiffness[0]

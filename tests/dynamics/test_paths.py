@@ -16,7 +16,7 @@ from pipeline.dynamics import (
     displacement_output,
     mesh_excitations,
     mesh_frequencies,
-    modal_basis,
+    modal_reduction,
     solve_harmonic_balance,
 )
 from pipeline.dynamics.newmark import solve_newmark
@@ -46,7 +46,7 @@ def test_gyroscopic_modal_against_direct():
                                 model.n_dof)]
     speeds = {"pinion": np.array([2000.0]), "wheel": np.array([-750.0])}
     fe = np.array([2000.0 * 30 / (2 * np.pi)])
-    basis = modal_basis(system)
+    basis = modal_reduction(system)
     assert basis.damping_matrix is None
     rm = solve_harmonic_balance(system, meshes, fe, outs, harmonics=3, basis=basis,
                                 shaft_speeds=speeds, stability="none")
@@ -187,7 +187,7 @@ def test_complex_mode_transfer_equals_dense_solves():
 
     model, _ = two_shaft_helical()
     system = assemble(model, rayleigh_mass=100.0, rayleigh_stiffness=1.6e-6)
-    basis = modal_basis(system, max_frequency=40e3)
+    basis = modal_reduction(system, max_frequency=40e3)
     cm = modal_damping(basis, {"pinion": 2000.0, "wheel": -750.0})
     lam, b = basis.omega**2, basis.mesh_modal
     omega = 2 * np.pi * np.linspace(-9e3, 21e3, 61)
@@ -198,13 +198,13 @@ def test_complex_mode_transfer_equals_dense_solves():
     np.testing.assert_allclose(few, q_dense[:20], rtol=0, atol=1e-12 * np.abs(q_dense).max())
 
 
-def test_sparse_modal_basis_reaches_the_frequency_limit():
+def test_sparse_modal_reduction_reaches_the_frequency_limit():
     """Second solver (dense eigh): the sparse shift-invert path keeps every mode below
     ``max_frequency`` even when there are more than its first batch of 200 (a grounded
     spring–mass chain of 400 DoF, 300 modes below the limit): same frequencies to 1e-9."""
     import scipy.sparse as sps
 
-    from pipeline.dynamics.model import linear_system, modal_basis
+    from pipeline.dynamics.model import linear_system, modal_reduction
 
     n = 400
     main = np.full(n, 2.0e6)
@@ -214,8 +214,8 @@ def test_sparse_modal_basis_reaches_the_frequency_limit():
     d = np.zeros((1, n))
     d[0, 0] = 1.0
     system = linear_system(m, k, mesh_vectors=d, mesh_stiffness=np.array([0.0]))
-    dense = modal_basis(system, residual=False)
+    dense = modal_reduction(system, residual=False)
     limit = 0.5 * (dense.frequencies[299] + dense.frequencies[300])
-    sparse = modal_basis(system, max_frequency=limit, residual=False, dense_limit=10)
+    sparse = modal_reduction(system, max_frequency=limit, residual=False, dense_limit=10)
     assert sparse.frequencies.size == 300
     np.testing.assert_allclose(sparse.frequencies, dense.frequencies[:300], rtol=1e-9)

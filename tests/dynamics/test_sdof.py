@@ -13,7 +13,7 @@ from pipeline.dynamics import (
     displacement_output,
     floquet_multipliers,
     linear_system,
-    modal_basis,
+    modal_reduction,
     solve_harmonic_balance,
     stability_screen,
 )
@@ -39,7 +39,7 @@ def forced_oscillator(eps: float = 0.15):
 def mathieu(zeta: float, eps: float):
     """x″ + 2ζx′ + (1 + ε cos Ωt)x = 0 (docs/validation.md §1)."""
     system = linear_system([[1.0]], [[1.0]], [[2.0 * zeta]], [[1.0]], [1.0])
-    return system, modal_basis(system), [MeshExcitation([1.0], [1.0, eps], [0.0])]
+    return system, modal_reduction(system), [MeshExcitation([1.0], [1.0, eps], [0.0])]
 
 
 def check_table(amplitudes: np.ndarray) -> None:
@@ -102,7 +102,7 @@ def test_spectral_iteration_converges_or_falls_back():
     assert d["radius_estimate"][2] > 1.0 > d["radius_estimate"][0]
     np.testing.assert_allclose(rs.outputs["x"], rd.outputs["x"], rtol=1e-9, atol=1e-11)
     assert rs.stable.all()
-    mu = floquet_multipliers(modal_basis(system), meshes, fe[2])
+    mu = floquet_multipliers(modal_reduction(system), meshes, fe[2])
     assert np.abs(mu).max() < 1.0
 
 

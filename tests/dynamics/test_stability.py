@@ -14,7 +14,7 @@ from pipeline.dynamics import (
     MeshExcitation,
     floquet_multipliers,
     linear_system,
-    modal_basis,
+    modal_reduction,
     solve_harmonic_balance,
     stability_screen,
 )
@@ -26,7 +26,7 @@ from pipeline.dynamics.stability import check_stability
 def _mathieu(zeta: float, eps: float):
     """x″ + 2ζx′ + (1 + ε cos Ωt)x = 0 as a one-DoF 'mesh' (D = [1], k̄ = 1)."""
     system = linear_system([[1.0]], [[1.0]], [[2.0 * zeta]], [[1.0]], [1.0])
-    return system, modal_basis(system), [MeshExcitation([1.0], [1.0, eps], [0.0])]
+    return system, modal_reduction(system), [MeshExcitation([1.0], [1.0, eps], [0.0])]
 
 
 def _edges(system, basis, meshes, inside: float, lo: float, hi: float, scale: float = 1.0):
@@ -116,7 +116,7 @@ def test_two_dof_pair_second_order_tongue():
     flags nothing there; the harmonic balance now reports the speed unstable (margin > 0,
     NaN amplitudes) and fe/f_n = 0.80 stable (margin ≈ −ζ ω_n/ω_e)."""
     system, meshes, fn, c = _pair()
-    basis = modal_basis(system)
+    basis = modal_reduction(system)
     lo, hi = _edges(system, basis, meshes, 0.985, 0.94, 1.03, fn)
     assert abs(lo / 0.968 - 1) < 1e-2 and abs(hi / 1.006 - 1) < 1e-2, (lo, hi)
     for x, unstable in ((lo * 1.003, True), (hi * 0.997, True), (lo * 0.997, False),
@@ -158,7 +158,7 @@ def test_newmark_flags_growth():
     DTE lines 0–1 match the harmonic balance within 1 % (48 steps per period; measured 0.6 %,
     the O(Δt²) period error of the average-acceleration rule near the resonance)."""
     system, meshes = _near_pair()
-    basis = modal_basis(system)
+    basis = modal_reduction(system)
     j = int(np.argmax(basis.energy_ratio[:, 0]))
     assert 0.94 < basis.energy_ratio[j, 0] < 0.96
     fn = basis.frequencies[j]
@@ -200,7 +200,7 @@ def test_magnus_monodromy_against_dop853():
     2e-7 with 3× more steps (measured 9e-8: fourth order), at speeds through stable and
     unstable regions (both kinds present)."""
     system, meshes = _gyro_system()
-    basis = modal_basis(system)
+    basis = modal_reduction(system)
     assert basis.damping_matrix is not None
     fe1 = np.array([0.30, 0.519, 0.64, 0.764])   # Hz: stable, tongue, stable, tongue
     fe = np.stack([fe1, fe1 * 2 / 3], axis=1)

@@ -12,7 +12,7 @@ from pipeline.dynamics import (
     MeshExcitation,
     displacement_output,
     linear_system,
-    modal_basis,
+    modal_reduction,
     solve_harmonic_balance,
 )
 from pipeline.dynamics.newmark import solve_newmark
@@ -135,7 +135,7 @@ def test_two_mesh_newmark_and_spectral():
     assert sp.diagnostics["converged"].all()
     scale = np.abs(hb.dte).max()
     np.testing.assert_allclose(sp.dte, hb.dte, rtol=0, atol=1e-9 * scale)
-    assert modal_basis(system).n_modes == 2
+    assert modal_reduction(system).n_modes == 2
 
 
 def chain4():
