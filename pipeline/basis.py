@@ -89,22 +89,18 @@ def basis_dataset(damped: assembly.DriveTrain, matrices: assembly.SystemMatrices
                   basis: ModalBasis, top: float, damping) -> xr.Dataset:
     """The ``basis`` stage result (module docstring)."""
     beta, alpha, fit, leak = damping
-    data = dict(triplets("damping", matrices.damping, "SI (N*s/m, N*s, N*m*s/rad by DoF pair)",
-                         "damping matrix C of the damped train (bearings, meshes, groups)"))
+    data = dict(triplets("damping", matrices.damping))
     data["natural_frequency"] = ("mode", basis.frequencies,
                                  registry.attrs("natural_frequency"))
-    data["mode_shape"] = (("dof", "mode"), basis.shapes, {
-        "units": "SI (m or rad per sqrt(kg))",
-        "long_name": "mass-normalised mode shape of the mean system"})
-    data["rigid_shape"] = (("dof", "rigid_mode"), basis.rigid_shapes, {
-        "units": "SI (m or rad per sqrt(kg))",
-        "long_name": "M-orthonormal zero-frequency (kinematic) motion"})
+    data["mode_shape"] = (("dof", "mode"), basis.shapes, registry.attrs("mode_shape"))
+    data["rigid_shape"] = (("dof", "rigid_mode"), basis.rigid_shapes,
+                           registry.attrs("rigid_shape"))
     coords = {
         "dof": ("dof", np.arange(matrices.mass.shape[0], dtype=np.int32),
-                {"units": "1", "long_name": "global DoF index (node * 6 + DoF)"}),
+                registry.attrs("dof")),
         "mode": ("mode", np.arange(basis.n_modes, dtype=np.int32), registry.attrs("mode")),
         "rigid_mode": ("rigid_mode", np.arange(basis.rigid_shapes.shape[1], dtype=np.int32),
-                       {"units": "1", "long_name": "rigid (zero-frequency) motion number"}),
+                       registry.attrs("rigid_mode")),
     }
     attrs = {"band_top": float(top), "modal_method": basis.method,
              "modal_residual": float(basis.residual), "rigid_report": basis.rigid_report,

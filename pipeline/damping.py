@@ -32,6 +32,7 @@ import scipy.sparse as sp
 import xarray as xr
 
 from pipeline import config as cfg
+from pipeline import registry
 from pipeline.fem import assembly
 from pipeline.fem.damping import damping_groups, ground_leak, with_group_damping
 from pipeline.fem.model import DriveTrain
@@ -94,27 +95,20 @@ def damping_variables(model: DriveTrain, beta, alpha, fit: DampingFit | None,
     groups = damping_groups(model)
     data = {
         "damping_group_kind": ("damping_group", [g.kind for g in groups],
-                               {"units": "1", "long_name": "kind of element group (shaft "
-                                "elements, mesh, bearing or coupling)"}),
+                               registry.attrs("damping_group_kind")),
         "damping_stiffness_coefficient": ("damping_group", np.asarray(beta, float),
-                                          {"units": "s", "long_name": "stiffness-proportional "
-                                           "damping beta_g of the group: C += beta_g K_g "
-                                           "(rayleigh_stiffness and the modal-ratio fit)"}),
+                                          registry.attrs("damping_stiffness_coefficient")),
         "damping_mass_coefficient": ("damping_group", np.asarray(alpha, float),
-                                     {"units": "1/s", "long_name": "relative-mass damping "
-                                      "alpha_s of a shaft: C += alpha_s M~_s, the shaft's mass "
-                                      "without its rigid motions (modal-ratio fit)"}),
+                                     registry.attrs("damping_mass_coefficient")),
     }
     coords = {"damping_group": ("damping_group", [g.name for g in groups],
-                                {"units": "1", "long_name": "element group of the damping"})}
+                                registry.attrs("damping_group"))}
     attrs = {"damping_ground_leak": float(leak)}
     if fit is not None:
         data["damping_fit_frequency"] = ("damping_fit_mode", fit.frequencies,
-                                         {"units": "Hz", "long_name": "natural frequency of a "
-                                          "mean-system mode of the modal-ratio fit"})
+                                         registry.attrs("damping_fit_frequency"))
         data["damping_fit_ratio"] = ("damping_fit_mode", fit.ratios,
-                                     {"units": "1", "long_name": "modal damping ratio the "
-                                      "fitted group damping adds to the mode"})
+                                     registry.attrs("damping_fit_ratio"))
         lo, hi, rms = fit.spread
         attrs.update(damping_fit_target=fit.target, damping_fit_band=fit.band,
                      damping_fit_spread_min=lo, damping_fit_spread_max=hi,

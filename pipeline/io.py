@@ -2,8 +2,9 @@
 
 Every stage writes its result through :func:`write_dataset`, which
 
-- refuses a data variable or coordinate without ``units`` and ``long_name`` attributes, and a
-  registered name (:mod:`pipeline.registry`) with other units;
+- refuses a data variable or coordinate without ``units`` and ``long_name`` attributes, a
+  name that is not in the registry (:mod:`pipeline.registry`), and a registered name with
+  other units;
 - attaches provenance: the package version, the stage, the canonical JSON of the config slice
   the stage read and its SHA-256, and the fingerprint of the stage's code;
 - writes complex variables with ``auto_complex=True`` (a netCDF-4 compound type of two
@@ -32,14 +33,21 @@ class MissingUnitsError(ValueError):
     """A variable or coordinate was about to be written without units or long name."""
 
 
+class RegistryError(MissingUnitsError):
+    """A variable or coordinate was about to be written under a name the registry
+    (:data:`pipeline.registry.RESULTS`) does not hold, or with units other than its entry's."""
+
+
 def check_metadata(ds: xr.Dataset) -> None:
     """Check units and long names of every variable and coordinate of ``ds``.
 
     Raises
     ------
     MissingUnitsError
-        A variable or coordinate without ``units``/``long_name``, or a registered name whose
-        units differ from the registry.
+        A variable or coordinate without ``units``/``long_name``.
+    RegistryError
+        A variable or coordinate whose name is not in the registry, or whose units differ from
+        its entry.
     """
     for name, var in list(ds.data_vars.items()) + list(ds.coords.items()):
         for attr in ("units", "long_name"):
@@ -48,9 +56,13 @@ def check_metadata(ds: xr.Dataset) -> None:
                 raise MissingUnitsError(f"variable '{name}' has no '{attr}' attribute; results "
                                         f"without units are refused")
         entry = RESULTS.get(str(name))
-        if entry is not None and var.attrs["units"] != entry.units:
-            raise MissingUnitsError(f"variable '{name}' has units '{var.attrs['units']}' but the "
-                                    f"registry says '{entry.units}'")
+        if entry is None:
+            raise RegistryError(f"variable '{name}' is not in the registry of result names "
+                                f"(pipeline.registry.RESULTS); register it with its units and "
+                                f"long name before writing it")
+        if var.attrs["units"] != entry.units:
+            raise RegistryError(f"variable '{name}' has units '{var.attrs['units']}' but the "
+                                f"registry says '{entry.units}'")
 
 
 def umask_mode(mode: int = 0o666) -> int:

@@ -395,18 +395,16 @@ def check_supports(config: dict, case: str | None = None) -> None:
 # --------------------------------------------------------------------------------------------
 
 
-def triplets(prefix: str, matrix: sp.spmatrix, units: str, long_name: str) -> dict:
+def triplets(prefix: str, matrix: sp.spmatrix) -> dict:
     """COO triplet variables ``prefix_row/col/value`` of a sparse matrix (the encoding of
-    every matrix of the model and basis files)."""
+    every matrix of the model and basis files; units and long names from
+    :data:`pipeline.registry.RESULTS`)."""
     coo = sp.coo_matrix(matrix)
     dim = f"{prefix}_entry"
     return {
-        f"{prefix}_row": (dim, coo.row.astype(np.int32), {"units": "1", "long_name":
-                          f"row (global DoF index) of the {long_name} entries"}),
-        f"{prefix}_col": (dim, coo.col.astype(np.int32), {"units": "1", "long_name":
-                          f"column (global DoF index) of the {long_name} entries"}),
-        f"{prefix}_value": (dim, coo.data, {"units": units, "long_name":
-                            f"{long_name} entries (COO triplets, duplicates summed)"}),
+        f"{prefix}_row": (dim, coo.row.astype(np.int32), registry.attrs(f"{prefix}_row")),
+        f"{prefix}_col": (dim, coo.col.astype(np.int32), registry.attrs(f"{prefix}_col")),
+        f"{prefix}_value": (dim, coo.data, registry.attrs(f"{prefix}_value")),
     }
 
 
@@ -469,66 +467,48 @@ def model_dataset(built: BuiltModel, matrices: assembly.SystemMatrices,
     names_mesh = [m.name for m in model.meshes]
     names_bearing = [b.name for b in model.bearings]
     names_shaft = [s.name for s in model.shafts]
-    mixed = "SI (kg, kg*m, kg*m^2 by DoF pair)"
     data = {}
-    data.update(triplets("mass", matrices.mass, mixed, "mass matrix M"))
-    data.update(triplets("stiffness", matrices.stiffness, "SI (N/m, N/rad, N*m/rad by DoF "
-                          "pair)", "mean stiffness matrix K (mean mesh stiffness included)"))
-    data.update(triplets("damping", matrices.damping, "SI (N*s/m, N*s/rad, N*m*s/rad by DoF "
-                          "pair)", "damping matrix C (bearings, meshes, internal group "
-                          "damping)"))
+    for prefix in ("mass", "stiffness", "damping"):
+        data.update(triplets(prefix, getattr(matrices, prefix)))
     gyro = sp.vstack([sp.coo_matrix(matrices.gyroscopic[s]) for s in names_shaft]).tocoo() \
         if names_shaft else sp.coo_matrix((0, matrices.mass.shape[0]))
     n = matrices.mass.shape[0]
     gyro_shaft = (gyro.row // n).astype(np.int32)
     gyro = sp.coo_matrix((gyro.data, (gyro.row % n, gyro.col)), shape=(n, n))
-    data.update(triplets("gyroscopic", gyro, "SI (kg*m^2 per rad/s of shaft speed)",
-                          "gyroscopic matrix per unit speed of its shaft"))
-    data["gyroscopic_shaft"] = ("gyroscopic_entry", gyro_shaft, {"units": "1", "long_name":
-                                "index into the shaft coordinate of each gyroscopic entry"})
-    data["dof_node"] = ("dof", dofs.node.astype(np.int32), {"units": "1", "long_name":
-                        "node index of the DoF"})
-    data["dof_shaft"] = ("dof", dofs.shaft.astype(str), {"units": "1", "long_name":
-                         "shaft of the DoF"})
-    data["dof_station"] = ("dof", dofs.station, {"units": "m", "long_name":
-                           "station of the DoF's node along its shaft"})
-    data["dof_position"] = (("dof", "xyz"), dofs.position, {"units": "m", "long_name":
-                            "housing-frame position of the DoF's node"})
-    data["dof_name"] = ("dof", dofs.dof.astype(str), {"units": "1", "long_name":
-                        "DoF name (u, v, w translations; theta_x/y/z small rotations)"})
+    data.update(triplets("gyroscopic", gyro))
+    data["gyroscopic_shaft"] = ("gyroscopic_entry", gyro_shaft,
+                                registry.attrs("gyroscopic_shaft"))
+    data["dof_node"] = ("dof", dofs.node.astype(np.int32), registry.attrs("dof_node"))
+    data["dof_shaft"] = ("dof", dofs.shaft.astype(str), registry.attrs("dof_shaft"))
+    data["dof_station"] = ("dof", dofs.station, registry.attrs("dof_station"))
+    data["dof_position"] = (("dof", "xyz"), dofs.position, registry.attrs("dof_position"))
+    data["dof_name"] = ("dof", dofs.dof.astype(str), registry.attrs("dof_name"))
     bearing_nodes = np.array([[b.node, -1 if b.other is None else b.other]
                               for b in model.bearings], dtype=np.int32).reshape(-1, 2)
-    data["bearing_nodes"] = (("bearing", "end"), bearing_nodes, {"units": "1", "long_name":
-                             "node of the bearing and other node (-1: ground)"})
+    data["bearing_nodes"] = (("bearing", "end"), bearing_nodes, registry.attrs("bearing_nodes"))
     data["bearing_stiffness"] = (("bearing", "component", "component_2"),
                                  np.array([b.stiffness for b in model.bearings]).reshape(-1, 6, 6),
-                                 {"units": "SI (N/m, N/rad, N*m/rad)", "long_name":
-                                  "6x6 bearing stiffness in the housing frame"})
+                                 registry.attrs("bearing_stiffness"))
     data["bearing_damping"] = (("bearing", "component", "component_2"),
                                np.array([b.damping for b in model.bearings]).reshape(-1, 6, 6),
-                               {"units": "SI (N*s/m, N*s/rad, N*m*s/rad)", "long_name":
-                                "6x6 bearing damping in the housing frame"})
+                               registry.attrs("bearing_damping"))
     geo = [built.mesh_geometry[m] for m in names_mesh]
     data["mesh_vector"] = (("mesh", "mesh_dof"), np.array([m.vector for m in model.meshes]),
-                           {"units": "SI (1 for translations, m for rotations)", "long_name":
-                            "mesh vector D: delta = D q over the 12 DoFs of the two gear nodes"})
+                           registry.attrs("mesh_vector"))
     data["mesh_nodes"] = (("mesh", "end"), np.array([m.nodes for m in model.meshes],
                                                      dtype=np.int32).reshape(-1, 2),
-                          {"units": "1", "long_name": "driver and driven gear nodes"})
+                          registry.attrs("mesh_nodes"))
     data["mean_mesh_stiffness"] = ("mesh", np.array([m.stiffness for m in model.meshes]),
                                    registry.attrs("mean_mesh_stiffness"))
     data["mesh_damping"] = ("mesh", np.array([m.damping for m in model.meshes]),
-                            {"units": "N*s/m", "long_name": "mesh damping c_m"})
+                            registry.attrs("mesh_damping"))
     data["mesh_point"] = (("mesh", "xyz"), np.array([g.point for g in geo]).reshape(-1, 3),
-                          {"units": "m", "long_name": "mesh point (pitch or mean point)"})
+                          registry.attrs("mesh_point"))
     data["mesh_direction"] = (("mesh", "xyz"), np.array([g.direction for g in geo]).reshape(-1, 3),
-                              {"units": "1", "long_name": "force direction w of the driver "
-                               "on the driven gear, unit component along the STE direction"})
-    for attr, long_name in (("tangential_1", "tangential"), ("radial_1", "radial"),
-                            ("axial_1", "axial")):
-        data[f"mesh_driver_{long_name}"] = ("mesh", np.array([getattr(g, attr) for g in geo]),
-                                            {"units": "1", "long_name": f"{long_name} force on "
-                                             "the driver per unit normal load"})
+                              registry.attrs("mesh_direction"))
+    for kind in ("tangential", "radial", "axial"):
+        data[f"mesh_driver_{kind}"] = ("mesh", np.array([getattr(g, f"{kind}_1") for g in geo]),
+                                       registry.attrs(f"mesh_driver_{kind}"))
     # fluctuation data of the stiffness stage on a common order grid
     orders = np.unique(np.concatenate([stiffness[m]["order"].values for m in names_mesh]))
     for var in ("mesh_stiffness_harmonic", "ste_harmonic"):
@@ -548,40 +528,30 @@ def model_dataset(built: BuiltModel, matrices: assembly.SystemMatrices,
                                              for m in names_mesh]), registry.attrs("normal_load"))
     data["shaft_speed_ratio"] = ("shaft", np.array([solution.speed_ratio[s]
                                                     for s in names_shaft]),
-                                 {"units": "1", "long_name": "shaft spin per unit input spin "
-                                  "(about each shaft's axis vector)"})
-    data["kinematic_mode"] = ("dof", solution.kinematic_mode, {"units": "1", "long_name":
-                              "rigid kinematic mode (null space of K, unit norm)"})
-    data["static_displacement"] = ("dof", solution.displacement, {"units": "SI (m, rad)",
-                                   "long_name": "static displacement under the mean torque"})
-    data["mean_mesh_force"] = ("mesh", solution.mesh_force, {"units": "N", "long_name":
-                               "mean mesh force k D q along the STE direction"})
+                                 registry.attrs("shaft_speed_ratio"))
+    data["kinematic_mode"] = ("dof", solution.kinematic_mode, registry.attrs("kinematic_mode"))
+    data["static_displacement"] = ("dof", solution.displacement,
+                                   registry.attrs("static_displacement"))
+    data["mean_mesh_force"] = ("mesh", solution.mesh_force, registry.attrs("mean_mesh_force"))
     data.update(_row_variables(model, matrices, solution))
     data.update(_contact_variables(model, matrices, face or {}, stiffness, orders))
     data["mean_bearing_load"] = (("bearing", "component"), solution.bearing_load,
-                                 {"units": "N or N*m", "long_name": "mean load of the shaft on "
-                                  "the housing at the bearing (Fx Fy Fz N, Mx My Mz N*m)"})
+                                 registry.attrs("mean_bearing_load"))
     data["input_torque"] = ((), float(input_torque), registry.attrs("input_torque"))
-    data["output_torque"] = ((), solution.output_torque, {"units": "N*m", "long_name":
-                             "reaction torque at the output about the output shaft axis"})
-    data["input_node"] = ((), np.int32(built.input_node), {"units": "1", "long_name":
-                          "node where the input torque enters"})
-    data["output_node"] = ((), np.int32(built.output_node), {"units": "1", "long_name":
-                           "node where the output reaction is taken"})
+    data["output_torque"] = ((), solution.output_torque, registry.attrs("output_torque"))
+    data["input_node"] = ((), np.int32(built.input_node), registry.attrs("input_node"))
+    data["output_node"] = ((), np.int32(built.output_node), registry.attrs("output_node"))
     coords = {
-        "dof": ("dof", np.arange(n, dtype=np.int32), {"units": "1", "long_name":
-                "global DoF index (node * 6 + DoF)"}),
-        "xyz": ("xyz", ["X", "Y", "Z"], {"units": "1", "long_name": "housing-frame axis"}),
+        "dof": ("dof", np.arange(n, dtype=np.int32), registry.attrs("dof")),
+        "xyz": ("xyz", ["X", "Y", "Z"], registry.attrs("xyz")),
         "bearing": ("bearing", names_bearing, registry.attrs("bearing")),
         "component": ("component", list(registry.COMPONENTS), registry.attrs("component")),
-        "component_2": ("component_2", list(registry.COMPONENTS), {"units": "1", "long_name":
-                        "second index of a 6x6 matrix (u v w theta_x theta_y theta_z)"}),
-        "end": ("end", ["first", "second"], {"units": "1", "long_name": "end of a two-node "
-                "element"}),
+        "component_2": ("component_2", list(registry.COMPONENTS), registry.attrs("component_2")),
+        "end": ("end", ["first", "second"], registry.attrs("end")),
         "mesh": ("mesh", names_mesh, registry.attrs("mesh")),
-        "mesh_dof": ("mesh_dof", list(MESH_DOFS), {"units": "1", "long_name": "DoF of D"}),
+        "mesh_dof": ("mesh_dof", list(MESH_DOFS), registry.attrs("mesh_dof")),
         "order": ("order", orders, registry.attrs("order")),
-        "shaft": ("shaft", names_shaft, {"units": "1", "long_name": "shaft name"}),
+        "shaft": ("shaft", names_shaft, registry.attrs("shaft")),
     }
     attrs = {"matrix_encoding": "each sparse matrix X is stored as COO triplets X_row, X_col, "
              "X_value (0-based global DoF indices, duplicates to be summed); the gyroscopic "
@@ -609,32 +579,21 @@ def _row_variables(model: DriveTrain, matrices: assembly.SystemMatrices,
     total = np.array([loads[owner == i].sum() for i in range(len(model.meshes))])
     centroid = np.array([pos[owner == i] @ loads[owner == i] / t if t else 0.0
                          for i, t in enumerate(total)])
-    one = {"units": "1"}
     return {
-        "mesh_row_mesh": ("mesh_row", owner, {**one, "long_name": "index into the mesh "
-                          "coordinate of each mesh row (slice)"}),
-        "mesh_row_position": ("mesh_row", pos, {"units": "m", "long_name": "face position of "
-                              "the row from the mesh point, along the driver axis vector "
-                              "(bevel: towards the heel)"}),
+        "mesh_row_mesh": ("mesh_row", owner, registry.attrs("mesh_row_mesh")),
+        "mesh_row_position": ("mesh_row", pos, registry.attrs("mesh_row_position")),
         "mesh_row_vector": (("mesh_row", "mesh_dof"), np.concatenate(
-            [m.rows()[0] for m in model.meshes]).reshape(-1, 12), {
-            "units": "SI (1 for translations, m for rotations)", "long_name": "mesh vector D_r "
-            "of the row: delta_r = D_r q over the 12 DoFs of the two gear nodes"}),
-        "mesh_row_lever_ratio": ("mesh_row", np.asarray(matrices.row_lever, float), {
-            **one, "long_name": "torsional lever of the row over that of the mesh point "
-            "(1 for cylindrical gears; cone distance ratio for bevel slices)"}),
+            [m.rows()[0] for m in model.meshes]).reshape(-1, 12),
+            registry.attrs("mesh_row_vector")),
+        "mesh_row_lever_ratio": ("mesh_row", np.asarray(matrices.row_lever, float),
+                                 registry.attrs("mesh_row_lever_ratio")),
         "mesh_row_stiffness": ("mesh_row", np.asarray(matrices.mesh_stiffness, float),
-                               {"units": "N/m", "long_name": "mean stiffness of the row "
-                                "(share of the mean mesh stiffness)"}),
-        "mesh_row_gap": ("mesh_row", np.asarray(matrices.row_gap, float), {
-            "units": "m", "long_name": "initial separation of the row from lead modifications "
-            "and misalignment (zero mean over the mesh)"}),
-        "mean_mesh_row_load": ("mesh_row", loads, {"units": "N", "long_name": "static load of "
-                               "the row k_r (D_r q - e_r); negative: the slice opens"}),
-        "mesh_open_slices": ("mesh", opened, {**one, "long_name": "slices with a negative "
-                             "static load (the linear distributed element is not valid there)"}),
-        "mesh_load_centroid": ("mesh", centroid, {"units": "m", "long_name": "face position of "
-                               "the static mesh load resultant from the mesh point"}),
+                               registry.attrs("mesh_row_stiffness")),
+        "mesh_row_gap": ("mesh_row", np.asarray(matrices.row_gap, float),
+                         registry.attrs("mesh_row_gap")),
+        "mean_mesh_row_load": ("mesh_row", loads, registry.attrs("mean_mesh_row_load")),
+        "mesh_open_slices": ("mesh", opened, registry.attrs("mesh_open_slices")),
+        "mesh_load_centroid": ("mesh", centroid, registry.attrs("mesh_load_centroid")),
     }
 
 

@@ -38,6 +38,53 @@ class ResultName:
 #: modes, response, spectra and export files and the dynamics output operators use
 COMPONENTS: tuple[str, ...] = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
 
+
+def _triplets(prefix: str, units: str, what: str) -> dict[str, ResultName]:
+    """Entries of the COO triplets ``prefix_row/col/value`` of a sparse matrix
+    (:func:`pipeline.model.triplets`)."""
+    return {
+        f"{prefix}_row": ResultName("1", f"row (global DoF index) of the {what} entries"),
+        f"{prefix}_col": ResultName("1", f"column (global DoF index) of the {what} entries"),
+        f"{prefix}_value": ResultName(units, f"{what} entries (COO triplets, duplicates summed)"),
+    }
+
+
+#: complex line variables of the response stage that the spectra stage derives values from:
+#: name -> (units, level reference or None, what)
+SIGNALS: dict[str, tuple[str, str | None, str]] = {
+    "bearing_load": ("N or N*m", "1 N (Fx Fy Fz) / 1 N*m (Mx My Mz)",
+                     "load of the shaft on the housing at the bearing"),
+    "mesh_force": ("N", "1 N", "dynamic mesh force"),
+    "dynamic_transmission_error": ("m", None, "dynamic transmission error"),
+}
+
+
+def _signal_entries(name: str, units: str, ref: str | None, what: str) -> dict[str, ResultName]:
+    """Entries of the values the spectra stage derives from the signal ``name``
+    (:func:`pipeline.signal.line_spectra.compute_spectra`)."""
+    out = {
+        f"{name}_magnitude": ResultName(units, f"{what}: line magnitude |X| (peak)"),
+        f"{name}_phase": ResultName("degree", f"{what}: line phase arg X at t = 0"),
+        f"{name}_time": ResultName(units, f"{what}: reconstructed time history over the window"),
+        f"{name}_rms": ResultName(units, f"{what}: RMS over the common period (from the lines, "
+                                  "mean included)"),
+        f"{name}_peak_to_peak": ResultName(units, f"{what}: peak-to-peak of the reconstructed "
+                                           "history over the window"),
+        f"{name}_dominant_line": ResultName("1", f"{what}: merged line index of the dominant "
+                                            "lines (−1 = none/unstable)"),
+        f"{name}_dominant_magnitude": ResultName(units, f"{what}: magnitude of the dominant "
+                                                 "lines"),
+        f"{name}_dominant_frequency": ResultName("Hz", f"{what}: frequency of the dominant "
+                                                 "lines"),
+    }
+    if ref is not None:
+        out[f"{name}_level"] = ResultName("dB", f"{what}: line level 20 log10(X_rms/X_ref), "
+                                          f"re {ref} RMS")
+    return out
+
+
+_DRIVER_FORCES = ("tangential", "radial", "axial")
+
 RESULTS: dict[str, ResultName] = {
     # --- coordinates -------------------------------------------------------------------
     "pinion_angle": ResultName("rad", "angular position of the driving gear (pinion)"),
@@ -131,6 +178,154 @@ RESULTS: dict[str, ResultName] = {
         "1", "largest Floquet growth rate max Re(s)/(2 pi fe) of the free vibrations, fe of the "
         "first mesh (> 0: parametrically unstable, no steady state; < 0: they decay)"
     ),
+
+    # --- model stage (pipeline.model) --------------------------------------------------
+    "dof": ResultName("1", "global DoF index (node * 6 + DoF)"),
+    "xyz": ResultName("1", "housing-frame axis"),
+    "component_2": ResultName("1", "second index of a 6x6 matrix (u v w theta_x theta_y "
+                              "theta_z)"),
+    "end": ResultName("1", "end of a two-node element"),
+    "mesh_dof": ResultName("1", "DoF of D"),
+    **_triplets("mass", "SI (kg, kg*m, kg*m^2 by DoF pair)", "mass matrix M"),
+    **_triplets("stiffness", "SI (N/m, N/rad, N*m/rad by DoF pair)",
+                "mean stiffness matrix K (mean mesh stiffness included)"),
+    **_triplets("damping", "SI (N*s/m, N*s/rad, N*m*s/rad by DoF pair)",
+                "damping matrix C (bearings, meshes, internal group damping)"),
+    **_triplets("gyroscopic", "SI (kg*m^2 per rad/s of shaft speed)",
+                "gyroscopic matrix per unit speed of its shaft"),
+    "gyroscopic_shaft": ResultName("1", "index into the shaft coordinate of each gyroscopic "
+                                   "entry"),
+    "dof_node": ResultName("1", "node index of the DoF"),
+    "dof_shaft": ResultName("1", "shaft of the DoF"),
+    "dof_station": ResultName("m", "station of the DoF's node along its shaft"),
+    "dof_position": ResultName("m", "housing-frame position of the DoF's node"),
+    "dof_name": ResultName("1", "DoF name (u, v, w translations; theta_x/y/z small rotations)"),
+    "bearing_nodes": ResultName("1", "node of the bearing and other node (-1: ground)"),
+    "bearing_stiffness": ResultName("SI (N/m, N/rad, N*m/rad)",
+                                    "6x6 bearing stiffness in the housing frame"),
+    "bearing_damping": ResultName("SI (N*s/m, N*s/rad, N*m*s/rad)",
+                                  "6x6 bearing damping in the housing frame"),
+    "mesh_vector": ResultName("SI (1 for translations, m for rotations)", "mesh vector D: "
+                              "delta = D q over the 12 DoFs of the two gear nodes"),
+    "mesh_nodes": ResultName("1", "driver and driven gear nodes"),
+    "mesh_damping": ResultName("N*s/m", "mesh damping c_m"),
+    "mesh_point": ResultName("m", "mesh point (pitch or mean point)"),
+    "mesh_direction": ResultName("1", "force direction w of the driver on the driven gear, "
+                                 "unit component along the STE direction"),
+    **{f"mesh_driver_{kind}": ResultName("1", f"{kind} force on the driver per unit normal "
+                                         "load") for kind in _DRIVER_FORCES},
+    "shaft_speed_ratio": ResultName("1", "shaft spin per unit input spin (about each shaft's "
+                                    "axis vector)"),
+    "kinematic_mode": ResultName("1", "rigid kinematic mode (null space of K, unit norm)"),
+    "static_displacement": ResultName("SI (m, rad)", "static displacement under the mean "
+                                      "torque"),
+    "mean_mesh_force": ResultName("N", "mean mesh force k D q along the STE direction"),
+    "mean_bearing_load": ResultName("N or N*m", "mean load of the shaft on the housing at the "
+                                    "bearing (Fx Fy Fz N, Mx My Mz N*m)"),
+    "output_torque": ResultName("N*m", "reaction torque at the output about the output shaft "
+                                "axis"),
+    "input_node": ResultName("1", "node where the input torque enters"),
+    "output_node": ResultName("1", "node where the output reaction is taken"),
+    "mesh_row_mesh": ResultName("1", "index into the mesh coordinate of each mesh row (slice)"),
+    "mesh_row_position": ResultName("m", "face position of the row from the mesh point, along "
+                                    "the driver axis vector (bevel: towards the heel)"),
+    "mesh_row_vector": ResultName("SI (1 for translations, m for rotations)", "mesh vector D_r "
+                                  "of the row: delta_r = D_r q over the 12 DoFs of the two "
+                                  "gear nodes"),
+    "mesh_row_lever_ratio": ResultName("1", "torsional lever of the row over that of the mesh "
+                                       "point (1 for cylindrical gears; cone distance ratio "
+                                       "for bevel slices)"),
+    "mesh_row_stiffness": ResultName("N/m", "mean stiffness of the row (share of the mean mesh "
+                                     "stiffness)"),
+    "mesh_row_gap": ResultName("m", "initial separation of the row from lead modifications and "
+                               "misalignment (zero mean over the mesh)"),
+    "mean_mesh_row_load": ResultName("N", "static load of the row k_r (D_r q - e_r); negative: "
+                                     "the slice opens"),
+    "mesh_open_slices": ResultName("1", "slices with a negative static load (the linear "
+                                   "distributed element is not valid there)"),
+    "mesh_load_centroid": ResultName("m", "face position of the static mesh load resultant "
+                                     "from the mesh point"),
+    # --- damping of the basis stage (pipeline.damping) ---------------------------------
+    "damping_group": ResultName("1", "element group of the damping"),
+    "damping_group_kind": ResultName("1", "kind of element group (shaft elements, mesh, "
+                                     "bearing or coupling)"),
+    "damping_stiffness_coefficient": ResultName(
+        "s", "stiffness-proportional damping beta_g of the group: C += beta_g K_g "
+        "(rayleigh_stiffness and the modal-ratio fit)"),
+    "damping_mass_coefficient": ResultName(
+        "1/s", "relative-mass damping alpha_s of a shaft: C += alpha_s M~_s, the shaft's mass "
+        "without its rigid motions (modal-ratio fit)"),
+    "damping_fit_frequency": ResultName("Hz", "natural frequency of a mean-system mode of the "
+                                        "modal-ratio fit"),
+    "damping_fit_ratio": ResultName("1", "modal damping ratio the fitted group damping adds to "
+                                    "the mode"),
+    # --- basis and modes stages (pipeline.basis, pipeline.modes) -----------------------
+    "rigid_mode": ResultName("1", "rigid (zero-frequency) motion number"),
+    "mode_shape": ResultName("SI (m or rad per sqrt(kg))", "mass-normalised mode shape of the "
+                             "mean system"),
+    "rigid_shape": ResultName("SI (m or rad per sqrt(kg))", "M-orthonormal zero-frequency "
+                              "(kinematic) motion"),
+    "rigid_mode_shape": ResultName("SI (m or rad per sqrt(kg))", "M-orthonormal zero-frequency "
+                                   "(kinematic) motion"),
+    "track": ResultName("1", "Campbell track (complex mode followed over speed by MAC, "
+                        "numbered at the first speed)"),
+    "motion": ResultName("1", "motion type about the shaft axis"),
+    "critical": ResultName("1", "critical crossing, ranked by mesh energy ratio"),
+    "mean_natural_frequency": ResultName("Hz", "natural frequency of the mean system (no "
+                                         "speed)"),
+    "shaft_strain_energy": ResultName("1", "strain-energy fraction in the shaft"),
+    "bearing_strain_energy": ResultName("1", "strain-energy fraction in the bearing"),
+    "kinetic_energy": ResultName("1", "kinetic-energy fraction of the shaft"),
+    "motion_energy": ResultName("1", "kinetic-energy fraction by motion type about each "
+                                "shaft's axis"),
+    "modal_bearing_load": ResultName("SI (N or N*m per unit modal amplitude)", "bearing load "
+                                     "of the mode shape (shaft on housing)"),
+    "mode_label": ResultName("1", "mode type and dominant shaft"),
+    "whirl_index": ResultName("1", "whirl index (+1 forward, -1 backward)"),
+    "whirl": ResultName("1", "whirl direction"),
+    "campbell_mesh_energy_ratio": ResultName("1", "mesh energy ratio of the complex mode"),
+    "tracking_mac": ResultName("1", "MAC with the same mode at the previous speed"),
+    "tracked_mean_mode": ResultName("1", "mean-system mode with the largest share"),
+    "mesh_frequency_per_rpm": ResultName("Hz/rpm", "mesh frequency per input rpm"),
+    "mesh_ratio_sum": ResultName("1", "sum over the kept modes of the mesh energy ratio (1 for "
+                                 "all modes of a train free in torsion)"),
+    "mesh_coverage": ResultName("1", "share of the mesh's static compliance captured by the "
+                                "kept modes, sum_kept rho / (k D K+ D^T)"),
+    "critical_speed": ResultName("rpm", "input speed of the crossing h fe_m = f_j"),
+    "critical_frequency": ResultName("Hz", "frequency of the crossing"),
+    "critical_track": ResultName("1", "Campbell track of the crossing"),
+    "critical_mode": ResultName("1", "mean-system mode of the crossing (largest share of the "
+                                "tracked complex mode)"),
+    "critical_mesh": ResultName("1", "mesh of the crossing"),
+    "critical_harmonic": ResultName("1", "mesh harmonic h of the crossing"),
+    "critical_mesh_energy_ratio": ResultName("1", "mesh energy ratio rho_j,m"),
+    "critical_damping_ratio": ResultName("1", "damping ratio of the mode"),
+    "critical_whirl": ResultName("1", "whirl of the mode at the crossing"),
+    "critical_label": ResultName("1", "mode label"),
+    # --- response stage (pipeline.response) -------------------------------------------
+    "mesh_frequency": ResultName("Hz", "mesh frequency fe"),
+    "bearing_position": ResultName("m", "housing-frame position of the bearing node"),
+    "stable": ResultName("1", "1: stable periodic steady state; 0: none (parametrically "
+                         "unstable, or a time integration that did not become periodic; "
+                         "amplitudes not valid)"),
+    "stability_reason": ResultName("1", "why a speed was flagged"),
+    # --- spectra stage (pipeline.signal.line_spectra) and its export -------------------
+    "order_label": ResultName("1", "order label of the line (fe1 = first mesh, ...)"),
+    "cycle_fraction": ResultName("1", "fraction of the reconstruction window (time/period)"),
+    "rank": ResultName("1", "rank of the line by magnitude"),
+    "sideband_shaft": ResultName("1", "shafts whose rotation orders label sidebands "
+                                 "(f_<shaft> in the labels)"),
+    "line_multiplicity": ResultName("1", "number of lattice lines summed into the line"),
+    "order_aliases": ResultName("1", "order labels of every lattice line summed into the "
+                                "line"),
+    "base_frequency": ResultName("Hz", "base frequency f0 (gcd of the line frequencies); NaN "
+                                 "when not commensurate within tolerance"),
+    "period": ResultName("s", "reconstruction window: one common period 1/f0, or the long "
+                         "window when period_is_exact = 0"),
+    "period_is_exact": ResultName("1", "1 = window is one exact common period of all lines"),
+    "time": ResultName("s", "time of the reconstructed histories (t = 0 at pinion angle 0)"),
+    **{key: entry for name, signal in SIGNALS.items()
+       for key, entry in _signal_entries(name, *signal).items()},
 }
 
 #: what every bearing load of the pipeline is (written in the response files, the export and

@@ -339,14 +339,13 @@ def response_dataset(resp, speeds, model, names, contact) -> xr.Dataset:
     shaft_orders = np.zeros((n_line, len(shafts)))
     for c, name in enumerate(resp.shafts):
         shaft_orders[:, shafts.index(name)] = resp.shaft_orders[:, c]
-    one = {"units": "1"}
     data = {
         "frequency": (("speed", "line"), resp.frequencies, registry.attrs("frequency")),
         "mesh_order": (("line", "mesh"), resp.mesh_orders.astype(float),
                        registry.attrs("mesh_order")),
         "shaft_order": (("line", "shaft"), shaft_orders, registry.attrs("shaft_order")),
         "mesh_frequency": (("speed", "mesh"), resp.mesh_frequencies,
-                           {"units": "Hz", "long_name": "mesh frequency fe"}),
+                           registry.attrs("mesh_frequency")),
         "bearing_load": (("speed", "bearing", "component", "line"), loads,
                          registry.attrs("bearing_load")),
         "bearing_load_elastic": (("speed", "bearing", "component", "line"), elastic,
@@ -355,14 +354,11 @@ def response_dataset(resp, speeds, model, names, contact) -> xr.Dataset:
                                        registry.attrs("dynamic_transmission_error")),
         "mesh_force": (("speed", "mesh", "line"), resp.mesh_force, registry.attrs("mesh_force")),
         "bearing_position": (("bearing", "xyz"), positions,
-                             {"units": "m", "long_name": "housing-frame position of the "
-                              "bearing node"}),
+                             registry.attrs("bearing_position")),
         "stable": ("speed", np.asarray(resp.stable, dtype=np.int8),
-                   {**one, "long_name": "1: stable periodic steady state; 0: none (parametrically "
-                    "unstable, or a time integration that did not become periodic; amplitudes "
-                    "not valid)"}),
+                   registry.attrs("stable")),
         "stability_reason": ("speed", np.array(resp.stability_reason, dtype=str),
-                             {**one, "long_name": "why a speed was flagged"}),
+                             registry.attrs("stability_reason")),
         "minimum_mesh_force": (("speed", "mesh"), _valid(contact.minimum, resp.stable),
                                registry.attrs("minimum_mesh_force")),
         "contact_margin": (("speed", "mesh"), _valid(contact.margin, resp.stable),
@@ -380,7 +376,7 @@ def response_dataset(resp, speeds, model, names, contact) -> xr.Dataset:
         "shaft": ("shaft", shafts, registry.attrs("shaft")),
         "bearing": ("bearing", [b.name for b in model.bearings], registry.attrs("bearing")),
         "component": ("component", list(registry.COMPONENTS), registry.attrs("component")),
-        "xyz": ("xyz", ["X", "Y", "Z"], {**one, "long_name": "housing-frame axis"}),
+        "xyz": ("xyz", ["X", "Y", "Z"], registry.attrs("xyz")),
     }
     diagnostics = {k: v for k, v in resp.diagnostics.items()
                    if isinstance(v, int | float | str | bool | np.integer | np.floating)}

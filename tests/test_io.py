@@ -12,7 +12,13 @@ import xarray as xr
 
 from pipeline import __version__
 from pipeline import config as cfg
-from pipeline.io import MissingUnitsError, provenance, read_dataset, write_dataset
+from pipeline.io import (
+    MissingUnitsError,
+    RegistryError,
+    provenance,
+    read_dataset,
+    write_dataset,
+)
 from pipeline.registry import RESULTS, attrs
 
 
@@ -71,8 +77,28 @@ def test_coordinate_without_long_name_is_refused(tmp_path):
 
 def test_registered_name_with_wrong_units_is_refused(tmp_path):
     ds = _dataset(ste=("order", np.zeros(3), {"units": "mm", "long_name": "STE"}))
-    with pytest.raises(MissingUnitsError, match="registry says 'm'"):
+    with pytest.raises(RegistryError, match="registry says 'm'"):
         write_dataset(ds, tmp_path / "x.nc", stage="t", config_slice={})
+
+
+def test_unregistered_variable_is_refused_and_nothing_written(tmp_path):
+    """Kind: invariant (issue #12 item 4): every result name goes through the registry; a
+    variable with units and long name but an unregistered name is refused by name, before
+    any file exists."""
+    assert "not_a_result" not in RESULTS
+    ds = _dataset(not_a_result=("order", np.zeros(3), {"units": "m", "long_name": "made up"}))
+    with pytest.raises(RegistryError, match="'not_a_result' is not in the registry"):
+        write_dataset(ds, tmp_path / "x.nc", stage="t", config_slice={})
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_unregistered_coordinate_is_refused(tmp_path):
+    """Kind: invariant: coordinates go through the registry like data variables."""
+    ds = _dataset().assign_coords(not_an_axis=("not_an_axis", [0, 1],
+                                               {"units": "1", "long_name": "made up"}))
+    with pytest.raises(RegistryError, match="'not_an_axis' is not in the registry"):
+        write_dataset(ds, tmp_path / "x.nc", stage="t", config_slice={})
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_failed_write_leaves_no_partial_file(tmp_path):

@@ -26,6 +26,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import xarray as xr
 
+from pipeline import registry
 from pipeline.signal.lines import (
     choose_window,
     dominant_lines,
@@ -53,12 +54,7 @@ __all__ = [
 ]
 
 #: complex line variables of the response stage: (units, level reference or None, what)
-SIGNALS: dict[str, tuple[str, str | None, str]] = {
-    "bearing_load": ("N or N*m", "1 N (Fx Fy Fz) / 1 N*m (Mx My Mz)",
-                     "load of the shaft on the housing at the bearing"),
-    "mesh_force": ("N", "1 N", "dynamic mesh force"),
-    "dynamic_transmission_error": ("m", None, "dynamic transmission error"),
-}
+SIGNALS = registry.SIGNALS
 
 #: per-speed checks of the response stage carried unchanged into the spectra file (the
 #: report reads them there): contact-loss margin and flags, parametric stability margin
@@ -72,8 +68,9 @@ def _masked(values: np.ndarray, stable: np.ndarray, fill=np.nan) -> np.ndarray:
     return out
 
 
-def _a(units: str, long_name: str, **extra) -> dict[str, str]:
-    return {"units": units, "long_name": long_name, **extra}
+def _a(name: str, **extra) -> dict[str, str]:
+    """Registered attributes of ``name`` (:mod:`pipeline.registry`) and ``extra``."""
+    return {**registry.attrs(name), **extra}
 
 
 def compute_spectra(
@@ -156,68 +153,60 @@ def compute_spectra(
     time = period[:, None] * frac[None, :]
 
     coords = {
-        "speed": ("speed", response["speed"].values, dict(response["speed"].attrs) or
-                  _a("rpm", "input shaft speed")),
-        "line": ("line", np.arange(n_line), _a("1", "merged spectral line index")),
+        "speed": ("speed", response["speed"].values, _a("speed")),
+        "line": ("line", np.arange(n_line), _a("line")),
         "order_label": ("line", np.array(labels, dtype=object),
-                        _a("1", "order label of the line (fe1 = first mesh, ...)")),
-        "mesh": ("mesh", np.array(meshes, dtype=object), _a("1", "gear mesh name")),
+                        _a("order_label")),
+        "mesh": ("mesh", np.array(meshes, dtype=object), _a("mesh")),
         "cycle_fraction": ("cycle_fraction", frac,
-                           _a("1", "fraction of the reconstruction window (time/period)")),
-        "rank": ("rank", np.arange(n_dominant), _a("1", "rank of the line by magnitude")),
+                           _a("cycle_fraction")),
+        "rank": ("rank", np.arange(n_dominant), _a("rank")),
     }
     if shafts:      # sidebands: shaft orders of the representative lattice point
         coords["sideband_shaft"] = ("sideband_shaft", np.array(shafts, dtype=object),
-                                    _a("1", "shafts whose rotation orders label sidebands "
-                                       "(f_<shaft> in the labels)"))
+                                    _a("sideband_shaft"))
     for name in ("bearing", "component"):
         if name in response.coords:
             coords[name] = (name, np.array([str(v) for v in response[name].values],
                                            dtype=object),
-                            _a("1", "bearing name" if name == "bearing" else
-                               "load component in the housing frame (Fx Fy Fz Mx My Mz)"))
+                            _a(name))
     data: dict[str, tuple] = {
-        "frequency": (("speed", "line"), mf, _a("Hz", "frequency of the spectral line")),
+        "frequency": (("speed", "line"), mf, _a("frequency")),
         "mesh_order": (("line", "mesh"), rep,
-                       _a("1", "mesh order of the spectral line for each mesh "
-                          "(representative lattice point)")),
-        "mesh_frequency": (("speed", "mesh"), fe, _a("Hz", "mesh frequency")),
+                       _a("mesh_order")),
+        "mesh_frequency": (("speed", "mesh"), fe, _a("mesh_frequency")),
         **({"shaft_order": (("line", "sideband_shaft"), rep_all[:, nm:],
-                            _a("1", "shaft rotation order of the spectral line for each "
-                               "sideband shaft (representative lattice point)"))}
+                            _a("shaft_order"))}
            if shafts else {}),
         "line_multiplicity": (("line",), np.array([m.size for m in groups]),
-                              _a("1", "number of lattice lines summed into the line")),
+                              _a("line_multiplicity")),
         "order_aliases": (("line",), np.array(aliases, dtype=object),
-                          _a("1", "order labels of every lattice line summed into the line")),
+                          _a("order_aliases")),
         "stable": (("speed",), stable.astype(np.int8),
-                   _a("1", "1 = stable steady state; 0 = parametrically unstable, "
-                      "no valid spectrum (derived values NaN)")),
+                   _a("stable")),
         "base_frequency": (("speed",), f0,
-                           _a("Hz", "base frequency f0 (gcd of the line frequencies); NaN "
-                              "when not commensurate within tolerance")),
+                           _a("base_frequency")),
         "period": (("speed",), period,
-                   _a("s", "reconstruction window: one common period 1/f0, or the long "
-                      "window when period_is_exact = 0")),
+                   _a("period")),
         "period_is_exact": (("speed",), exact,
-                            _a("1", "1 = window is one exact common period of all lines")),
+                            _a("period_is_exact")),
         "time": (("speed", "cycle_fraction"), time,
-                 _a("s", "time of the reconstructed histories (t = 0 at pinion angle 0)")),
+                 _a("time")),
     }
     if "bearing_position" in response:
         bp = response["bearing_position"]
         xyz_dim = [d for d in bp.dims if d != "bearing"][0]
         data["bearing_position"] = (("bearing", "xyz"), bp.transpose("bearing", xyz_dim).values,
-                                    _a("m", "bearing centre in the housing frame"))
+                                    _a("bearing_position"))
         coords["xyz"] = ("xyz", np.array(["x", "y", "z"], dtype=object),
-                         _a("1", "housing frame axis"))
+                         _a("xyz"))
 
     for name in CARRIED:                       # per-speed checks of the response, as written
         if name in response:
             var = response[name]
             data[name] = (var.dims, var.values, dict(var.attrs))
 
-    for name, (units, ref, what) in SIGNALS.items():
+    for name, (_, ref, _) in SIGNALS.items():
         if name not in response:
             continue
         var = response[name]
@@ -233,41 +222,30 @@ def compute_spectra(
         d_line = tuple(dims) + ("line",)
         extra = ({"component_units": "Fx Fy Fz: N; Mx My Mz: N*m"}
                  if name == "bearing_load" else {})
-        data[name] = (d_line, Xm, _a(units, f"{what} (merged line amplitude, one-sided complex "
-                                     "peak)", **extra))
-        data[f"{name}_magnitude"] = (d_line, mag, _a(units, f"{what}: line magnitude |X| "
-                                                     "(peak)", **extra))
-        data[f"{name}_phase"] = (d_line, phase_deg(Xm),
-                                 _a("degree", f"{what}: line phase arg X at t = 0"))
+        data[name] = (d_line, Xm, _a(name, **extra))
+        data[f"{name}_magnitude"] = (d_line, mag, _a(f"{name}_magnitude", **extra))
+        data[f"{name}_phase"] = (d_line, phase_deg(Xm), _a(f"{name}_phase"))
         if ref is not None:
             data[f"{name}_level"] = (d_line, level_db(Xm, fb),
-                                     _a("dB", f"{what}: line level 20 log10(X_rms/X_ref), "
-                                        f"re {ref} RMS", reference=ref, amplitude="rms"))
+                                     _a(f"{name}_level", reference=ref, amplitude="rms"))
         hist = np.full(Xm.shape[:-1] + (n_samp,), np.nan)
         for s in range(n_speed):
             if stable[s] and valid[s]:
                 hist[s] = synthesize(Xm[s], mf[s], time[s])
         d_t = tuple(dims) + ("cycle_fraction",)
-        data[f"{name}_time"] = (d_t, hist, _a(units, f"{what}: reconstructed time history "
-                                              "over the window"))
+        data[f"{name}_time"] = (d_t, hist, _a(f"{name}_time"))
         rms = np.sqrt(np.sum(line_rms(Xm, fb) ** 2, axis=-1))
-        data[f"{name}_rms"] = (tuple(dims), rms,
-                               _a(units, f"{what}: RMS over the common period (from the lines, "
-                                  "mean included)"))
+        data[f"{name}_rms"] = (tuple(dims), rms, _a(f"{name}_rms"))
         data[f"{name}_peak_to_peak"] = (tuple(dims), hist.max(axis=-1) - hist.min(axis=-1),
-                                        _a(units, f"{what}: peak-to-peak of the reconstructed "
-                                           "history over the window"))
+                                        _a(f"{name}_peak_to_peak"))
         idx, dmag = dominant_lines(mag, n_dominant, None if include_mean_in_dominant
                                    else is_mean)
         d_r = tuple(dims) + ("rank",)
         dfreq = np.where(idx >= 0, np.take_along_axis(
             np.broadcast_to(fb, mag.shape), np.maximum(idx, 0), axis=-1), np.nan)
-        data[f"{name}_dominant_line"] = (d_r, idx, _a("1", f"{what}: merged line index of the "
-                                                      "dominant lines (−1 = none/unstable)"))
-        data[f"{name}_dominant_magnitude"] = (d_r, dmag, _a(units, f"{what}: magnitude of the "
-                                                            "dominant lines"))
-        data[f"{name}_dominant_frequency"] = (d_r, dfreq, _a("Hz", f"{what}: frequency of the "
-                                                             "dominant lines"))
+        data[f"{name}_dominant_line"] = (d_r, idx, _a(f"{name}_dominant_line"))
+        data[f"{name}_dominant_magnitude"] = (d_r, dmag, _a(f"{name}_dominant_magnitude"))
+        data[f"{name}_dominant_frequency"] = (d_r, dfreq, _a(f"{name}_dominant_frequency"))
 
     out = xr.Dataset({k: (v[0], v[1], v[2]) for k, v in data.items()},
                      coords={k: (v[0], v[1], v[2]) for k, v in coords.items()})
