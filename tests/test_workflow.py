@@ -41,8 +41,9 @@ def planned(folder: Path, study: str = "study.yaml") -> set[str]:
 
 
 def test_every_result_file_has_units_and_provenance(small_run):
-    """Every NetCDF file of the run: units and long names everywhere, registry units,
-    provenance attributes whose hash matches the stored config slice."""
+    """Every NetCDF file of the run: every variable and coordinate name registered, with the
+    registry's units and long name; provenance attributes whose hash matches the stored config
+    slice."""
     files = sorted((small_run / "results").rglob("*.nc"))
     assert files
     for path in files:
@@ -50,8 +51,10 @@ def test_every_result_file_has_units_and_provenance(small_run):
         for name, var in list(ds.data_vars.items()) + list(ds.coords.items()):
             assert var.attrs.get("units"), f"{path}: {name} has no units"
             assert var.attrs.get("long_name"), f"{path}: {name} has no long_name"
-            if name in registry.RESULTS:
-                assert var.attrs["units"] == registry.RESULTS[name].units, (path, name)
+            assert name in registry.RESULTS, f"{path}: {name} is not a registered result name"
+            entry = registry.RESULTS[name]
+            assert var.attrs["units"] == entry.units, (path, name)
+            assert var.attrs["long_name"] == entry.long_name, (path, name)
         for key in ("pipeline_version", "config_slice", "config_hash", "code_fingerprint",
                     "stage"):
             assert ds.attrs.get(key), f"{path}: no {key}"
