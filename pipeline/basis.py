@@ -44,7 +44,7 @@ from pipeline.cli import run_stage, stage_parser
 from pipeline.fem import assembly, record, static
 from pipeline.io import read_dataset
 from pipeline.modal.eigen import ModalBasis, band_top, mean_modes
-from pipeline.model import BuiltModel, StoredModelError, stored_drive_train, triplets
+from pipeline.model import BuiltModel, stored_drive_train, triplets
 
 LOG = logging.getLogger("pipeline.basis")
 
@@ -119,21 +119,10 @@ def damped_drive_train(model_ds: xr.Dataset, basis_ds: xr.Dataset) -> BuiltModel
     """The model file's drive train with the basis file's damping: the damped record of the
     basis file, checked against the model file's M and K and the basis file's C
     (:class:`pipeline.model.StoredModelError` when they do not belong together)."""
-    built = stored_drive_train(model_ds)
-    damped = record.loads(basis_ds.attrs["drive_train"])
-    for name, matrix, source, label in (
-            ("mass", assembly.mass_matrix(damped), model_ds, "model"),
-            ("stiffness", assembly.stiffness_matrix(damped), model_ds, "model"),
-            ("damping", assembly.damping_matrix(damped), basis_ds, "basis")):
-        stored = physical.stored_matrix(source, name)
-        gap = abs(matrix - stored)
-        scale = abs(stored).max() if stored.nnz else 0.0
-        if gap.nnz and gap.max() > 1e-12 * max(scale, 1e-300):
-            raise StoredModelError(f"the basis file's drive train does not reproduce the "
-                                   f"{name} matrix of the {label} file (largest difference "
-                                   f"{gap.max():.3e}): rerun the basis stage")
-    return BuiltModel(damped, built.mesh_geometry, built.drive_sense, built.input_node,
-                      built.output_node, built.load_sense)
+    return stored_drive_train(model_ds, record.loads(basis_ds.attrs["drive_train"]),
+                              (("mass", model_ds, "model", "basis"),
+                               ("stiffness", model_ds, "model", "basis"),
+                               ("damping", basis_ds, "basis", "basis")))
 
 
 def stored_modes(basis_ds: xr.Dataset, frequency_limit: float | None = None,

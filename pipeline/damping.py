@@ -91,7 +91,7 @@ def check_internal(model: DriveTrain, damping_matrix) -> float:
 
 def damping_variables(model: DriveTrain, beta, alpha, fit: DampingFit | None,
                       leak: float) -> tuple[dict, dict, dict]:
-    """(data variables, coordinates, attributes) of the damping for the model file."""
+    """(data variables, coordinates, attributes) of the damping for the basis file."""
     groups = damping_groups(model)
     data = {
         "damping_group_kind": ("damping_group", [g.kind for g in groups],

@@ -5,10 +5,11 @@ shafts, gears, disks, bearings, couplings, inertias and meshes become a
 :class:`pipeline.fem.model.DriveTrain` in the housing frame (SI), with the mean mesh
 stiffnesses k̄ of the ``stiffness`` stage at this torque. The stage then
 
-- assembles the sparse M, K̄ (mean mesh stiffness k̄ DᵀD included), the physical damping C
-  (bearing and mesh damping c_m = 2ζ_m √(k̄ m_eq), ``damping.rayleigh_stiffness`` and the
-  internal group damping fitted to ``damping.modal_ratio``: :mod:`pipeline.damping`; nothing
-  acts on an inertial ground) and the gyroscopic matrices G_s per unit speed of each shaft
+- assembles the sparse M, K̄ (mean mesh stiffness k̄ DᵀD included), the damping C of the
+  bearings and meshes (c_m = 2ζ_m √(k̄ m_eq); the group damping of
+  ``damping.rayleigh_stiffness`` and ``damping.modal_ratio`` is added by the basis stage,
+  :mod:`pipeline.basis`; nothing acts on an inertial ground) and the gyroscopic matrices
+  G_s per unit speed of each shaft
   (docs/equations.md §3, §4);
 - finds the rigid kinematic mode (all shafts turning together through the meshes) as the
   null space of K̄ and reports any other zero-energy motion as a singular support;
@@ -622,33 +623,40 @@ def compute_model(case_config: dict, stiffness: dict[str, xr.Dataset], input_tor
     return model_dataset(built, matrices, solution, stiffness, input_torque, face)
 
 
-def stored_drive_train(model_ds: xr.Dataset, source: str = "the model file") -> BuiltModel:
+def stored_drive_train(model_ds: xr.Dataset, model: assembly.DriveTrain | None = None,
+                       checks: tuple = ()) -> BuiltModel:
     """The drive train of a model-stage result, from the file alone: the exact record of the
-    assembled model (attribute ``drive_train``, :mod:`pipeline.fem.record`, group damping
-    included), the mesh geometries, senses and input/output nodes; checked against the file's
-    M, K and C (:class:`StoredModelError` naming ``source`` and the matrix when they differ:
-    a file edited or written by another version)."""
+    assembled model (attribute ``drive_train``, :mod:`pipeline.fem.record`: bearing and mesh
+    damping; the group damping is the basis file's, :func:`pipeline.basis.damped_drive_train`),
+    the mesh geometries, senses and input/output nodes; checked against the file's M, K and C.
+
+    ``model`` replaces the record (the basis file's damped train) and ``checks`` the matrices
+    it is checked against, (matrix name, dataset, file label, stage to rerun) each; default:
+    M, K and C of this file. :class:`StoredModelError` names the file and the matrix when they
+    differ (a file edited or written by another version)."""
     for key in ("drive_train", "mesh_geometry", "drive_sense"):
         if key not in model_ds.attrs:
-            raise StoredModelError(f"{source}: attribute {key!r} is missing (a model file of an "
-                                   "older pipeline version): rerun the model stage")
-    model = record.loads(model_ds.attrs["drive_train"])
+            raise StoredModelError(f"the model file: attribute {key!r} is missing (written by "
+                                   "an older pipeline version): rerun the model stage")
+    if model is None:
+        model = record.loads(model_ds.attrs["drive_train"])
     built = BuiltModel(model, record.loads(model_ds.attrs["mesh_geometry"]),
                        json.loads(model_ds.attrs["drive_sense"]), int(model_ds["input_node"]),
                        int(model_ds["output_node"]), int(model_ds.attrs.get("load_sense", 1)))
     if [m.name for m in model.meshes] != model_ds["mesh"].values.tolist():
-        raise StoredModelError(f"{source}: the meshes of the stored model differ from the "
-                               "file's mesh coordinate")
-    for name, assemble_one in (("mass", assembly.mass_matrix),
-                               ("stiffness", assembly.stiffness_matrix),
-                               ("damping", assembly.damping_matrix)):
-        stored = physical.stored_matrix(model_ds, name)
-        gap = abs(assemble_one(model) - stored)
+        raise StoredModelError("the model file: the meshes of the stored model differ from "
+                               "its mesh coordinate")
+    assemble_one = {"mass": assembly.mass_matrix, "stiffness": assembly.stiffness_matrix,
+                    "damping": assembly.damping_matrix}
+    for name, ds, label, stage in checks or tuple((n, model_ds, "model", "model")
+                                                  for n in assemble_one):
+        stored = physical.stored_matrix(ds, name)
+        gap = abs(assemble_one[name](model) - stored)
         scale = abs(stored).max() if stored.nnz else 0.0
         if gap.nnz and gap.max() > 1e-12 * max(scale, 1e-300):
-            raise StoredModelError(f"{source}: the stored model does not reproduce the file's "
-                                   f"{name} matrix (largest difference {gap.max():.3e} of "
-                                   f"{scale:.3e}): rerun the model stage")
+            raise StoredModelError(f"the stored drive train does not reproduce the {label} "
+                                   f"file's {name} matrix (largest difference {gap.max():.3e} "
+                                   f"of {scale:.3e}): rerun the {stage} stage")
     return built
 
 

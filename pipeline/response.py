@@ -19,9 +19,10 @@ is solved for its periodic steady state at every speed of the block by the solve
   reduced solve where it diverges.
 
 The drive train is read from the model and basis stages' files alone
-(:func:`pipeline.basis.damped_drive_train`, group damping included, checked against the stored
-matrices) and its modes are the basis stage's (:func:`pipeline.basis.stored_modes`, the same
-modes as the modes stage's) up to ``modal.max_frequency`` (default: 2 × ``solver.harmonics``
+(:func:`pipeline.basis.damped_drive_train`, with the basis file's group damping, checked
+against the stored matrices) and its modes are the basis stage's
+(:func:`pipeline.basis.stored_modes`, the same modes as the modes stage's) up to
+``modal.max_frequency`` (default: 2 × ``solver.harmonics``
 × the highest mesh frequency of the block, the rule of docs/solvers.md §3, with the static
 residual correction); the
 fluctuations k_m and the loaded STE δ_s,m are

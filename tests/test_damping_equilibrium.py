@@ -233,6 +233,12 @@ def test_basis_file_carries_the_fitted_group_damping(study):
     with pytest.raises(RuntimeError, match="damping matrix.*rerun the basis stage"):
         damped_drive_train(study[2], broken)
     assert sp.issparse(assembly.assemble(damped_drive_train(study[2], basis_ds).model).damping)
+    altered = study[2].copy()
+    altered["stiffness_value"] = altered["stiffness_value"] * 1.001
+    with pytest.raises(RuntimeError, match="model file's stiffness matrix.*rerun the model"):
+        stored_drive_train(altered)
+    with pytest.raises(RuntimeError, match="model file's stiffness matrix.*rerun the basis"):
+        damped_drive_train(altered, basis_ds)
 
 
 def test_rayleigh_mass_is_refused(study):

@@ -220,9 +220,9 @@ def band_top(harmonics: int, mesh_frequency_per_rpm, top_speed_rpm: float,
     The default is twice the highest mesh-harmonic line H fe of the speed range, fe_m/N from
     :func:`pipeline.fem.static.mesh_frequency_per_rpm`: a modal basis reaching it truncates
     the response at H harmonics with the modes above it entering only through the static
-    residual. The modes stage keeps the modes up to it (sweep top speed), the model stage fits
-    ``damping.modal_ratio`` over it (sweep top quantised, :func:`pipeline.config.damping_band`)
-    and the response stage keeps the modes up to it (its block's top speed).
+    residual. The basis stage solves the modes and fits ``damping.modal_ratio`` up to it (sweep
+    top quantised, :func:`pipeline.config.damping_band`), the modes stage keeps the modes up to
+    it (sweep top speed) and the response stage those up to it (its block's top speed).
 
     Parameters
     ----------
