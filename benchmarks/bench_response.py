@@ -114,22 +114,25 @@ def main() -> None:
 
 
 def response_stage(n_speed: int = 64) -> tuple[float, int]:
-    """Seconds (best of 3) of :func:`pipeline.response.compute_response` on the default study."""
-    from pipeline import config as cfg
-    from pipeline.basis import compute_basis
-    from pipeline.model import compute_model
-    from pipeline.response import compute_response
-    from pipeline.ste import compute_ste
-    from pipeline.stiffness import compute_stiffness
+    """Seconds (best of 3) of :func:`pipeline.stages.response.compute_response` on the default
+    study."""
+    from pipeline.config.load import DEFAULT_CONFIG_PATH, load_yaml
+    from pipeline.stages.basis import compute_basis
+    from pipeline.stages.model import compute_model
+    from pipeline.stages.response import compute_response
+    from pipeline.stages.ste import compute_ste
+    from pipeline.stages.stiffness import compute_stiffness
+    from pipeline.study.cases import prepare_study
+    from pipeline.study.slices import basis_slice, response_slice, ste_slice
 
-    study = cfg.prepare_study(cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH),
-                              cfg.DEFAULT_CONFIG_PATH.parent)
+    study = prepare_study(load_yaml(DEFAULT_CONFIG_PATH),
+                              DEFAULT_CONFIG_PATH.parent)
     case = study.case("realistic")
-    lines = {m: compute_stiffness(compute_ste(cfg.ste_slice(case, m, "955")))
+    lines = {m: compute_stiffness(compute_ste(ste_slice(case, m, "955")))
              for m in case.meshes}
     model_ds = compute_model(case.config, lines, 955.0, case.name)
-    basis_ds = compute_basis(cfg.basis_slice(case, "955"), model_ds)
-    piece = cfg.response_slice(case, "955", case.speed_blocks[-1].name)
+    basis_ds = compute_basis(basis_slice(case, "955"), model_ds)
+    piece = response_slice(case, "955", case.speed_blocks[-1].name)
     piece["block"] = {**piece["block"], "num": n_speed}
     best = np.inf
     for _ in range(3):

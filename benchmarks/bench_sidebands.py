@@ -5,7 +5,7 @@
 
 For each case (955 N*m, the nominal speed block thinned to ``--speeds`` speeds) and each
 ``solver.shaft_harmonics`` J: lattice points, reported lines, shaft-order dimensions, seconds
-per speed of :func:`pipeline.response.compute_response` (best of 2) and, with ``--save``, the
+per speed of :func:`pipeline.stages.response.compute_response` (best of 2) and, with ``--save``, the
 response files (to compare two code versions line by line). Print-only: no assertion.
 """
 
@@ -21,12 +21,14 @@ import numpy as np
 
 
 def main(argv=None) -> int:
-    from pipeline import config as cfg
-    from pipeline.basis import compute_basis
-    from pipeline.model import compute_model
-    from pipeline.response import compute_response
-    from pipeline.ste import compute_ste
-    from pipeline.stiffness import compute_stiffness
+    from pipeline.config.load import DEFAULT_CONFIG_PATH, load_yaml
+    from pipeline.stages.basis import compute_basis
+    from pipeline.stages.model import compute_model
+    from pipeline.stages.response import compute_response
+    from pipeline.stages.ste import compute_ste
+    from pipeline.stages.stiffness import compute_stiffness
+    from pipeline.study.cases import prepare_study
+    from pipeline.study.slices import basis_slice, response_slice, ste_slice
 
     parser = argparse.ArgumentParser()
     parser.add_argument("--cases", nargs="+", default=["designed", "optimal"])
@@ -34,20 +36,20 @@ def main(argv=None) -> int:
     parser.add_argument("--speeds", type=int, default=8)
     parser.add_argument("--save", default=None)
     args = parser.parse_args(argv)
-    study = cfg.prepare_study(cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH),
-                              cfg.DEFAULT_CONFIG_PATH.parent)
+    study = prepare_study(load_yaml(DEFAULT_CONFIG_PATH),
+                              DEFAULT_CONFIG_PATH.parent)
     for name in args.cases:
         case = study.case(name)
         start = time.perf_counter()
-        lines = {m: compute_stiffness(compute_ste(cfg.ste_slice(case, m, "955")))
+        lines = {m: compute_stiffness(compute_ste(ste_slice(case, m, "955")))
                  for m in case.meshes}
         model_ds = compute_model(case.config, lines, 955.0, case.name)
-        basis_ds = compute_basis(cfg.basis_slice(case, "955"), model_ds)
+        basis_ds = compute_basis(basis_slice(case, "955"), model_ds)
         print(f"{name}: ste + stiffness + model {time.perf_counter() - start:.1f} s; orders "
               f"stored {model_ds['order'].size} (max {float(model_ds['order'].max()):.4g}, "
               f"step {float(np.diff(model_ds['order'].values).min()):.4g})")
         for j in args.shaft_harmonics:
-            piece = copy.deepcopy(cfg.response_slice(case, "955", case.speed_blocks[-1].name))
+            piece = copy.deepcopy(response_slice(case, "955", case.speed_blocks[-1].name))
             piece["block"] = {**piece["block"], "num": args.speeds}
             if j is not None:
                 piece["solver"]["shaft_harmonics"] = j

@@ -2,7 +2,8 @@
 
 Run: ``python benchmarks/bench_spectra.py``. Prints the wall time [s] (best of 3) of
 :func:`pipeline.signal.line_spectra.compute_spectra` on a two-mesh lattice response
-(|k_m| ≤ 4, fe2/fe1 = 61/23, 6 bearings, 60 speeds) and of :func:`pipeline.export.export_case`
+(|k_m| ≤ 4, fe2/fe1 = 61/23, 6 bearings, 60 speeds) and of
+:func:`pipeline.stages.export.export_case`
 (CSV, NetCDF and Nastran for every speed) (targets < 2 s and < 10 s).
 """
 
@@ -15,9 +16,9 @@ import time
 import numpy as np
 import xarray as xr
 
-from pipeline.export import export_case
 from pipeline.registry import COMPONENTS
 from pipeline.signal.line_spectra import compute_spectra
+from pipeline.stages.export import export_case
 
 
 def response(n_speed: int = 60, harmonics: int = 4, n_bearing: int = 6) -> xr.Dataset:

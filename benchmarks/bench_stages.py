@@ -20,9 +20,11 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "tests"))
 
-from pipeline import config as cfg  # noqa: E402
-from pipeline.ste import compute_ste  # noqa: E402
-from pipeline.stiffness import compute_stiffness  # noqa: E402
+from pipeline.config.load import DEFAULT_CONFIG_PATH, load_yaml  # noqa: E402
+from pipeline.stages.ste import compute_ste  # noqa: E402
+from pipeline.stages.stiffness import compute_stiffness  # noqa: E402
+from pipeline.study.cases import prepare_study  # noqa: E402
+from pipeline.study.slices import ste_slice  # noqa: E402
 
 
 def best_of(func, repeat: int = 20) -> float:
@@ -37,10 +39,10 @@ def best_of(func, repeat: int = 20) -> float:
 def main() -> int:
     from support import linear_table
 
-    study = cfg.prepare_study(cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH),
-                              cfg.DEFAULT_CONFIG_PATH.parent)
+    study = prepare_study(load_yaml(DEFAULT_CONFIG_PATH),
+                              DEFAULT_CONFIG_PATH.parent)
     case = study.case("realistic")
-    piece = cfg.ste_slice(case, "bevel", "955")
+    piece = ste_slice(case, "bevel", "955")
     seconds = best_of(lambda: compute_stiffness(compute_ste(piece)))
     print(f"synthetic ste + stiffness, one job in process: {seconds * 1e3:.2f} ms")
     with tempfile.TemporaryDirectory() as folder:

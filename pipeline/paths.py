@@ -5,7 +5,7 @@ Infrastructure (it imports nothing of ``pipeline``): the workflow helpers
 take their paths from here, so that a stage never imports the workflow.
 
 Result paths (docs/conventions.md §5), with the wildcards ``{case}``, ``{mesh}``, ``{torque}`` (the
-input torque label, :func:`pipeline.config.format_torque`) and ``{block}`` (a speed block)::
+input torque label, :func:`pipeline.study.cases.format_torque`) and ``{block}`` (a speed block)::
 
     results/{case}/ste/{mesh}/T{torque}.nc
     results/{case}/stiffness/{mesh}/T{torque}.nc

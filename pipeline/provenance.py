@@ -15,34 +15,36 @@ PACKAGE_DIR = Path(__file__).resolve().parent
 #: The files every stage writes its result with (NetCDF, provenance, the shared command line).
 _WRITE = ("cli.py", "io.py", "canonical.py", "registry.py")
 
+#: The drive train of the model file and what reads it back (the model stage and every stage
+#: that builds its system from the model file).
+_TRAIN = ("stages/model.py", "study/train.py", "study/layout.py", "study/damping.py",
+          "config/errors.py", "fem", "modal", "gears/geometry.py", "gears/spec.py",
+          "excitation/face.py", "signal/fourier.py")
+
 #: Modules (files or sub-packages of ``pipeline``) each stage's result depends on;
 #: ``tests/test_provenance.py`` checks that every ``pipeline`` module these files import is
-#: listed. ``config.py`` is listed where a stage calls it at run time (speed blocks, the bevel
-#: shaft angle); the modules the configuration checks import are not followed. The ``ste``
-#: stage depends on its excitation method's modules only: an edit to the analytic tooth
-#: contact model does not rerun synthetic or tabulated meshes.
+#: listed. No stage imports the configuration checks (:mod:`pipeline.study.checks`): they run
+#: when the workflow loads the study, before any job. The ``ste`` stage depends on its
+#: excitation method's modules only: an edit to the analytic tooth contact model does not
+#: rerun synthetic or tabulated meshes.
 STAGE_MODULES: dict[str, tuple[str, ...]] = {
-    "ste:synthetic": ("ste.py", *_WRITE, "gears/geometry.py", "excitation/synthetic.py",
+    "ste:synthetic": ("stages/ste.py", *_WRITE, "gears/geometry.py", "excitation/synthetic.py",
                       "excitation/lines.py", "signal/fourier.py"),
-    "ste:table": ("ste.py", *_WRITE, "gears/geometry.py", "excitation/table.py",
+    "ste:table": ("stages/ste.py", *_WRITE, "gears/geometry.py", "excitation/table.py",
                   "excitation/lines.py", "signal/fourier.py"),
-    "ste:analytic": ("ste.py", *_WRITE, "gears"),
-    "stiffness": ("stiffness.py", "signal/fourier.py", "excitation/lines.py", *_WRITE),
-    "model": ("model.py", "damping.py", "fem", "modal", "gears/geometry.py", "gears/spec.py",
-              "config.py", "excitation/face.py", "signal/fourier.py", *_WRITE),
-    "model_figure": ("plots/drivetrain.py", *_WRITE),
-    "basis": ("basis.py", "model.py", "damping.py", "modal", "fem", "gears/geometry.py",
-              "gears/spec.py", "config.py", "excitation/face.py", "signal/fourier.py", *_WRITE),
-    "response": ("response.py", "basis.py", "model.py", "damping.py", "dynamics", "fem", "modal",
-                 "gears/geometry.py", "gears/spec.py", "config.py", "excitation/face.py",
-                 "signal/fourier.py", *_WRITE),
-    "spectra": ("spectra.py", "export.py", "export_nastran.py", "signal/lines.py",
-                "signal/line_spectra.py", *_WRITE),
-    "report": ("report.py", "plots", "signal/lines.py", "signal/line_spectra.py", "paths.py",
-               "config.py", *_WRITE),
-    "modes": ("modes.py", "basis.py", "model.py", "damping.py", "modal", "fem", "gears/geometry.py",
-              "gears/spec.py", "config.py", "excitation/face.py", "signal/fourier.py", *_WRITE),
-    "ste_figure": ("plots/ste.py", *_WRITE),
+    "ste:analytic": ("stages/ste.py", *_WRITE, "gears", "study/pair.py"),
+    "stiffness": ("stages/stiffness.py", "signal/fourier.py", "excitation/lines.py", *_WRITE),
+    "model": (*_TRAIN, *_WRITE),
+    "model_figure": ("stages/model_figure.py", "plots/drivetrain.py", *_WRITE),
+    "basis": ("stages/basis.py", *_TRAIN, *_WRITE),
+    "modes": ("stages/modes.py", "stages/basis.py", "study/speeds.py", *_TRAIN, *_WRITE),
+    "response": ("stages/response.py", "stages/basis.py", "study/speeds.py", "dynamics",
+                 *_TRAIN, *_WRITE),
+    "spectra": ("stages/spectra.py", "stages/export.py", "exchange/nastran.py",
+                "signal/lines.py", "signal/line_spectra.py", *_WRITE),
+    "report": ("stages/report.py", "plots", "signal/lines.py", "signal/line_spectra.py",
+               "paths.py", "study/speeds.py", *_WRITE),
+    "ste_figure": ("stages/ste_figure.py", "plots/ste.py", *_WRITE),
 }
 
 

@@ -41,7 +41,7 @@ COMPONENTS: tuple[str, ...] = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
 
 def _triplets(prefix: str, units: str, what: str) -> dict[str, ResultName]:
     """Entries of the COO triplets ``prefix_row/col/value`` of a sparse matrix
-    (:func:`pipeline.model.triplets`)."""
+    (:func:`pipeline.stages.model.triplets`)."""
     return {
         f"{prefix}_row": ResultName("1", f"row (global DoF index) of the {what} entries"),
         f"{prefix}_col": ResultName("1", f"column (global DoF index) of the {what} entries"),
@@ -179,7 +179,7 @@ RESULTS: dict[str, ResultName] = {
         "first mesh (> 0: parametrically unstable, no steady state; < 0: they decay)"
     ),
 
-    # --- model stage (pipeline.model) --------------------------------------------------
+    # --- model stage (pipeline.stages.model) --------------------------------------------------
     "dof": ResultName("1", "global DoF index (node * 6 + DoF)"),
     "xyz": ResultName("1", "housing-frame axis"),
     "component_2": ResultName("1", "second index of a 6x6 matrix (u v w theta_x theta_y "
@@ -245,7 +245,7 @@ RESULTS: dict[str, ResultName] = {
                                    "distributed element is not valid there)"),
     "mesh_load_centroid": ResultName("m", "face position of the static mesh load resultant "
                                      "from the mesh point"),
-    # --- damping of the basis stage (pipeline.damping) ---------------------------------
+    # --- damping of the basis stage (pipeline.study.damping) ---------------------------------
     "damping_group": ResultName("1", "element group of the damping"),
     "damping_group_kind": ResultName("1", "kind of element group (shaft elements, mesh, "
                                      "bearing or coupling)"),
@@ -259,7 +259,7 @@ RESULTS: dict[str, ResultName] = {
                                         "modal-ratio fit"),
     "damping_fit_ratio": ResultName("1", "modal damping ratio the fitted group damping adds to "
                                     "the mode"),
-    # --- basis and modes stages (pipeline.basis, pipeline.modes) -----------------------
+    # --- basis and modes stages (pipeline.stages.basis, pipeline.stages.modes) -------------
     "rigid_mode": ResultName("1", "rigid (zero-frequency) motion number"),
     "mode_shape": ResultName("SI (m or rad per sqrt(kg))", "mass-normalised mode shape of the "
                              "mean system"),
@@ -302,7 +302,7 @@ RESULTS: dict[str, ResultName] = {
     "critical_damping_ratio": ResultName("1", "damping ratio of the mode"),
     "critical_whirl": ResultName("1", "whirl of the mode at the crossing"),
     "critical_label": ResultName("1", "mode label"),
-    # --- response stage (pipeline.response) -------------------------------------------
+    # --- response stage (pipeline.stages.response) -------------------------------------------
     "mesh_frequency": ResultName("Hz", "mesh frequency fe"),
     "bearing_position": ResultName("m", "housing-frame position of the bearing node"),
     "stable": ResultName("1", "1: stable periodic steady state; 0: none (parametrically "

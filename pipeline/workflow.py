@@ -13,10 +13,23 @@ import shlex
 import sys
 from pathlib import Path
 
-from pipeline import config as cfg
+from pipeline.canonical import canonical_json, config_hash
+from pipeline.config.errors import ConfigError
+from pipeline.config.load import DEFAULT_CONFIG_PATH, deep_merge, load_yaml
 from pipeline.paths import PATTERNS as PATTERNS  # re-exported for the rules
 from pipeline.paths import log_pattern as log_pattern
 from pipeline.provenance import code_fingerprint
+from pipeline.study.cases import Case, Study, prepare_study
+from pipeline.study.slices import (
+    basis_slice,
+    model_slice,
+    modes_slice,
+    response_slice,
+    spectra_slice,
+    ste_slice,
+    stiffness_slice,
+    table_file,
+)
 
 #: Interpreter that runs the stages: the one running Snakemake (same environment).
 PYTHON = shlex.quote(sys.executable)
@@ -30,7 +43,7 @@ WILDCARDS = {
 }
 
 
-def torque_value(study: cfg.Study, wildcards) -> float:
+def torque_value(study: Study, wildcards) -> float:
     """The input torque [N·m] of a job's ``{torque}`` label."""
     return _case(study, wildcards).torque(wildcards.torque)
 
@@ -49,24 +62,24 @@ def use_default_study(config: dict, configfiles: list) -> None:
     """
     if configfiles:
         return
-    merged = cfg.deep_merge(cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH), config)
+    merged = deep_merge(load_yaml(DEFAULT_CONFIG_PATH), config)
     config.clear()
     config.update(merged)
 
 
-def load_study(config: dict, base_dir: str | Path) -> cfg.Study:
-    """Validate the study; on a :class:`~pipeline.config.ConfigError` print it and stop.
+def load_study(config: dict, base_dir: str | Path) -> Study:
+    """Validate the study; on a :class:`~pipeline.config.errors.ConfigError` print it and stop.
 
     Nothing is computed and no file is written before this returns.
     """
     try:
-        return cfg.prepare_study(config, base_dir)
-    except cfg.ConfigError as exc:
+        return prepare_study(config, base_dir)
+    except ConfigError as exc:
         print(f"\nStudy configuration error: {exc}\n", file=sys.stderr)
         raise SystemExit(1) from None
 
 
-def all_targets(study: cfg.Study) -> list[str]:
+def all_targets(study: Study) -> list[str]:
     """Every final result of the study (what ``rule all`` asks for)."""
     targets = []
     for case in study.cases.values():
@@ -86,7 +99,7 @@ def all_targets(study: cfg.Study) -> list[str]:
     return targets
 
 
-def report_inputs(study: cfg.Study) -> list[str]:
+def report_inputs(study: Study) -> list[str]:
     """Every file the report reads: figures, modes and spectra of every case."""
     files = []
     for case in study.cases.values():
@@ -101,21 +114,21 @@ def report_inputs(study: cfg.Study) -> list[str]:
     return files
 
 
-def report_study(study: cfg.Study) -> str:
+def report_study(study: Study) -> str:
     """JSON summary of the study the report stage reads (cases, their settings and hashes)."""
     keys = ("shafts", "gears", "bearings", "meshes", "operating", "solver", "damping", "modal",
             "report")
     cases = []
     for case in sorted(study.cases.values(), key=lambda c: c.name):  # canonical: by name
         cases.append({"name": case.name, "torques": case.torque_labels,
-                      "hash": cfg.config_hash(case.config),
+                      "hash": config_hash(case.config),
                       "config": {k: case.config[k] for k in keys}})
     first = next(iter(study.cases.values())).config.get("study", {})
-    return cfg.canonical_json({"name": first.get("name", "study"),
+    return canonical_json({"name": first.get("name", "study"),
                                "description": first.get("description", ""), "cases": cases})
 
 
-def _case(study: cfg.Study, wildcards) -> cfg.Case:
+def _case(study: Study, wildcards) -> Case:
     try:
         return study.case(wildcards.case)
     except KeyError:
@@ -123,24 +136,24 @@ def _case(study: cfg.Study, wildcards) -> cfg.Case:
                          f"{sorted(study.cases)}") from None
 
 
-def slice_json(stage: str, study: cfg.Study, wildcards) -> str:
+def slice_json(stage: str, study: Study, wildcards) -> str:
     """Canonical JSON of the config slice the job of ``stage`` reads."""
     case = _case(study, wildcards)
     if stage == "model":
-        return cfg.canonical_json(cfg.model_slice(case, wildcards.torque))
+        return canonical_json(model_slice(case, wildcards.torque))
     if stage == "basis":
-        return cfg.canonical_json(cfg.basis_slice(case, wildcards.torque))
+        return canonical_json(basis_slice(case, wildcards.torque))
     if stage == "modes":
-        return cfg.canonical_json(cfg.modes_slice(case, wildcards.torque))
+        return canonical_json(modes_slice(case, wildcards.torque))
     if stage == "response":
-        return cfg.canonical_json(cfg.response_slice(case, wildcards.torque, wildcards.block))
+        return canonical_json(response_slice(case, wildcards.torque, wildcards.block))
     if stage == "spectra":
-        return cfg.canonical_json(cfg.spectra_slice(case, wildcards.torque, wildcards.block))
-    makers = {"ste": cfg.ste_slice, "stiffness": cfg.stiffness_slice}
-    return cfg.canonical_json(makers[stage](case, wildcards.mesh, wildcards.torque))
+        return canonical_json(spectra_slice(case, wildcards.torque, wildcards.block))
+    makers = {"ste": ste_slice, "stiffness": stiffness_slice}
+    return canonical_json(makers[stage](case, wildcards.mesh, wildcards.torque))
 
 
-def stiffness_inputs(study: cfg.Study, wildcards) -> dict[str, str]:
+def stiffness_inputs(study: Study, wildcards) -> dict[str, str]:
     """The stiffness files of every mesh of a case at a torque (model stage inputs)."""
     case = _case(study, wildcards)
     return {mesh: PATTERNS["stiffness"].format(case=case.name, mesh=mesh,
@@ -152,22 +165,22 @@ def stiffness_arguments(files) -> str:
     return " ".join(shlex.quote(f"{name}={path}") for name, path in files.items())
 
 
-def ste_figure_inputs(study: cfg.Study, wildcards) -> dict[str, list[str]]:
+def ste_figure_inputs(study: Study, wildcards) -> dict[str, list[str]]:
     """The ste and stiffness files of one mesh of a case at every torque (STE figure)."""
     case = _case(study, wildcards)
     return {stage: [PATTERNS[stage].format(case=case.name, mesh=wildcards.mesh, torque=t)
                     for t in case.torque_labels] for stage in ("stiffness", "ste")}
 
 
-def figure_model_input(study: cfg.Study, wildcards) -> str:
+def figure_model_input(study: Study, wildcards) -> str:
     """The model file the drive-train figure of a case is drawn from (its first torque)."""
     case = _case(study, wildcards)
     return PATTERNS["model"].format(case=case.name, torque=case.torque_labels[0])
 
 
-def table_input(study: cfg.Study, wildcards) -> list[str]:
+def table_input(study: Study, wildcards) -> list[str]:
     """The STE table file a ``ste`` job reads (empty unless method ``table``)."""
-    return cfg.table_file(_case(study, wildcards), wildcards.mesh)
+    return table_file(_case(study, wildcards), wildcards.mesh)
 
 
 def table_argument(table_files) -> str:
@@ -177,7 +190,7 @@ def table_argument(table_files) -> str:
     return f"--table {shlex.quote(files[0])}" if files else ""
 
 
-def code(stage: str, study: cfg.Study | None = None, wildcards=None) -> str:
+def code(stage: str, study: Study | None = None, wildcards=None) -> str:
     """Fingerprint of the code a job of ``stage`` runs (see :mod:`pipeline.provenance`).
 
     For the ``ste`` stage it depends on the mesh's excitation method (``study`` and

@@ -1,6 +1,6 @@
 # Stage basis: group damping (damping.modal_ratio, damping.rayleigh_stiffness) and the
 # mean-system modes of one case at one torque, read by the modes and response stages
-# (pipeline/basis.py).
+# (pipeline/stages/basis.py).
 rule basis:
     input:
         model=wf.PATTERNS["model"],
@@ -12,5 +12,5 @@ rule basis:
         slice=lambda w: wf.slice_json("basis", STUDY, w),
         code=wf.code("basis"),
     shell:
-        wf.PYTHON + " -m pipeline.basis --slice {params.slice:q} --code {params.code}"
+        wf.PYTHON + " -m pipeline.stages.basis --slice {params.slice:q} --code {params.code}"
         " --model {input.model:q} --output {output:q} 2> {log:q}"

@@ -1,5 +1,5 @@
 # Stage model: finite-element drive train of one case at one torque, static solution
-# (pipeline/model.py), and the drive-train figure of each case (pipeline/plots/drivetrain.py).
+# (pipeline/stages/model.py), and the drive-train figure of each case (pipeline/stages/model_figure.py).
 rule model:
     input:
         unpack(lambda w: wf.stiffness_inputs(STUDY, w)),
@@ -12,7 +12,7 @@ rule model:
         code=wf.code("model"),
         stiffness=lambda w, input: wf.stiffness_arguments(input),
     shell:
-        wf.PYTHON + " -m pipeline.model --slice {params.slice:q} --code {params.code}"
+        wf.PYTHON + " -m pipeline.stages.model --slice {params.slice:q} --code {params.code}"
         " --stiffness {params.stiffness} --output {output:q} 2> {log:q}"
 
 
@@ -26,5 +26,5 @@ rule model_figure:
     params:
         code=wf.code("model_figure"),
     shell:
-        wf.PYTHON + " -m pipeline.plots.drivetrain --model {input:q} --output {output:q}"
+        wf.PYTHON + " -m pipeline.stages.model_figure --model {input:q} --output {output:q}"
         " 2> {log:q}"

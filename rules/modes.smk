@@ -1,5 +1,5 @@
 # Stage modes: modes of the mean system, mode indicators, Campbell diagram and critical speeds
-# (pipeline/modes.py).
+# (pipeline/stages/modes.py).
 rule modes:
     input:
         model=wf.PATTERNS["model"],
@@ -14,7 +14,7 @@ rule modes:
         slice=lambda w: wf.slice_json("modes", STUDY, w),
         code=wf.code("modes"),
     shell:
-        wf.PYTHON + " -m pipeline.modes --slice {params.slice:q} --code {params.code}"
+        wf.PYTHON + " -m pipeline.stages.modes --slice {params.slice:q} --code {params.code}"
         " --model {input.model:q} --basis {input.basis:q} --output {output.modes:q}"
         " --figure {output.figure:q}"
         " 2> {log:q}"

@@ -1,4 +1,4 @@
-# Stage report: results/report/index.html, self-contained, for every case (pipeline/report.py).
+# Stage report: results/report/index.html, self-contained, for every case (pipeline/stages/report.py).
 rule report:
     input:
         wf.report_inputs(STUDY),
@@ -10,5 +10,5 @@ rule report:
         study=wf.report_study(STUDY),
         code=wf.code("report"),
     shell:
-        wf.PYTHON + " -m pipeline.report --study {params.study:q} --results ."
+        wf.PYTHON + " -m pipeline.stages.report --study {params.study:q} --results ."
         " --code {params.code} --output {output:q} 2> {log:q}"

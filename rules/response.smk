@@ -1,5 +1,5 @@
 # Stage response: steady-state response and bearing loads over one speed block
-# (pipeline/response.py).
+# (pipeline/stages/response.py).
 rule response:
     input:
         model=wf.PATTERNS["model"],
@@ -12,5 +12,5 @@ rule response:
         slice=lambda w: wf.slice_json("response", STUDY, w),
         code=wf.code("response"),
     shell:
-        wf.PYTHON + " -m pipeline.response --slice {params.slice:q} --code {params.code}"
+        wf.PYTHON + " -m pipeline.stages.response --slice {params.slice:q} --code {params.code}"
         " --model {input.model:q} --basis {input.basis:q} --output {output:q} 2> {log:q}"

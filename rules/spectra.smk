@@ -1,7 +1,7 @@
 # Stage spectra: magnitude/phase/level spectra, time histories, dominant lines and order
-# tracks of one response file (pipeline/spectra.py, built on pipeline/signal/), and in the
+# tracks of one response file (pipeline/stages/spectra.py, built on pipeline/signal/), and in the
 # same job the export of the bearing loads for housing FE/BEM models as CSV, NetCDF and
-# Nastran bulk data, one set of files per speed (pipeline/export.py).
+# Nastran bulk data, one set of files per speed (pipeline/stages/export.py).
 rule spectra:
     input:
         response=wf.PATTERNS["response"],
@@ -15,6 +15,6 @@ rule spectra:
         code=wf.code("spectra"),
         torque=lambda w: wf.torque_value(STUDY, w),
     shell:
-        wf.PYTHON + " -m pipeline.spectra --input {input.response:q} --slice {params.slice:q}"
+        wf.PYTHON + " -m pipeline.stages.spectra --input {input.response:q} --slice {params.slice:q}"
         " --code {params.code} --output {output.spectra:q} --export {output.export:q}"
         " --case {wildcards.case} --torque {params.torque} 2> {log:q}"

@@ -1,4 +1,4 @@
-# Stage ste: loaded static transmission error of one mesh at T and T ± ΔT (pipeline/ste.py).
+# Stage ste: loaded static transmission error of one mesh at T and T ± ΔT (pipeline/stages/ste.py).
 rule ste:
     input:
         table=lambda w: wf.table_input(STUDY, w),
@@ -11,5 +11,5 @@ rule ste:
         code=lambda w: wf.code("ste", STUDY, w),
         table=lambda w, input: wf.table_argument(input.table),
     shell:
-        wf.PYTHON + " -m pipeline.ste --slice {params.slice:q} --code {params.code}"
+        wf.PYTHON + " -m pipeline.stages.ste --slice {params.slice:q} --code {params.code}"
         " --output {output:q} {params.table} 2> {log:q}"

@@ -1,5 +1,5 @@
 # Stage stiffness: mesh stiffness k(T, θ1) by central differences, Fourier series in mesh order
-# (pipeline/stiffness.py).
+# (pipeline/stages/stiffness.py).
 rule stiffness:
     input:
         ste=wf.PATTERNS["ste"],
@@ -11,7 +11,7 @@ rule stiffness:
         slice=lambda w: wf.slice_json("stiffness", STUDY, w),
         code=wf.code("stiffness"),
     shell:
-        wf.PYTHON + " -m pipeline.stiffness --ste {input.ste:q} --slice {params.slice:q}"
+        wf.PYTHON + " -m pipeline.stages.stiffness --ste {input.ste:q} --slice {params.slice:q}"
         " --code {params.code} --output {output:q} 2> {log:q}"
 
 
@@ -26,5 +26,5 @@ rule ste_figure:
     params:
         code=wf.code("ste_figure"),
     shell:
-        wf.PYTHON + " -m pipeline.plots.ste --stiffness {input.stiffness:q} --ste {input.ste:q}"
+        wf.PYTHON + " -m pipeline.stages.ste_figure --stiffness {input.stiffness:q} --ste {input.ste:q}"
         " --title 'Mesh {wildcards.mesh}, case {wildcards.case}' --output {output:q} 2> {log:q}"

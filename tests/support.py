@@ -12,9 +12,9 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from pipeline.basis import compute_basis
-from pipeline.config import basis_slice
 from pipeline.provenance import PACKAGE_DIR
+from pipeline.stages.basis import compute_basis
+from pipeline.study.slices import basis_slice
 
 REPO = Path(__file__).resolve().parents[1]
 SNAKEFILE = REPO / "Snakefile"
@@ -124,7 +124,7 @@ def imported_files(path: Path) -> set[str]:
 
 
 def basis_of(case, label: str, model_ds, modes_up_to: float | None = None):
-    """The basis stage's result for a model-stage result (``pipeline.basis.compute_basis`` on
+    """The basis stage's result for a model-stage result (``pipeline.stages.basis.compute_basis`` on
     the case's basis slice; ``modes_up_to`` [Hz] keeps more modes than the band, for tests
     that ask the response for more modes with the study's damping)."""
     return compute_basis(basis_slice(case, label), model_ds, modes_up_to)

@@ -8,21 +8,23 @@ import copy
 import numpy as np
 import pytest
 
-from pipeline import config as cfg
-from pipeline.ste import compute_ste
-from pipeline.stiffness import compute_stiffness
+from pipeline.config.load import DEFAULT_CONFIG_PATH, load_yaml
+from pipeline.stages.ste import compute_ste
+from pipeline.stages.stiffness import compute_stiffness
+from pipeline.study.cases import prepare_study
+from pipeline.study.slices import ste_slice
 
 
 @pytest.fixture(scope="module")
 def study():
-    return cfg.prepare_study(cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH),
-                             cfg.DEFAULT_CONFIG_PATH.parent)
+    return prepare_study(load_yaml(DEFAULT_CONFIG_PATH),
+                             DEFAULT_CONFIG_PATH.parent)
 
 
 @pytest.fixture(scope="module")
 def designed(study):
     case = study.case("designed")
-    return {m: (compute_ste(piece := cfg.ste_slice(case, m, "955")), piece) for m in case.meshes}
+    return {m: (compute_ste(piece := ste_slice(case, m, "955")), piece) for m in case.meshes}
 
 
 def test_designed_stiffness_is_consistent_with_the_synthetic_cases(study, designed):
@@ -57,7 +59,7 @@ def test_pitch_error_gives_shaft_order_harmonics(study):
     """With a pitch error the signal covers one pinion revolution and the stiffness stage
     gives lines at shaft orders (mesh order 1/z₁); without it, only whole mesh orders."""
     case = study.case("designed")
-    piece = copy.deepcopy(cfg.ste_slice(case, "spur", "955"))
+    piece = copy.deepcopy(ste_slice(case, "spur", "955"))
     piece["ste_settings"]["points_per_period"] = 32
     errors = [0.0] * 31
     errors[0] = 5e-6

@@ -15,18 +15,22 @@ import copy
 import numpy as np
 import pytest
 
-from pipeline import config as cfg
+from pipeline.config.errors import ConfigError
+from pipeline.config.load import DEFAULT_CONFIG_PATH
 from pipeline.fem import assembly
-from pipeline.model import MeshLoadError, build_drive_train, compute_model, solve_static
-from pipeline.response import compute_response
-from pipeline.ste import compute_ste
-from pipeline.stiffness import compute_stiffness
+from pipeline.stages.model import MeshLoadError, compute_model, solve_static
+from pipeline.stages.response import compute_response
+from pipeline.stages.ste import compute_ste
+from pipeline.stages.stiffness import compute_stiffness
+from pipeline.study.cases import prepare_study
+from pipeline.study.slices import response_slice, ste_slice
+from pipeline.study.train import build_drive_train
 
 from support import basis_of, default_config
 
 
 def _study(config):
-    return cfg.prepare_study(config, cfg.DEFAULT_CONFIG_PATH.parent)
+    return prepare_study(config, DEFAULT_CONFIG_PATH.parent)
 
 
 def _coast(config):
@@ -38,7 +42,7 @@ def _coast(config):
 
 def _model(config, case_name="optimal", label="955"):
     case = _study(config).case(case_name)
-    stiffness = {m: compute_stiffness(compute_ste(cfg.ste_slice(case, m, label)))
+    stiffness = {m: compute_stiffness(compute_ste(ste_slice(case, m, label)))
                  for m in case.meshes}
     return case, compute_model(case.config, stiffness, case.torque(label), case.name)
 
@@ -61,7 +65,7 @@ def test_coast_mesh_forces_are_compressive_and_equal_to_drive(drive_and_coast):
 def test_coast_response_mean_mesh_force_is_the_static_one(drive_and_coast):
     """The response's 0 Hz mesh-force line equals the model stage's static mean force."""
     _, (case, coast) = drive_and_coast
-    piece = cfg.response_slice(case, "955", case.speed_blocks[0].name)
+    piece = response_slice(case, "955", case.speed_blocks[0].name)
     piece["block"] = {"name": "test", "values": [6000.0]}
     ds = compute_response(piece, coast, basis_of(case, "955", coast))
     zero = int(np.flatnonzero(ds["frequency"].values[0] == 0)[0])
@@ -72,7 +76,7 @@ def test_coast_response_mean_mesh_force_is_the_static_one(drive_and_coast):
 def test_mixed_flanks_are_refused():
     config = default_config()
     config["meshes"]["bevel"]["flank"] = "coast"
-    with pytest.raises(cfg.ConfigError, match=r"meshes\.bevel\.flank"):
+    with pytest.raises(ConfigError, match=r"meshes\.bevel\.flank"):
         _study(config)
 
 

@@ -7,7 +7,9 @@ import copy
 
 import pytest
 
-from pipeline import config as cfg
+from pipeline.config.errors import ConfigError
+from pipeline.config.load import BASE_CASE, DEFAULT_CONFIG_PATH
+from pipeline.study.cases import prepare_study
 
 from support import default_config, linear_table, run_snakemake, write_yaml
 
@@ -153,8 +155,8 @@ def _bad_study(mutate, folder):
 def test_bad_config_is_refused_in_process(tmp_path, mutate, path, reason):
     """The library raises ConfigError with the key path and the reason."""
     study = _bad_study(mutate, tmp_path)
-    with pytest.raises(cfg.ConfigError) as info:
-        cfg.prepare_study(study, tmp_path)
+    with pytest.raises(ConfigError) as info:
+        prepare_study(study, tmp_path)
     assert info.value.path == path, str(info.value)
     assert reason in info.value.reason, str(info.value)
     assert f"'{path}'" in str(info.value)
@@ -175,7 +177,7 @@ def test_bad_config_stops_snakemake_before_any_job(tmp_path, mutate, path, reaso
 
 def test_default_study_is_valid():
     """The default study passes every check and has the paper's two cases."""
-    study = cfg.prepare_study(default_config(), cfg.DEFAULT_CONFIG_PATH.parent)
+    study = prepare_study(default_config(), DEFAULT_CONFIG_PATH.parent)
     assert sorted(study.cases) == ["designed", "optimal", "realistic"]
     for case in study.cases.values():
         assert len(case.config["bearings"]) == 8
@@ -186,8 +188,8 @@ def test_default_study_is_valid():
 def test_study_without_cases_has_a_base_case():
     c = default_config()
     c.pop("cases")
-    study = cfg.prepare_study(c, cfg.DEFAULT_CONFIG_PATH.parent)
-    assert list(study.cases) == [cfg.BASE_CASE]
+    study = prepare_study(c, DEFAULT_CONFIG_PATH.parent)
+    assert list(study.cases) == [BASE_CASE]
 
 
 def test_cases_deep_merge_and_method_switch_replaces_excitation(tmp_path):
@@ -197,7 +199,7 @@ def test_cases_deep_merge_and_method_switch_replaces_excitation(tmp_path):
     c["cases"]["optimal"] = {"meshes": {"bevel": {"excitation": {"method": "table",
                                                                   "file": "t.csv"}}},
                              "damping": {"modal_ratio": 0.03}}
-    study = cfg.prepare_study(c, tmp_path)
+    study = prepare_study(c, tmp_path)
     merged = study.case("optimal").config
     assert merged["meshes"]["bevel"]["excitation"]["method"] == "table"
     assert "mean_stiffness" not in merged["meshes"]["bevel"]["excitation"]
@@ -212,7 +214,7 @@ def test_numbers_written_without_a_dot_are_numbers():
     """YAML 1.1 reads 8e8 as a string; the loader turns it into a number where one is due."""
     c = default_config()
     c["meshes"]["spur"]["excitation"]["mean_stiffness"] = "8e8"
-    study = cfg.prepare_study(copy.deepcopy(c), cfg.DEFAULT_CONFIG_PATH.parent)
+    study = prepare_study(copy.deepcopy(c), DEFAULT_CONFIG_PATH.parent)
     assert study.case("optimal").config["meshes"]["spur"]["excitation"]["mean_stiffness"] == 8e8
 
 
@@ -222,17 +224,17 @@ def test_full_bearing_matrix_is_accepted_and_equals_its_terms():
     import numpy as np
 
     from pipeline.fem.bearing import bearing_matrix
-    from pipeline.model import build_drive_train
+    from pipeline.study.train import build_drive_train
 
     c = default_config()
     terms = c["bearings"]["B1"]["stiffness"]
     c_matrix = copy.deepcopy(c)
     c_matrix["bearings"]["B1"]["stiffness"] = {
         "matrix": bearing_matrix(radial=terms["radial"], tilt=terms["tilt"]).tolist()}
-    base = cfg.DEFAULT_CONFIG_PATH.parent
+    base = DEFAULT_CONFIG_PATH.parent
     k_terms, k_matrix = (
         [b.stiffness for b in build_drive_train(
-            cfg.prepare_study(raw, base).case("optimal").config,
+            prepare_study(raw, base).case("optimal").config,
             {"spur": 8e8, "bevel": 4e8}, "optimal").model.bearings]
         for raw in (c, c_matrix))
     for a, b in zip(k_terms, k_matrix, strict=True):
@@ -256,11 +258,11 @@ def test_bevel_axes_within_the_apex_tolerance_build_a_model():
     that miss by half of it pass the configuration check *and* build the drive train (the
     model used to refuse, with a plain ValueError, what the check had accepted)."""
     from pipeline.fem.builder import APEX_TOLERANCE
-    from pipeline.model import build_drive_train
+    from pipeline.study.train import build_drive_train
 
     c = default_config()
     c["shafts"]["output"]["origin"][1] += 0.5 * APEX_TOLERANCE
-    study = cfg.prepare_study(c, cfg.DEFAULT_CONFIG_PATH.parent)
+    study = prepare_study(c, DEFAULT_CONFIG_PATH.parent)
     built = build_drive_train(study.case("optimal").config, {"spur": 8e8, "bevel": 4e8},
                               "optimal")
     assert [m.name for m in built.model.meshes] == ["spur", "bevel"]

@@ -25,16 +25,19 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from pipeline import config as cfg
-from pipeline.basis import damped_drive_train
+from pipeline.config.errors import ConfigError
+from pipeline.config.load import DEFAULT_CONFIG_PATH, load_yaml
 from pipeline.dynamics.harmonic_balance import solve_harmonic_balance
 from pipeline.dynamics.model import OutputOperator, displacement_output, modal_reduction
 from pipeline.fem import assembly, static
 from pipeline.fem.damping import rigid_motions
-from pipeline.model import compute_model, stored_drive_train
-from pipeline.response import compute_response, mesh_lines
-from pipeline.ste import compute_ste
-from pipeline.stiffness import compute_stiffness
+from pipeline.stages.basis import damped_drive_train
+from pipeline.stages.model import compute_model, stored_drive_train
+from pipeline.stages.response import compute_response, mesh_lines
+from pipeline.stages.ste import compute_ste
+from pipeline.stages.stiffness import compute_stiffness
+from pipeline.study.cases import prepare_study
+from pipeline.study.slices import response_slice, ste_slice
 
 from support import basis_of
 
@@ -49,17 +52,17 @@ TORQUE = "955"
 
 @pytest.fixture(scope="module")
 def study():
-    study = cfg.prepare_study(cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH),
-                              cfg.DEFAULT_CONFIG_PATH.parent)
+    study = prepare_study(load_yaml(DEFAULT_CONFIG_PATH),
+                              DEFAULT_CONFIG_PATH.parent)
     case = study.case("optimal")
-    stiffness = {m: compute_stiffness(compute_ste(cfg.ste_slice(case, m, TORQUE)))
+    stiffness = {m: compute_stiffness(compute_ste(ste_slice(case, m, TORQUE)))
                  for m in case.meshes}
     model_ds = compute_model(case.config, stiffness, case.torque(TORQUE), case.name)
     return case, stiffness, model_ds, basis_of(case, TORQUE, model_ds)
 
 
 def _piece(case, reduction, max_frequency=None):
-    piece = cfg.response_slice(case, TORQUE, case.speed_blocks[0].name)
+    piece = response_slice(case, TORQUE, case.speed_blocks[0].name)
     piece["block"] = {"name": "test", "values": list(SPEEDS)}
     piece["solver"] = {**piece["solver"], "reduction": reduction}
     if max_frequency is not None:
@@ -68,7 +71,7 @@ def _piece(case, reduction, max_frequency=None):
 
 
 def _solve(piece, model_ds, basis_ds, basis_hook=None):
-    """The response stage's system (pipeline.response.compute_response) solved with every DoF
+    """The response stage's system (pipeline.stages.response.compute_response) solved with every DoF
     as an extra output, with its own modes of the same matrices; ``basis_ds`` None: the model
     file's train without group damping (bearings and meshes only). Returns (response, drive
     train, matrices, shaft speeds, static load)."""
@@ -215,7 +218,7 @@ def test_the_stage_writes_both_bearing_load_forms_of_this_system(study, solved, 
 def test_basis_file_carries_the_fitted_group_damping(study):
     """The basis file (not the model file, so that a damping edit reruns no model stage):
     β_g, α_s ≥ 0 per group, the fit's ratios and spread, no ground leak; its damping matrix
-    is that of its stored damped train (pipeline.basis.damped_drive_train checks it and
+    is that of its stored damped train (pipeline.stages.basis.damped_drive_train checks it and
     refuses a file whose matrix was altered)."""
     case, _, model_ds, basis_ds = study
     assert model_ds.attrs.get("damping_fit_target") is None   # the fit is the basis stage's
@@ -244,7 +247,7 @@ def test_basis_file_carries_the_fitted_group_damping(study):
 def test_rayleigh_mass_is_refused(study):
     """damping.rayleigh_mass > 0 acts on the inertial ground: a ConfigError naming the key."""
     case, _, _, _ = study
-    raw = cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH)
+    raw = load_yaml(DEFAULT_CONFIG_PATH)
     raw["damping"]["rayleigh_mass"] = 5.0
-    with pytest.raises(cfg.ConfigError, match="damping.rayleigh_mass.*inertial ground"):
-        cfg.prepare_study(raw, cfg.DEFAULT_CONFIG_PATH.parent)
+    with pytest.raises(ConfigError, match="damping.rayleigh_mass.*inertial ground"):
+        prepare_study(raw, DEFAULT_CONFIG_PATH.parent)

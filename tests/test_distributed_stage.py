@@ -8,32 +8,35 @@ import copy
 import numpy as np
 import pytest
 
-from pipeline import config as cfg
-from pipeline.model import compute_model
-from pipeline.response import compute_response
-from pipeline.ste import compute_ste
-from pipeline.stiffness import compute_stiffness
+from pipeline.config.errors import ConfigError
+from pipeline.config.load import DEFAULT_CONFIG_PATH, load_yaml
+from pipeline.stages.model import compute_model
+from pipeline.stages.response import compute_response
+from pipeline.stages.ste import compute_ste
+from pipeline.stages.stiffness import compute_stiffness
+from pipeline.study.cases import prepare_study
+from pipeline.study.slices import modes_slice, response_slice, ste_slice
 
 from support import basis_of
 
 
 def _case(slices, misalignment=None):
-    raw = copy.deepcopy(cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH))
+    raw = copy.deepcopy(load_yaml(DEFAULT_CONFIG_PATH))
     for name in ("spur", "bevel"):
         raw["meshes"][name]["slices"] = slices
     if misalignment is not None:  # synthetic excitation: the case realistic only
         raw["cases"]["realistic"]["meshes"]["spur"]["misalignment"] = misalignment
-    return cfg.prepare_study(raw, cfg.DEFAULT_CONFIG_PATH.parent).case("realistic")
+    return prepare_study(raw, DEFAULT_CONFIG_PATH.parent).case("realistic")
 
 
 def _model(case, label="955"):
-    stiffness = {m: compute_stiffness(compute_ste(cfg.ste_slice(case, m, label)))
+    stiffness = {m: compute_stiffness(compute_ste(ste_slice(case, m, label)))
                  for m in case.meshes}
     return stiffness, compute_model(case.config, stiffness, case.torque(label), case.name)
 
 
 def _response(case, speeds, model, label="955"):
-    piece = cfg.response_slice(case, label, case.speed_blocks[0].name)
+    piece = response_slice(case, label, case.speed_blocks[0].name)
     piece["block"] = {"name": "test", "values": list(speeds)}
     return compute_response(piece, model, basis_of(case, label, model))
 
@@ -127,15 +130,15 @@ def test_response_quasi_static_limit_and_moment_line(runs):
 def test_misalignment_key_is_checked():
     """Kind: input check. ``meshes.<name>.misalignment`` needs slices ≥ 2 (a point carries no
     load distribution) and is refused with the analytic excitation (which has its own)."""
-    raw = copy.deepcopy(cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH))
+    raw = copy.deepcopy(load_yaml(DEFAULT_CONFIG_PATH))
     raw["meshes"]["spur"]["misalignment"] = 1e-5
-    with pytest.raises(cfg.ConfigError, match=r"meshes\.spur\.misalignment.*slices"):
-        cfg.prepare_study(raw, cfg.DEFAULT_CONFIG_PATH.parent)
+    with pytest.raises(ConfigError, match=r"meshes\.spur\.misalignment.*slices"):
+        prepare_study(raw, DEFAULT_CONFIG_PATH.parent)
     raw["meshes"]["spur"]["slices"] = 3
     raw["meshes"]["spur"]["excitation"] = {"method": "analytic"}
     raw["cases"]["realistic"]["meshes"]["spur"]["excitation"] = {"method": "analytic"}
-    with pytest.raises(cfg.ConfigError, match="excitation.misalignment"):
-        cfg.prepare_study(raw, cfg.DEFAULT_CONFIG_PATH.parent)
+    with pytest.raises(ConfigError, match="excitation.misalignment"):
+        prepare_study(raw, DEFAULT_CONFIG_PATH.parent)
 
 
 def test_modes_stage_sums_the_slice_energies(runs):
@@ -144,12 +147,12 @@ def test_modes_stage_sums_the_slice_energies(runs):
     the exact sum over all modes Σ_j ρ_j,m = Σ_s k̄_s D_s K̄⁺ D_sᵀ stays within 10 % of the point
     element's for the spur mesh (only the tilt stiffness is added); every mesh keeps a
     coverage ≤ 1 (1e-9)."""
-    from pipeline.modes import compute_modes
+    from pipeline.stages.modes import compute_modes
 
     out = {}
     for key in ("point", "sliced"):
         case, _, model = runs[key]
-        out[key] = compute_modes(cfg.modes_slice(case, "955"), model,
+        out[key] = compute_modes(modes_slice(case, "955"), model,
                                  basis_of(case, "955", model))
     sliced, point = out["sliced"], out["point"]
     assert sliced.sizes["mesh"] == 2
@@ -171,9 +174,9 @@ def test_runout_sidebands_reach_the_slices():
     tilting stiffness differs), and these lines are excited (> 1e-3 of the fe1 line)."""
     res = {}
     for slices in (1, 3):
-        raw = copy.deepcopy(cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH))
+        raw = copy.deepcopy(load_yaml(DEFAULT_CONFIG_PATH))
         raw["meshes"]["spur"]["slices"] = slices
-        case = cfg.prepare_study(raw, cfg.DEFAULT_CONFIG_PATH.parent).case("designed")
+        case = prepare_study(raw, DEFAULT_CONFIG_PATH.parent).case("designed")
         _, model = _model(case)
         res[slices] = _response(case, [3000.0], model)
     ds = res[1]

@@ -10,11 +10,15 @@ import numpy as np
 import pytest
 from test_mirror import MIRROR, mirrored
 
-from pipeline import config as cfg
-from pipeline.model import build_drive_train, compute_model
-from pipeline.response import compute_response
-from pipeline.ste import compute_ste
-from pipeline.stiffness import compute_stiffness
+from pipeline.config.load import DEFAULT_CONFIG_PATH
+from pipeline.stages.model import compute_model
+from pipeline.stages.response import compute_response
+from pipeline.stages.ste import compute_ste
+from pipeline.stages.stiffness import compute_stiffness
+from pipeline.study.cases import prepare_study
+from pipeline.study.layout import helix_sense, shaft_spin_senses
+from pipeline.study.slices import response_slice, ste_slice
+from pipeline.study.train import build_drive_train
 
 from support import basis_of, default_config
 
@@ -36,14 +40,14 @@ def helical(slices=5, misalignment=0.0, hands=("right", "left"), rotation="posit
 
 
 def run(config, speeds=(3000.0,), uniform=False):
-    case = cfg.prepare_study(config, cfg.DEFAULT_CONFIG_PATH.parent).case("designed")
+    case = prepare_study(config, DEFAULT_CONFIG_PATH.parent).case("designed")
     label = case.torque_labels[-1]
-    stiffness = {m: compute_stiffness(compute_ste(cfg.ste_slice(case, m, label)))
+    stiffness = {m: compute_stiffness(compute_ste(ste_slice(case, m, label)))
                  for m in case.meshes}
     if uniform:   # the same mesh with uniform shares of its lines (no face data)
         stiffness = {m: ds.drop_vars(FACE_VARS, errors="ignore") for m, ds in stiffness.items()}
     model = compute_model(case.config, stiffness, case.torque(label), case.name)
-    piece = cfg.response_slice(case, label, case.speed_blocks[0].name)
+    piece = response_slice(case, label, case.speed_blocks[0].name)
     piece["block"] = {"name": "test", "values": list(speeds)}
     return case, stiffness, model, compute_response(piece, model, basis_of(case, label, model))
 
@@ -56,14 +60,14 @@ def runs():
 
 def test_spin_senses_agree_with_the_mesh_vectors():
     """Kind: second method. The shaft spin senses from the rolling kinematics of the config
-    (:func:`pipeline.config.shaft_spin_senses`: pitch cylinders and cones rolling without
+    (:func:`pipeline.study.layout.shaft_spin_senses`: pitch cylinders and cones rolling without
     slip) equal those the model stage derives from the mesh vectors (``drive_sense``) on the
     default study, its mirror image and the helical variant with the input reversed."""
     for config in (default_config(), mirrored(default_config()),
                    helical(rotation="negative")):
-        case = cfg.prepare_study(config, cfg.DEFAULT_CONFIG_PATH.parent).case("optimal")
+        case = prepare_study(config, DEFAULT_CONFIG_PATH.parent).case("optimal")
         built = build_drive_train(case.config, {"spur": 8e8, "bevel": 7e8}, case.name)
-        assert cfg.shaft_spin_senses(case.config) == built.drive_sense
+        assert shaft_spin_senses(case.config) == built.drive_sense
 
 
 @pytest.mark.parametrize("hands, rotation", [(("right", "left"), "positive"),
@@ -77,13 +81,13 @@ def test_helix_sense_matches_the_mesh_normal(hands, rotation):
     travels along w's transverse part, so a section at +y is ahead in the cycle exactly when
     w·a₁ < 0 (helix_sense = −sign(w·a₁)); for both hands and both input senses."""
     config = helical(hands=hands, rotation=rotation)
-    case = cfg.prepare_study(config, cfg.DEFAULT_CONFIG_PATH.parent).case("designed")
+    case = prepare_study(config, DEFAULT_CONFIG_PATH.parent).case("designed")
     built = build_drive_train(case.config, {"spur": 8e8, "bevel": 7e8}, case.name)
     geo = built.mesh_geometry["spur"]
     a1 = np.asarray(case.config["shafts"]["input"]["axis"], float)
-    sense = cfg.helix_sense(case.config, case.config["meshes"]["spur"])
+    sense = helix_sense(case.config, case.config["meshes"]["spur"])
     assert sense == -int(np.sign(geo.direction @ a1))
-    assert cfg.ste_slice(case, "spur", case.torque_labels[0])["helix_sense"] == sense
+    assert ste_slice(case, "spur", case.torque_labels[0])["helix_sense"] == sense
 
 
 def test_rows_keep_the_mesh_and_misalignment_moves_the_load(runs):

@@ -11,7 +11,7 @@ import pytest
 import xarray as xr
 
 from pipeline import __version__
-from pipeline import config as cfg
+from pipeline.canonical import canonical_json, config_hash
 from pipeline.io import (
     MissingUnitsError,
     RegistryError,
@@ -20,6 +20,7 @@ from pipeline.io import (
     write_dataset,
 )
 from pipeline.registry import RESULTS, attrs
+from pipeline.study.cases import format_torque
 
 
 def _dataset(**overrides):
@@ -43,7 +44,7 @@ def test_complex_values_round_trip_with_provenance(tmp_path):
     info = provenance(back)
     assert info["pipeline_version"] == __version__
     assert json.loads(info["config_slice"]) == piece
-    assert info["config_hash"] == cfg.config_hash(piece)
+    assert info["config_hash"] == config_hash(piece)
     assert info["code_fingerprint"] == "abc" and info["stage"] == "stiffness"
     assert back["order"].attrs["units"] == "1"
 
@@ -109,8 +110,8 @@ def test_failed_write_leaves_no_partial_file(tmp_path):
 
 
 def test_canonical_json_ignores_key_order():
-    assert cfg.canonical_json({"b": 1, "a": {"d": 2, "c": 3}}) == '{"a":{"c":3,"d":2},"b":1}'
-    assert cfg.config_hash({"b": 1, "a": 2}) == cfg.config_hash({"a": 2, "b": 1})
+    assert canonical_json({"b": 1, "a": {"d": 2, "c": 3}}) == '{"a":{"c":3,"d":2},"b":1}'
+    assert config_hash({"b": 1, "a": 2}) == config_hash({"a": 2, "b": 1})
 
 
 def test_registry_names_have_units_and_long_names():
@@ -120,4 +121,4 @@ def test_registry_names_have_units_and_long_names():
 
 @pytest.mark.parametrize(("value", "label"), [(955.0, "955"), (512.5, "512.5"), (1e3, "1000")])
 def test_torque_labels(value, label):
-    assert cfg.format_torque(value) == label
+    assert format_torque(value) == label

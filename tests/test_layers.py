@@ -1,19 +1,22 @@
-"""One-way layers of the package, read from the imports (issue #12).
+"""One-way layers of the package, read from the imports (issue #12, docs/architecture.md §4).
 
 Kind: invariant on the code structure (an AST reader like ``tests/test_provenance.py``; no
 tolerance: the checks are exact set comparisons). It enforces
 
 - **no import inside a function** anywhere in ``pipeline/``, except the statements of
-  :data:`FUNCTION_IMPORTS`, each with its reason (an import cycle still to be cut, or a
-  wrong-direction dependency still to be moved);
-- **layers**, over every import (module level and inside functions):
-  infrastructure (:data:`INFRASTRUCTURE`) imports no other ``pipeline`` module than
-  infrastructure; the physics packages (:data:`PHYSICS`) never import a top-level stage
-  module (:data:`STAGES`) or the workflow; no stage module imports the workflow. Every
-  module of the package belongs to exactly one layer, so a new module must be placed.
+  :data:`FUNCTION_IMPORTS`, each with its reason (today none);
+- **layers**, over every import (module level and inside functions), in this order:
+  infrastructure (:data:`INFRASTRUCTURE`: configuration loading, I/O, result names,
+  fingerprints, command line, result paths) → physics (:data:`PHYSICS`) → the study layer
+  (:data:`STUDY`: cases, checks, slices and the typed inputs of the physics) → stages
+  (:data:`STAGES`) → the workflow helpers (:data:`WORKFLOW`). A module imports only modules of
+  its own layer or of layers below it. Every module of the package belongs to exactly one
+  layer, so a new module must be placed;
+- **command lines only in stages**: a module-level ``main()`` only in ``stages/`` (and the
+  listed developer tools of :data:`TOOLS`).
 
-Both lists are ratchets: the test fails on a new function-level import or layer violation,
-and also when a listed one is gone (then it must leave the list), so the lists only shrink.
+Both ratchet lists only shrink: the test fails on a new function-level import or layer
+violation, and also when a listed one is gone.
 """
 
 from __future__ import annotations
@@ -26,36 +29,25 @@ from pipeline.provenance import PACKAGE_DIR
 from support import import_targets, imported_files
 
 #: Infrastructure: loading, I/O, result names, fingerprints, command line, result paths.
-INFRASTRUCTURE = frozenset({"__init__.py", "canonical.py", "io.py", "registry.py",
-                            "provenance.py", "cli.py", "paths.py"})
+INFRASTRUCTURE = ("__init__.py", "canonical.py", "io.py", "registry.py", "provenance.py",
+                  "cli.py", "paths.py", "config/")
 #: Physics: packages (every file under them).
-PHYSICS = ("gears/", "fem/", "modal/", "dynamics/", "excitation/", "signal/", "plots/")
-#: Top-level stage modules, with the configuration boundary (``config``, ``damping``), the
-#: export's Nastran deck writer and the schema documentation tool.
-STAGES = frozenset({"config.py", "model.py", "basis.py", "modes.py", "response.py", "ste.py",
-                    "stiffness.py", "spectra.py", "export.py", "export_nastran.py",
-                    "report.py", "damping.py", "schema_doc.py"})
+PHYSICS = ("gears/", "fem/", "modal/", "dynamics/", "excitation/", "signal/", "plots/",
+           "exchange/")
+#: The study layer: the configuration turned into what the physics and the stages read.
+STUDY = ("study/",)
+#: The stages: one module per Snakemake rule (and the ad-hoc figure command).
+STAGES = ("stages/",)
 #: The Snakemake workflow helpers (top of the stack: nothing below imports them).
-WORKFLOW = frozenset({"workflow.py"})
+WORKFLOW = ("workflow.py",)
+#: Order of the layers, bottom first.
+ORDER = ("infrastructure", "physics", "study", "stage", "workflow")
+#: Modules with a ``main()`` outside ``stages/`` → why.
+TOOLS = {"config/schema_doc.py": "developer command: regenerates the key table of "
+                                 "config/README.md from the schema (no study, no result file)"}
 
 #: The imports still inside a function: ``file::function: statement`` → why it stays there.
-FUNCTION_IMPORTS = {
-    "config.py::check_case: from pipeline.model import check_supports":
-        "cycle config ↔ model (model imports config): check_supports moves to the checks "
-        "module of the config split",
-    "config.py::_check_analytic: from pipeline.ste import analytic_pair":
-        "config → ste stage (wrong direction): analytic_pair moves below both, to the "
-        "spec-to-pair module of the config split",
-    "config.py::_check_ste_settings: from pipeline.excitation import table as ste_table":
-        "deferred, not a cycle: every job and the Snakefile import the config, and the table "
-        "reader loads scipy.interpolate (0.4 s); only studies with STE tables need it",
-    "config.py::_check_analytic: from pipeline.gears.analytic import loaded_ste":
-        "deferred, not a cycle: the tooth-contact model is loaded only by studies that use "
-        "the analytic excitation (the config is imported by every job)",
-    "config.py::_check_bevel_placement: from pipeline.fem.builder import APEX_TOLERANCE":
-        "deferred, not a cycle: the finite-element package loads scipy.sparse (0.2 s) and the "
-        "config is imported by every job; only bevel studies need the tolerance",
-}
+FUNCTION_IMPORTS: dict[str, str] = {}
 
 #: Known layer violations ``rule: importer → imported`` → why, still to be removed.
 LAYER_VIOLATIONS: dict[str, str] = {}
@@ -70,14 +62,10 @@ def _rel(path: Path) -> str:
 
 
 def _layer(rel: str) -> str | None:
-    if rel in INFRASTRUCTURE:
-        return "infrastructure"
-    if any(rel == p or (p.endswith("/") and rel.startswith(p)) for p in PHYSICS):
-        return "physics"
-    if rel in STAGES:
-        return "stage"
-    if rel in WORKFLOW:
-        return "workflow"
+    for name, entries in (("infrastructure", INFRASTRUCTURE), ("physics", PHYSICS),
+                          ("study", STUDY), ("stage", STAGES), ("workflow", WORKFLOW)):
+        if any(rel == e or (e.endswith("/") and rel.startswith(e)) for e in entries):
+            return name
     return None
 
 
@@ -102,17 +90,14 @@ def function_imports(rel: str, source: str) -> set[str]:
 
 
 def layer_violations(rel: str, imported: set[str]) -> set[str]:
-    """The layer rules the imports ``imported`` of the package file ``rel`` break."""
+    """The layer rules the imports ``imported`` of the package file ``rel`` break: an import
+    of a module of a higher layer (:data:`ORDER`)."""
     layer = _layer(rel)
     out = set()
     for target in sorted(imported - {rel}):
         kind = _layer(target)
-        if layer == "infrastructure" and kind != "infrastructure":
-            out.add(f"infrastructure imports {kind}: {rel} → {target}")
-        elif layer == "physics" and kind in ("stage", "workflow"):
-            out.add(f"physics imports a {kind}: {rel} → {target}")
-        elif layer == "stage" and kind == "workflow":
-            out.add(f"stage imports the workflow: {rel} → {target}")
+        if layer and kind and ORDER.index(kind) > ORDER.index(layer):
+            out.add(f"{layer} imports {kind}: {rel} → {target}")
     return out
 
 
@@ -157,10 +142,35 @@ def test_the_readers_on_a_known_sample():
                                                              {"dynamics/stability.py"}]
     assert function_imports("dynamics/newmark.py", source) == {
         "dynamics/newmark.py::g: from .stability import mark_unstable"}
-    assert layer_violations("fem/static.py", {"model.py", "fem/frames.py", "io.py"}) == {
-        "physics imports a stage: fem/static.py → model.py"}
+    assert layer_violations("fem/static.py", {"stages/model.py", "fem/frames.py", "io.py"}) == {
+        "physics imports stage: fem/static.py → stages/model.py"}
     assert layer_violations("io.py", {"fem/static.py", "registry.py"}) == {
         "infrastructure imports physics: io.py → fem/static.py"}
-    assert layer_violations("report.py", {"workflow.py", "paths.py", "plots/modes.py"}) == {
-        "stage imports the workflow: report.py → workflow.py"}
-    assert layer_violations("workflow.py", {"config.py", "paths.py"}) == set()
+    assert layer_violations("study/train.py", {"fem/builder.py", "stages/ste.py"}) == {
+        "study imports stage: study/train.py → stages/ste.py"}
+    assert layer_violations("stages/report.py", {"workflow.py", "paths.py"}) == {
+        "stage imports workflow: stages/report.py → workflow.py"}
+    assert layer_violations("workflow.py", {"study/cases.py", "paths.py"}) == set()
+
+
+def _mains(source: str) -> bool:
+    return any(isinstance(n, ast.FunctionDef) and n.name == "main"
+               for n in ast.parse(source).body)
+
+
+def test_command_lines_only_in_stages():
+    """Kind: structure invariant. A module-level ``main()`` (a command line) exists only in
+    ``stages/``, besides the developer tools of :data:`TOOLS`, and every stage module with a
+    Snakemake rule has one."""
+    outside = sorted(_rel(f) for f in _files()
+                     if _mains(f.read_text()) and not _rel(f).startswith("stages/")
+                     and _rel(f) not in TOOLS)
+    assert not outside, f"command lines outside pipeline/stages/: {outside}"
+    rules = Path(PACKAGE_DIR.parent, "rules")
+    commands = {part.split()[0] for smk in rules.glob("*.smk")
+                for part in smk.read_text().split(" -m ")[1:]}
+    assert commands, "no stage command found in rules/"
+    for command in commands:
+        assert command.startswith("pipeline.stages."), command
+        module = PACKAGE_DIR / "stages" / (command.split(".")[-1] + ".py")
+        assert module.is_file() and _mains(module.read_text()), command

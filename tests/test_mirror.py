@@ -16,12 +16,14 @@ import copy
 import numpy as np
 import pytest
 
-from pipeline import config as cfg
-from pipeline.model import compute_model
-from pipeline.modes import compute_modes
-from pipeline.response import compute_response
-from pipeline.ste import compute_ste
-from pipeline.stiffness import compute_stiffness
+from pipeline.config.load import DEFAULT_CONFIG_PATH
+from pipeline.stages.model import compute_model
+from pipeline.stages.modes import compute_modes
+from pipeline.stages.response import compute_response
+from pipeline.stages.ste import compute_ste
+from pipeline.stages.stiffness import compute_stiffness
+from pipeline.study.cases import prepare_study
+from pipeline.study.slices import modes_slice, response_slice, ste_slice
 
 from support import basis_of, default_config
 
@@ -43,16 +45,16 @@ def mirrored(config: dict) -> dict:
 
 
 def _run(config: dict, case_name: str, speeds):
-    study = cfg.prepare_study(config, cfg.DEFAULT_CONFIG_PATH.parent)
+    study = prepare_study(config, DEFAULT_CONFIG_PATH.parent)
     case = study.case(case_name)
     label = case.torque_labels[-1]
-    stiffness = {m: compute_stiffness(compute_ste(cfg.ste_slice(case, m, label)))
+    stiffness = {m: compute_stiffness(compute_ste(ste_slice(case, m, label)))
                  for m in case.meshes}
     model = compute_model(case.config, stiffness, case.torque(label), case.name)
-    piece = cfg.response_slice(case, label, case.speed_blocks[0].name)
+    piece = response_slice(case, label, case.speed_blocks[0].name)
     piece["block"] = {"name": "test", "values": list(speeds)}
     basis = basis_of(case, label, model)
-    modes = compute_modes(cfg.modes_slice(case, label), model, basis)
+    modes = compute_modes(modes_slice(case, label), model, basis)
     return model, modes, compute_response(piece, model, basis)
 
 

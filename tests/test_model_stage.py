@@ -6,17 +6,19 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from pipeline import config as cfg
+from pipeline.config.load import DEFAULT_CONFIG_PATH, load_yaml
 from pipeline.io import read_dataset
-from pipeline.model import compute_model
-from pipeline.ste import compute_ste
-from pipeline.stiffness import compute_stiffness
+from pipeline.stages.model import compute_model
+from pipeline.stages.ste import compute_ste
+from pipeline.stages.stiffness import compute_stiffness
+from pipeline.study.cases import prepare_study
+from pipeline.study.slices import ste_slice
 
 
 @pytest.fixture(scope="module")
 def study():
-    return cfg.prepare_study(cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH),
-                             cfg.DEFAULT_CONFIG_PATH.parent)
+    return prepare_study(load_yaml(DEFAULT_CONFIG_PATH),
+                             DEFAULT_CONFIG_PATH.parent)
 
 
 @pytest.fixture(scope="module")
@@ -24,7 +26,7 @@ def models(study):
     case = study.case("realistic")
     out = {}
     for label in case.torque_labels:
-        stiffness = {m: compute_stiffness(compute_ste(cfg.ste_slice(case, m, label)))
+        stiffness = {m: compute_stiffness(compute_ste(ste_slice(case, m, label)))
                      for m in case.meshes}
         out[label] = (case.torque(label), compute_model(case.config, stiffness,
                                                         case.torque(label), case.name))
@@ -126,10 +128,10 @@ def test_gear_bodies_closed_form():
     d_m1 = 2 R_m sin δ₁, m_mn = m_et R_m/R_e cos β_m, Σ = 90°), all by hand here."""
     import math
 
-    from pipeline.model import bevel_gear_body, gear_body
+    from pipeline.study.train import bevel_gear_body, gear_body
 
-    study = cfg.prepare_study(cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH),
-                              cfg.DEFAULT_CONFIG_PATH.parent)
+    study = prepare_study(load_yaml(DEFAULT_CONFIG_PATH),
+                              DEFAULT_CONFIG_PATH.parent)
     conf = study.case("optimal").config
     gears, steel = conf["gears"], conf["materials"]["steel"]
     rho = steel["density"]

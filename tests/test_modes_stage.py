@@ -5,24 +5,26 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pipeline import config as cfg
-from pipeline.basis import compute_basis
+from pipeline.config.load import DEFAULT_CONFIG_PATH, load_yaml
 from pipeline.fem.static import mesh_frequency_per_rpm
 from pipeline.modal.eigen import band_top
-from pipeline.model import compute_model, stored_drive_train
-from pipeline.modes import compute_modes
-from pipeline.ste import compute_ste
-from pipeline.stiffness import compute_stiffness
+from pipeline.stages.basis import compute_basis
+from pipeline.stages.model import compute_model, stored_drive_train
+from pipeline.stages.modes import compute_modes
+from pipeline.stages.ste import compute_ste
+from pipeline.stages.stiffness import compute_stiffness
+from pipeline.study.cases import prepare_study
+from pipeline.study.slices import basis_slice, modes_slice, ste_slice
 
 from support import basis_of
 
 
 @pytest.fixture(scope="module")
 def optimal():
-    study = cfg.prepare_study(cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH),
-                              cfg.DEFAULT_CONFIG_PATH.parent)
+    study = prepare_study(load_yaml(DEFAULT_CONFIG_PATH),
+                              DEFAULT_CONFIG_PATH.parent)
     case = study.case("optimal")
-    return case, {m: compute_stiffness(compute_ste(cfg.ste_slice(case, m, "955")))
+    return case, {m: compute_stiffness(compute_ste(ste_slice(case, m, "955")))
                   for m in case.meshes}
 
 
@@ -31,7 +33,7 @@ def modes(optimal):
     case, stiffness = optimal
     model = compute_model(case.config, stiffness, 955.0, case.name)
     basis = basis_of(case, "955", model)
-    piece = cfg.modes_slice(case, "955")
+    piece = modes_slice(case, "955")
     piece["modal"]["campbell_speeds_rpm"] = list(np.linspace(0.0, 7000.0, 15))
     return model, compute_modes(piece, model, basis), piece, basis
 
@@ -64,7 +66,7 @@ def test_one_mesh_frequency_and_band_rule_for_every_stage(modes, optimal):
     per_rpm = mesh_frequency_per_rpm(built.model, ratios, model["pinion_teeth"].values)
     np.testing.assert_array_equal(per_rpm, ds["mesh_frequency_per_rpm"].values)
     assert ds.attrs["frequency_limit_hz"] == band_top(piece["harmonics"], per_rpm, 6300.0)
-    band = cfg.basis_slice(optimal[0], "955")["band"]
+    band = basis_slice(optimal[0], "955")["band"]
     assert band["top_speed_rpm"] == 7000.0 and band["max_frequency"] is None
     assert basis.attrs["damping_fit_band"] == band_top(band["harmonics"], per_rpm, 7000.0)
     assert basis.attrs["band_top"] == basis.attrs["damping_fit_band"]
@@ -127,7 +129,7 @@ def test_campbell_tracks_have_their_own_dimension(modes, optimal):
         assert int(ds["critical_mode"][i]) in modes_of[:, track]
     # the damping comes from the basis file: the basis stage rerun with the strong damping
     case = optimal[0]
-    strong = cfg.basis_slice(case, "955")
+    strong = basis_slice(case, "955")
     strong["damping"]["rayleigh_stiffness"] = 2e-5
     damped = compute_basis(strong, model)
     assert np.all(damped["damping_stiffness_coefficient"].values >= 2e-5)

@@ -41,14 +41,14 @@ def test_results_are_git_ignored():
 
 def test_config_readme_key_table_is_current():
     """The key table of config/README.md is the one generated from the schema."""
-    from pipeline import schema_doc
+    from pipeline.config import schema_doc
 
     text = schema_doc.README.read_text(encoding="utf-8")
-    assert schema_doc.render(text) == text, "run: python -m pipeline.schema_doc"
+    assert schema_doc.render(text) == text, "run: python -m pipeline.config.schema_doc"
 
 
 def test_every_schema_key_has_a_description():
-    from pipeline import schema_doc
+    from pipeline.config import schema_doc
 
     missing = [row[0] for row in schema_doc.rows() if not row[2]]
     assert missing == []

@@ -11,10 +11,6 @@ from pipeline.provenance import PACKAGE_DIR, STAGE_MODULES, code_fingerprint
 
 from support import imported_files
 
-#: the configuration boundary: listed where a stage calls it at run time, but what it imports
-#: itself (its checks build trial models) does not enter the stage's results
-BOUNDARY = {"config.py"}
-
 
 def _covered(rel: str, entries: tuple[str, ...]) -> bool:
     return any(rel == e or rel.startswith(e.rstrip("/") + "/") for e in entries)
@@ -36,8 +32,6 @@ def test_fingerprint_covers_every_imported_module(stage):
     entries = STAGE_MODULES[stage]
     missing = set()
     for file in _files(entries):
-        if file.relative_to(PACKAGE_DIR).as_posix() in BOUNDARY:
-            continue
         missing |= {m for m in imported_files(file) if not _covered(m, entries)}
     assert not missing, f"stage {stage}: add {sorted(missing)} to STAGE_MODULES"
 

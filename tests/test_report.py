@@ -11,7 +11,7 @@ import subprocess
 import pytest
 import yaml
 
-from pipeline import config as cfg
+from pipeline.study.cases import format_torque
 
 pytestmark = pytest.mark.workflow
 
@@ -27,7 +27,7 @@ def test_report_lists_every_case_torque_and_bearing(small_run, page):
     for case in study["cases"]:
         assert f'id="case-{case}"' in page
     text = re.sub(r'src="data:[^"]*"', "", page)  # embedded PNGs hold any digit string
-    torques = ", ".join(cfg.format_torque(t) for t in study["operating"]["torques"])
+    torques = ", ".join(format_torque(t) for t in study["operating"]["torques"])
     assert f'input torques [N·m]</td><td class="l">{torques}</td>' in text
     for bearing in study["bearings"]:
         assert f"Bearing {bearing}:" in page

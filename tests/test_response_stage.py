@@ -8,29 +8,31 @@ import copy
 import numpy as np
 import pytest
 
-from pipeline import config as cfg
-from pipeline.model import compute_model
-from pipeline.response import compute_response
-from pipeline.ste import compute_ste
-from pipeline.stiffness import compute_stiffness
+from pipeline.config.load import DEFAULT_CONFIG_PATH, load_yaml
+from pipeline.stages.model import compute_model
+from pipeline.stages.response import compute_response
+from pipeline.stages.ste import compute_ste
+from pipeline.stages.stiffness import compute_stiffness
+from pipeline.study.cases import prepare_study
+from pipeline.study.slices import modes_slice, response_slice, ste_slice
 
 from support import basis_of
 
 
 @pytest.fixture(scope="module")
 def study():
-    return cfg.prepare_study(cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH),
-                             cfg.DEFAULT_CONFIG_PATH.parent)
+    return prepare_study(load_yaml(DEFAULT_CONFIG_PATH),
+                             DEFAULT_CONFIG_PATH.parent)
 
 
 def _model(case, label):
-    stiffness = {m: compute_stiffness(compute_ste(cfg.ste_slice(case, m, label)))
+    stiffness = {m: compute_stiffness(compute_ste(ste_slice(case, m, label)))
                  for m in case.meshes}
     return stiffness, compute_model(case.config, stiffness, case.torque(label), case.name)
 
 
 def _response(case, label, speeds, model):
-    piece = cfg.response_slice(case, label, case.speed_blocks[0].name)
+    piece = response_slice(case, label, case.speed_blocks[0].name)
     piece["block"] = {"name": "test", "values": list(speeds)}
     return compute_response(piece, model, basis_of(case, label, model))
 
@@ -151,7 +153,7 @@ def test_realistic_case_shows_more_lines(nominal, study):
 def test_speed_chunks_give_the_same_response(study, monkeypatch):
     """Second computation: solving a block in chunks of one speed (progress logging) gives
     the same lines as one solve of the whole block (1e-12)."""
-    from pipeline import response
+    from pipeline.stages import response
 
     case = study.case("optimal")
     _, model = _model(case, "500")
@@ -179,7 +181,7 @@ def test_harmonic_balance_agrees_with_newmark_on_the_default_study(study):
     speeds = [4627.0, 6000.0]
     results = {}
     for method in ("harmonic_balance", "newmark"):
-        piece = cfg.response_slice(case, "955", "nominal")
+        piece = response_slice(case, "955", "nominal")
         piece["block"] = {"name": "test", "values": speeds}
         piece["solver"].update(method=method, gyroscopic=False, richardson=True)
         # the balance: modes to 25 kHz and the static residual correction; Newmark: every mode
@@ -207,11 +209,11 @@ def test_resonance_peak_sits_at_the_top_critical_speed(study):
     Campbell crossing is that of the mean system, and the stiffness fluctuation and damping
     shift the forced peak slightly; measured 0.9 % below), and the peak DTE/STE is of the order
     of ρ/(2ζ) (docs/modes.md §2; factor 2)."""
-    from pipeline.modes import compute_modes
+    from pipeline.stages.modes import compute_modes
 
     case = study.case("optimal")
     stiffness, model = _model(case, "955")
-    piece = cfg.modes_slice(case, "955")
+    piece = modes_slice(case, "955")
     piece["modal"]["campbell_speeds_rpm"] = list(np.linspace(3500.0, 6500.0, 31))
     modes = compute_modes(piece, model, basis_of(case, "955", model))
     top = 0

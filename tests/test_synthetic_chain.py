@@ -8,18 +8,24 @@ import math
 import numpy as np
 import pytest
 
-from pipeline import config as cfg
+from pipeline.config.load import load_yaml
 from pipeline.excitation.synthetic import linear_mesh_ste, synthetic_stiffness
 from pipeline.signal.fourier import line_amplitudes, synthesize
-from pipeline.ste import compute_ste, mesh_geometry
-from pipeline.stiffness import StiffnessError, central_difference_stiffness, compute_stiffness
+from pipeline.stages.ste import compute_ste, mesh_geometry
+from pipeline.stages.stiffness import (
+    StiffnessError,
+    central_difference_stiffness,
+    compute_stiffness,
+)
+from pipeline.study.cases import prepare_study
+from pipeline.study.slices import ste_slice
 
 from support import DEFAULT_CONFIG
 
 
 @pytest.fixture(scope="module")
 def study():
-    return cfg.prepare_study(cfg.load_yaml(DEFAULT_CONFIG), DEFAULT_CONFIG.parent)
+    return prepare_study(load_yaml(DEFAULT_CONFIG), DEFAULT_CONFIG.parent)
 
 
 @pytest.mark.parametrize("case", ["optimal", "realistic"])
@@ -27,7 +33,7 @@ def study():
 def test_synthetic_chain_recovers_input_stiffness(study, case, mesh):
     """Closed form: for a linear mesh δ_s = W/k(θ), so ∂W/∂δ_s = k(θ) exactly (1e-9 rel.)."""
     c = study.case(case)
-    piece = cfg.ste_slice(c, mesh, c.torque_labels[-1])
+    piece = ste_slice(c, mesh, c.torque_labels[-1])
     result = compute_stiffness(compute_ste(piece))
     excitation = c.config["meshes"][mesh]["excitation"]
     angles = result["pinion_angle"].values
@@ -48,7 +54,7 @@ def test_synthetic_chain_recovers_input_stiffness(study, case, mesh):
 def test_synthetic_harmonics_match_configured_amplitudes(study):
     """Closed form: a sin(hφ + φ_h) = Re(−i a e^{iφ_h} e^{ihφ}), so X_h = −i a k̄ e^{iφ_h}."""
     c = study.case("realistic")
-    piece = cfg.ste_slice(c, "bevel", c.torque_labels[0])
+    piece = ste_slice(c, "bevel", c.torque_labels[0])
     result = compute_stiffness(compute_ste(piece))
     lines = result["mesh_stiffness_harmonic"]
     excitation = c.config["meshes"]["bevel"]["excitation"]
@@ -70,7 +76,7 @@ def test_synthetic_ste_lines_do_not_depend_on_the_grid(study):
     X_n = (W/k̄) 2 rⁿ e^{in(φ₁ − π/2)} / √(1 − a²): mesh orders 0–40 to 1e-9 of the largest
     line from 16 points per mesh period (their DFT would hold 8 orders, aliased by rⁿ⁻¹⁶)."""
     c = study.case("optimal")
-    piece = cfg.ste_slice(c, "spur", c.torque_labels[0])
+    piece = ste_slice(c, "spur", c.torque_labels[0])
     a, phi, k_mean = 0.6, math.radians(30.0), 5e8
     piece["mesh_config"]["excitation"] = {
         "method": "synthetic", "mean_stiffness": k_mean, "waveform": "sine",
@@ -100,13 +106,13 @@ def test_fourier_series_reproduces_signal():
 def test_bevel_measuring_radius_is_mean_radius(study):
     """Closed form: the bevel STE is measured at rm₁ = R_m sin δ₁ (eq. 3, ISO 23509)."""
     c = study.case("optimal")
-    geom = mesh_geometry(cfg.ste_slice(c, "bevel", "955"))
+    geom = mesh_geometry(ste_slice(c, "bevel", "955"))
     z1, z2, m, b = 23, 71, 0.005, 0.038
     delta1 = math.atan(z1 / z2)
     outer_cone = 0.5 * z1 * m / math.sin(delta1)
     assert geom.measuring_radius == pytest.approx((outer_cone - b / 2) * math.sin(delta1),
                                                   rel=1e-12)
-    spur = mesh_geometry(cfg.ste_slice(c, "spur", "955"))
+    spur = mesh_geometry(ste_slice(c, "spur", "955"))
     assert spur.measuring_radius == pytest.approx(31 * 0.0035 / 2 * math.cos(math.radians(20)),
                                                   rel=1e-12)
 
@@ -114,7 +120,7 @@ def test_bevel_measuring_radius_is_mean_radius(study):
 def test_driver_torque_carried_through_the_train(study):
     """Equilibrium without losses: the bevel pinion carries T · z_wheel/z_pinion of the spur."""
     c = study.case("optimal")
-    piece = cfg.ste_slice(c, "bevel", "750")
+    piece = ste_slice(c, "bevel", "750")
     assert piece["driver_torque"] == pytest.approx(750.0 * 65 / 31, rel=1e-12)
 
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from pipeline.excitation.table import TableError, interpolate_ste, read_ste_table
-from pipeline.stiffness import central_difference_stiffness
+from pipeline.stages.stiffness import central_difference_stiffness
 
 from support import linear_table
 

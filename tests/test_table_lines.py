@@ -12,12 +12,14 @@ import pytest
 import xarray as xr
 from scipy.integrate import quad
 
-from pipeline import config as cfg
+from pipeline.config.load import load_yaml
 from pipeline.excitation.lines import ExcitationLineError, mesh_lines
 from pipeline.excitation.table import breakpoints, interpolate_ste, read_ste_table
 from pipeline.signal.fourier import piecewise_lines, sampled_line_convergence
-from pipeline.ste import compute_ste, mesh_geometry
-from pipeline.stiffness import FOURIER_FROM_SAMPLES, compute_stiffness
+from pipeline.stages.ste import compute_ste, mesh_geometry
+from pipeline.stages.stiffness import FOURIER_FROM_SAMPLES, compute_stiffness
+from pipeline.study.cases import prepare_study
+from pipeline.study.slices import ste_slice
 
 from support import DEFAULT_CONFIG
 
@@ -28,9 +30,9 @@ START = 0.1234                         # first jump, fraction of the mesh period
 
 @pytest.fixture(scope="module")
 def piece():
-    study = cfg.prepare_study(cfg.load_yaml(DEFAULT_CONFIG), DEFAULT_CONFIG.parent)
+    study = prepare_study(load_yaml(DEFAULT_CONFIG), DEFAULT_CONFIG.parent)
     case = study.case("optimal")
-    return cfg.ste_slice(case, "spur", case.torque_labels[-1])
+    return ste_slice(case, "spur", case.torque_labels[-1])
 
 
 def _square(theta, span):

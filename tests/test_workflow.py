@@ -15,9 +15,11 @@ import numpy as np
 import pytest
 import yaml
 
-from pipeline import config as cfg
 from pipeline import registry
+from pipeline.canonical import config_hash
+from pipeline.config.load import DEFAULT_CONFIG_PATH, load_yaml
 from pipeline.io import read_dataset
+from pipeline.study.cases import format_torque, prepare_study
 
 from support import run_snakemake, small_study, write_yaml
 
@@ -58,14 +60,14 @@ def test_every_result_file_has_units_and_provenance(small_run):
         for key in ("pipeline_version", "config_slice", "config_hash", "code_fingerprint",
                     "stage"):
             assert ds.attrs.get(key), f"{path}: no {key}"
-        assert cfg.config_hash(json.loads(ds.attrs["config_slice"])) == ds.attrs["config_hash"]
+        assert config_hash(json.loads(ds.attrs["config_slice"])) == ds.attrs["config_hash"]
 
 
 def test_study_runs_alone_with_its_cases_torques_and_meshes(small_run):
     """The study file is not merged into the default: only its torques and cases appear."""
     study = yaml.safe_load((small_run / "study.yaml").read_text())
     expected = {
-        f"results/{case}/stiffness/{mesh}/T{cfg.format_torque(t)}.nc"
+        f"results/{case}/stiffness/{mesh}/T{format_torque(t)}.nc"
         for case in study["cases"] for mesh in study["meshes"]
         for t in study["operating"]["torques"]
     }
@@ -74,7 +76,7 @@ def test_study_runs_alone_with_its_cases_torques_and_meshes(small_run):
     assert found == expected
     models = {str(p.relative_to(small_run)) for p in (small_run / "results").rglob("*.nc")
               if "/model/" in str(p)}
-    assert models == {f"results/{case}/model/T{cfg.format_torque(t)}.nc"
+    assert models == {f"results/{case}/model/T{format_torque(t)}.nc"
                       for case in study["cases"] for t in study["operating"]["torques"]}
 
 
@@ -186,7 +188,7 @@ def test_changing_one_mesh_harmonics_plans_only_that_mesh(copy_of_run):
     study = yaml.safe_load((copy_of_run / "study.yaml").read_text())
     study["cases"]["realistic"]["meshes"]["spur"]["excitation"]["harmonics"][1]["amplitude"] = 0.05
     write_yaml(study, copy_of_run / "study.yaml")
-    torques = [cfg.format_torque(t) for t in study["operating"]["torques"]]
+    torques = [format_torque(t) for t in study["operating"]["torques"]]
     expected = {f"results/realistic/{stage}/spur/T{t}.nc" for stage in ("ste", "stiffness")
                 for t in torques}
     downstream = {f"results/realistic/{stage}/T{t}.nc" for t in torques
@@ -221,7 +223,7 @@ def test_editing_the_table_file_plans_only_the_tabulated_mesh(copy_of_run):
 
     linear_table(copy_of_run / "bevel_ste.csv", 23, [800.0, 1600.0, 2400.0], slope_scale=1.1)
     study = yaml.safe_load((copy_of_run / "study.yaml").read_text())
-    torques = [cfg.format_torque(t) for t in study["operating"]["torques"]]
+    torques = [format_torque(t) for t in study["operating"]["torques"]]
     expected = {f"results/tabulated/{stage}/bevel/T{t}.nc" for stage in ("ste", "stiffness")
                 for t in torques}
     expected |= {f"results/tabulated/{stage}/T{t}.nc" for t in torques
@@ -238,8 +240,8 @@ def test_default_study_dry_run_from_any_folder(tmp_path):
     """Without --configfile the default study is planned: one ste and one stiffness job per
     case, mesh and torque, from a folder outside the repository."""
     result = run_snakemake(["-n"], cwd=tmp_path)
-    default = cfg.prepare_study(cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH),
-                                cfg.DEFAULT_CONFIG_PATH.parent)
+    default = prepare_study(load_yaml(DEFAULT_CONFIG_PATH),
+                                DEFAULT_CONFIG_PATH.parent)
     count = sum(len(c.meshes) * len(c.torques) for c in default.cases.values())
     stats = dict(line.split()[:2] for line in result.stdout.splitlines()
                  if line.split()[:1] in (["ste"], ["stiffness"]) and len(line.split()) == 2)
@@ -256,4 +258,4 @@ def test_default_study_dry_run_from_any_folder(tmp_path):
 
 
 def test_small_study_fixture_is_valid(tmp_path):
-    cfg.prepare_study(small_study(tmp_path), tmp_path)
+    prepare_study(small_study(tmp_path), tmp_path)

@@ -80,7 +80,7 @@ def modal_analysis(
         (``operating.rotation``); the shaft speed ratios, and so the gyroscopic terms and
         the whirl senses, are signed spins per unit input speed
     basis : the mean-system modes when already solved on these matrices (the basis stage's,
-        :func:`pipeline.basis.stored_modes`); None solves them here
+        :func:`pipeline.stages.basis.stored_modes`); None solves them here
         (:func:`pipeline.modal.eigen.mean_modes` with ``frequency_limit`` and ``count``)
     """
     if basis is None:

@@ -221,8 +221,8 @@ def band_top(harmonics: int, mesh_frequency_per_rpm, top_speed_rpm: float,
     :func:`pipeline.fem.static.mesh_frequency_per_rpm`: a modal basis reaching it truncates
     the response at H harmonics with the modes above it entering only through the static
     residual. The basis stage solves the modes and fits ``damping.modal_ratio`` up to it (sweep
-    top quantised, :func:`pipeline.config.damping_band`), the modes stage keeps the modes up to
-    it (sweep top speed) and the response stage those up to it (its block's top speed).
+    top quantised, :func:`pipeline.study.slices.damping_band`), the modes stage keeps the modes
+    up to it (sweep top speed) and the response stage those up to it (its block's top speed).
 
     Parameters
     ----------

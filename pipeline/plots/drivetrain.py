@@ -5,15 +5,10 @@ normal to the shaft axis, bearings as triangles (to ground) or squares (between 
 points as stars with the mesh force direction, the housing frame axes at the origin. Three
 views: isometric and two projections, so that an analyst sees the model they built.
 
-Command line::
-
-    python -m pipeline.plots.drivetrain --model results/optimal/model/T955.nc --output fig.png
+The ``model_figure`` stage draws it (:mod:`pipeline.stages.model_figure`).
 """
 
 from __future__ import annotations
-
-import argparse
-import sys
 
 import matplotlib
 
@@ -21,8 +16,6 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
-
-from pipeline.io import read_dataset  # noqa: E402
 
 COLOURS = plt.rcParams["axes.prop_cycle"].by_key()["color"]
 
@@ -122,22 +115,3 @@ def drivetrain_figure(ds: xr.Dataset, title: str = ""):
     fig.suptitle(title or "Drive-train model (housing frame)")
     fig.tight_layout()
     return fig
-
-
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m pipeline.plots.drivetrain",
-                                     description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--model", required=True, help="result of the model stage")
-    parser.add_argument("--output", required=True, help="PNG file to write")
-    args = parser.parse_args(argv)
-    ds = read_dataset(args.model)
-    count = ds.sizes["dof"]
-    fig = drivetrain_figure(ds, f"Drive-train model: {count // 6} nodes, {count} DoF, "
-                            f"{ds.sizes['bearing']} bearings, {ds.sizes['mesh']} meshes")
-    fig.savefig(args.output, dpi=130)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -7,15 +7,11 @@ overlays of several cases on one axes; torque × speed maps. Unstable speeds (``
 are never drawn as data: spectra and histories show an "UNSTABLE" notice, tracks and maps
 shade or hatch them. Figures are sized for print (≈ 17 cm wide, 9 pt text).
 
-Command line::
-
-    python -m pipeline.plots.spectra response.nc --speed 3000 --bearing B1 --output f.png
+The report draws them; :mod:`pipeline.stages.spectra_figure` draws them for one file.
 """
 
 from __future__ import annotations
 
-import argparse
-import sys
 from collections.abc import Mapping, Sequence
 
 import matplotlib
@@ -25,9 +21,6 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
-
-from pipeline.io import read_dataset  # noqa: E402
-from pipeline.signal.line_spectra import as_spectra  # noqa: E402
 
 __all__ = [
     "campbell_map_figure",
@@ -332,28 +325,3 @@ def torque_speed_map_figure(
                title=f"{what}, bearing {bearing} {component} (grey: unstable, no spectrum)")
         fig.tight_layout()
         return fig
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """Spectrum, time-history and order-track figures of one response or spectra file."""
-    p = argparse.ArgumentParser(description=main.__doc__)
-    p.add_argument("dataset")
-    p.add_argument("--speed", type=float, required=True)
-    p.add_argument("--bearing", required=True)
-    p.add_argument("--component", default="Fy")
-    p.add_argument("--output", required=True, help="file stem; _spectrum.png etc. appended")
-    a = p.parse_args(argv)
-    ds = read_dataset(a.dataset)
-    spectra = as_spectra(ds)
-    figs = {"spectrum": spectrum_figure(spectra, a.speed, a.bearing),
-            "time": time_history_figure(spectra, a.speed),
-            "tracks": order_track_figure(spectra, a.bearing, a.component),
-            "map": campbell_map_figure(spectra, a.bearing, a.component)}
-    for key, fig in figs.items():
-        fig.savefig(f"{a.output}_{key}.png", dpi=200)
-        plt.close(fig)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -4,23 +4,16 @@ Four panels: loaded STE versus pinion angle at each torque; mesh stiffness versu
 angle; load sharing between tooth pairs at the highest torque (analytic method); and the
 peak-to-peak STE versus torque (the Harris map), with the mean STE.
 
-Command line::
-
-    python -m pipeline.plots.ste --stiffness T500.nc T955.nc --ste T500.nc T955.nc --output f.png
+The ``ste_figure`` stage draws it (:mod:`pipeline.stages.ste_figure`).
 """
 
 from __future__ import annotations
-
-import argparse
-import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-
-from pipeline.io import read_dataset  # noqa: E402
 
 
 def ste_figure(stiffness_sets, ste_sets, title: str = ""):
@@ -68,21 +61,3 @@ def ste_figure(stiffness_sets, ste_sets, title: str = ""):
     fig.suptitle(title)
     fig.tight_layout()
     return fig
-
-
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m pipeline.plots.ste", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--stiffness", nargs="+", required=True, help="stiffness-stage files")
-    parser.add_argument("--ste", nargs="+", required=True, help="ste-stage files (same order)")
-    parser.add_argument("--output", required=True, help="PNG file to write")
-    parser.add_argument("--title", default="", help="figure title")
-    args = parser.parse_args(argv)
-    fig = ste_figure([read_dataset(p) for p in args.stiffness],
-                     [read_dataset(p) for p in args.ste], args.title)
-    fig.savefig(args.output, dpi=120)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -11,7 +11,8 @@ int8.
 
 Signal, coincident lines, magnitude, phase, level, order labels and the common period follow
 the conventions of :mod:`pipeline.signal.lines`, whose functions build the spectra here; the
-``spectra`` stage (:mod:`pipeline.spectra`) writes :func:`compute_spectra` of its response file.
+``spectra`` stage (:mod:`pipeline.stages.spectra`) writes :func:`compute_spectra` of its response
+file.
 
 - **Unstable speeds** (``stable`` = 0, parametric instability): no steady-state spectrum
   exists. Every derived variable (magnitudes, levels, phases, time histories, RMS, peak-to-

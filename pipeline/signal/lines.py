@@ -4,7 +4,7 @@ Pure functions on arrays of spectral lines (no dataset, no file); the spectra of
 file are built from them by :func:`pipeline.signal.line_spectra.compute_spectra`.
 
 Conventions (stated once, used everywhere here, in :mod:`pipeline.signal.line_spectra` and in
-:mod:`pipeline.export`):
+:mod:`pipeline.stages.export`):
 
 - **Signal.** x(t) = Re Σ_l X_l exp(i 2π f_l t), f_l ≥ 0, X_l the one-sided complex *peak*
   amplitude, phase at t = 0. The 0 Hz line is the mean; after merging its amplitude is set to

@@ -7,15 +7,16 @@ import json
 import numpy as np
 import pytest
 
-from pipeline import config as cfg
+from pipeline.config.load import DEFAULT_CONFIG_PATH, load_yaml
 from pipeline.fem import assembly, record
-from pipeline.model import build_drive_train
+from pipeline.study.cases import prepare_study
+from pipeline.study.train import build_drive_train
 
 
 def _train(slices=1):
-    raw = cfg.load_yaml(cfg.DEFAULT_CONFIG_PATH)
+    raw = load_yaml(DEFAULT_CONFIG_PATH)
     raw["meshes"]["spur"]["slices"] = slices
-    case = cfg.prepare_study(raw, cfg.DEFAULT_CONFIG_PATH.parent).case("realistic")
+    case = prepare_study(raw, DEFAULT_CONFIG_PATH.parent).case("realistic")
     return build_drive_train(case.config, {"spur": 8e8, "bevel": 7e8}, case.name)
 
 

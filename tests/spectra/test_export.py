@@ -1,5 +1,6 @@
-"""Tests of pipeline.export and pipeline.export_nastran: CSV round trip, Nastran bulk data read
-back by an independent strict fixed-field reader, NetCDF with units, unstable speeds flagged."""
+"""Tests of pipeline.stages.export and pipeline.exchange.nastran: CSV round trip, Nastran bulk
+data read back by an independent strict fixed-field reader, NetCDF with units, unstable speeds
+flagged."""
 
 from __future__ import annotations
 
@@ -8,8 +9,7 @@ import re
 import numpy as np
 import pytest
 
-from pipeline.export import CSV_COLUMNS, export_case, read_csv, write_csv
-from pipeline.export_nastran import (
+from pipeline.exchange.nastran import (
     NastranIds,
     UnstableSpeedError,
     check_ids,
@@ -18,6 +18,7 @@ from pipeline.export_nastran import (
 )
 from pipeline.io import check_metadata, read_dataset
 from pipeline.signal.line_spectra import compute_spectra
+from pipeline.stages.export import CSV_COLUMNS, export_case, read_csv, write_csv
 
 from .helpers import make_response
 
@@ -227,8 +228,8 @@ def test_nastran_id_ranges_checked():
 def test_export_command_line(tmp_path):
     """Reference: export_case — the command line writes the same manifest (three speeds,
     the unstable one without a deck)."""
-    from pipeline.export import main
     from pipeline.io import write_dataset
+    from pipeline.stages.export import main
 
     r = make_response(stable=[1, 1, 0])
     src = write_dataset(r, tmp_path / "resp.nc", stage="response", config_slice={})

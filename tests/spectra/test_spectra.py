@@ -248,7 +248,7 @@ def test_unstable_speed_with_nan_response_is_flagged():
 def test_stage_command_line(tmp_path):
     """Reference: compute_spectra called directly with the same options; the command line
     writes the same merged loads (exact) with the stage provenance and the slice options."""
-    from pipeline.spectra import main
+    from pipeline.stages.spectra import main
 
     r = make_response()
     src = write_dataset(r, tmp_path / "resp.nc", stage="response", config_slice={})

@@ -1,14 +1,14 @@
 """Stage ``modes``: modes of the mean system, mode indicators, Campbell diagram, critical speeds.
 
 For one case at one torque, the drive train is read from the ``model`` and ``basis`` stages'
-files alone (:func:`pipeline.basis.damped_drive_train`: the exact record of the damped model,
+files alone (:func:`pipeline.stages.basis.damped_drive_train`: the exact record of the damped model,
 checked against the stored matrices; the stage reads no train key of the configuration) and
 the modal core (:mod:`pipeline.modal`) gives
 
 - the modes of the mean system (K̄, M) up to ``modal.max_frequency`` (default: twice the
   highest mesh harmonic ``solver.harmonics`` · fe of the sweep, so that the response stage
   truncates with a known error) or ``modal.num_modes``, mass-normalised, with the rigid
-  kinematic mode set apart: the basis stage's modes (:func:`pipeline.basis.stored_modes`),
+  kinematic mode set apart: the basis stage's modes (:func:`pipeline.stages.basis.stored_modes`),
   the same the response stage uses;
 - per mode: the mesh strain-energy ratio ρ_j,m (docs/modes.md §2), strain-energy fractions of
   each shaft, bearing and mesh, kinetic-energy fractions, a label and the modal bearing loads;
@@ -19,7 +19,7 @@ the modal core (:mod:`pipeline.modal`) gives
 
 Command line::
 
-    python -m pipeline.modes --slice JSON --model results/.../model/T955.nc
+    python -m pipeline.stages.modes --slice JSON --model results/.../model/T955.nc
         --basis results/.../basis/T955.nc --output ...nc
 """
 
@@ -32,17 +32,17 @@ import numpy as np
 import xarray as xr
 
 from pipeline import registry
-from pipeline.basis import damped_drive_train, stored_modes
 from pipeline.cli import run_stage, stage_parser
-from pipeline.config import speed_block
 from pipeline.fem import assembly
 from pipeline.fem.static import mesh_frequency_per_rpm
 from pipeline.io import read_dataset
 from pipeline.modal.analysis import modal_analysis
 from pipeline.modal.eigen import band_top
 from pipeline.modal.figures import mode_shape_figure, save_figure
+from pipeline.stages.basis import damped_drive_train, stored_modes
+from pipeline.study.speeds import speed_block
 
-LOG = logging.getLogger("pipeline.modes")
+LOG = logging.getLogger("pipeline.stages.modes")
 
 #: default number of Campbell speeds from 0 to 1.2 × the top speed of the sweep
 CAMPBELL_POINTS = 41
@@ -219,7 +219,7 @@ def modes_dataset(basis, indicators, diagram, criticals, matrices, per_rpm,
 
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point (see the module docstring)."""
-    parser = stage_parser("pipeline.modes", __doc__)
+    parser = stage_parser("pipeline.stages.modes", __doc__)
     parser.add_argument("--model", required=True, help="result of the model stage")
     parser.add_argument("--basis", required=True, help="result of the basis stage")
     parser.add_argument("--figure", default=None, help="PNG of the critical mode shapes")

@@ -1,7 +1,8 @@
 """Nastran bulk data of the bearing load lines (housing frame) at one speed.
 
 Built from the merged spectra (:func:`pipeline.signal.line_spectra.compute_spectra`; a
-response dataset is turned into its spectra first); :func:`pipeline.export.export_case` writes
+response dataset is turned into its spectra first); :func:`pipeline.stages.export.export_case`
+writes
 one deck per stable speed beside the CSV and NetCDF files.
 
 **Deck** (``.bdf``, include file for SOL 108/111; ASCII; not written for an

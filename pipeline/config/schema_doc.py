@@ -1,7 +1,7 @@
 """Reference table of the study keys, generated from ``config/schema.yaml``.
 
 ``config/README.md`` holds this table between the markers ``<!-- keys:start -->`` and
-``<!-- keys:end -->``; ``python -m pipeline.schema_doc`` rewrites it in place and the tests
+``<!-- keys:end -->``; ``python -m pipeline.config.schema_doc`` rewrites it in place and the tests
 check that it is up to date, so the documentation cannot drift from the schema.
 """
 
@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 import sys
 
-from pipeline.config import SCHEMA_PATH, load_schema
+from pipeline.config.load import SCHEMA_PATH, load_schema
 
 README = SCHEMA_PATH.parent / "README.md"
 START, END = "<!-- keys:start -->", "<!-- keys:end -->"

@@ -25,7 +25,7 @@ the response agree.
 
 Command line::
 
-    python -m pipeline.stiffness --ste results/.../ste/spur/T955.nc --slice JSON
+    python -m pipeline.stages.stiffness --ste results/.../ste/spur/T955.nc --slice JSON
         --code FINGERPRINT --output results/.../stiffness/spur/T955.nc
 """
 
@@ -43,7 +43,7 @@ from pipeline.excitation.lines import central_difference_stiffness
 from pipeline.io import read_dataset
 from pipeline.signal.fourier import line_amplitudes, sampled_line_convergence
 
-LOG = logging.getLogger("pipeline.stiffness")
+LOG = logging.getLogger("pipeline.stages.stiffness")
 
 __all__ = ["StiffnessError", "central_difference_stiffness", "compute_stiffness",
            "fourier_lines"]
@@ -157,7 +157,7 @@ def compute_stiffness(ste_ds: xr.Dataset) -> xr.Dataset:
 
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point of the stage (see the module docstring)."""
-    parser = stage_parser("pipeline.stiffness", __doc__)
+    parser = stage_parser("pipeline.stages.stiffness", __doc__)
     parser.add_argument("--ste", required=True, help="result of the ste stage")
     args = parser.parse_args(argv)
     run_stage("stiffness", args, lambda piece: compute_stiffness(read_dataset(args.ste)), LOG)

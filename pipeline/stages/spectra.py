@@ -4,11 +4,11 @@ Reads a response-stage file (one case, torque and speed block, docs/conventions.
 writes :func:`pipeline.signal.line_spectra.compute_spectra` of it (merged lines, levels, order
 labels, time histories, dominant lines; conventions in :mod:`pipeline.signal.lines`); with
 ``--export`` the same job writes the CSV, NetCDF and Nastran files of every speed
-(:func:`pipeline.export.export_case`).
+(:func:`pipeline.stages.export.export_case`).
 
 **Command line** (the stage rule)::
 
-    python -m pipeline.spectra --input response.nc --slice JSON --code FP --output s.nc
+    python -m pipeline.stages.spectra --input response.nc --slice JSON --code FP --output s.nc
 
 Options are read from the slice (top level or under ``spectra``): ``merge_rtol``,
 ``n_dominant``, ``samples_per_cycle``, ``max_samples`` (defaults as
@@ -24,9 +24,9 @@ import sys
 from collections.abc import Mapping, Sequence
 
 from pipeline.cli import run_stage, stage_parser
-from pipeline.export import export_case
 from pipeline.io import read_dataset
 from pipeline.signal.line_spectra import compute_spectra
+from pipeline.stages.export import export_case
 
 __all__ = ["main", "options_from_slice"]
 
@@ -47,14 +47,14 @@ def options_from_slice(piece: Mapping) -> dict[str, float | int]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Command-line entry point of the spectra stage (see the module docstring)."""
-    parser = stage_parser("pipeline.spectra", __doc__, slice_required=False)
+    parser = stage_parser("pipeline.stages.spectra", __doc__, slice_required=False)
     parser.add_argument("--input", required=True, help="response-stage NetCDF file")
     parser.add_argument("--export", default=None,
                         help="also export the bearing loads (CSV, NetCDF, Nastran) to this folder")
     parser.add_argument("--case", default="", help="case name (export file names)")
     parser.add_argument("--torque", type=float, default=None, help="input torque [N*m] (export)")
     args = parser.parse_args(argv)
-    log = logging.getLogger("pipeline.spectra")
+    log = logging.getLogger("pipeline.stages.spectra")
     ds = run_stage("spectra", args, lambda piece: compute_spectra(
         read_dataset(args.input), **options_from_slice(piece)), log)
     if args.export:

@@ -20,7 +20,7 @@ kept as a length-1 dimension) of the bearing-load variables of the spectra, with
 long names and the ``stable`` flag; written for unstable speeds too (values NaN, stable = 0).
 
 **Nastran bulk data** (``.bdf``, include file for SOL 108/111; not written for an unstable
-speed): :mod:`pipeline.export_nastran` (cards, ids and field format there).
+speed): :mod:`pipeline.exchange.nastran` (cards, ids and field format there).
 """
 
 from __future__ import annotations
@@ -38,7 +38,7 @@ import xarray as xr
 
 from pipeline import __version__, registry
 from pipeline.canonical import number_label
-from pipeline.export_nastran import NastranIds, write_nastran
+from pipeline.exchange.nastran import NastranIds, write_nastran
 from pipeline.io import read_dataset, write_dataset
 from pipeline.signal.line_spectra import as_spectra, bearing_positions, speed_index
 

@@ -27,7 +27,7 @@ are those of its samples (stiffness stage).
 
 Command line (what the Snakemake rule runs)::
 
-    python -m pipeline.ste --slice JSON --code FINGERPRINT --output results/.../T955.nc
+    python -m pipeline.stages.ste --slice JSON --code FINGERPRINT --output results/.../T955.nc
         [--table path/to/table.csv]
 """
 
@@ -48,9 +48,9 @@ from pipeline.excitation import synthetic
 from pipeline.excitation import table as ste_table
 from pipeline.gears import geometry, iso6336
 from pipeline.gears.analytic import loaded_ste
-from pipeline.gears.spec import GearPairSpec, Material, MicroGeometry, STEOptions
+from pipeline.study.pair import analytic_pair
 
-LOG = logging.getLogger("pipeline.ste")
+LOG = logging.getLogger("pipeline.stages.ste")
 
 
 @dataclass(frozen=True)
@@ -113,49 +113,6 @@ def synthetic_ste(excitation: dict, geom: MeshGeometry, torques, angles) -> np.n
     loads = np.asarray(torques)[:, None] / geom.measuring_radius
     return synthetic.linear_mesh_ste(loads, stiffness[None, :])
 
-
-def _micro(entry: dict | None):
-    """A :class:`pipeline.gears.spec.MicroGeometry` from a config block (deg → rad)."""
-    entry = dict(entry or {})
-    phase = math.radians(entry.pop("runout_phase_deg", 0.0))
-    return MicroGeometry(**entry, runout_phase=phase)
-
-
-def analytic_pair(piece: dict):
-    """The analytic model's pair and options from a ste slice (the config boundary, SI)."""
-    g1, g2 = piece["gears"]["driver"], piece["gears"]["driven"]
-    m1, m2 = piece["materials"]["driver"], piece["materials"]["driven"]
-    excitation = piece["mesh_config"]["excitation"]
-    modifications = excitation.get("modifications", {})
-    bevel = g1["kind"] == "spiral_bevel"
-    pair = GearPairSpec(
-        teeth=(g1["teeth"], g2["teeth"]),
-        normal_module=None if bevel else g1["module"],
-        normal_pressure_angle=math.radians(g1["pressure_angle_deg"]),
-        helix_angle=math.radians(g1.get("helix_angle_deg", 0.0)),
-        profile_shift=(g1.get("profile_shift", 0.0), g2.get("profile_shift", 0.0)),
-        addendum_coefficient=(g1.get("addendum_coefficient", 1.0),
-                              g2.get("addendum_coefficient", 1.0)),
-        dedendum_coefficient=(g1.get("dedendum_coefficient", 1.25),
-                              g2.get("dedendum_coefficient", 1.25)),
-        tip_radius_coefficient=(g1.get("tool_tip_radius_coefficient", 0.25),
-                                g2.get("tool_tip_radius_coefficient", 0.25)),
-        face_width=min(g1["face_width"], g2["face_width"]),
-        bore_diameter=(g1.get("bore_diameter", 0.0), g2.get("bore_diameter", 0.0)),
-        materials=tuple(Material(youngs_modulus=m["youngs_modulus"],
-                                 poisson_ratio=m["poisson_ratio"]) for m in (m1, m2)),
-        kind=g1["kind"],
-        outer_transverse_module=g1["module"] if bevel else None,
-        mean_spiral_angle=math.radians(g1.get("spiral_angle_deg", 0.0)) if bevel else None,
-        shaft_angle=math.radians(piece["shaft_angle_deg"]) if bevel else None,
-        micro=(_micro(modifications.get("driver")), _micro(modifications.get("driven"))),
-        misalignment=excitation.get("misalignment", 0.0),
-        helix_sense=int(piece.get("helix_sense", 1)),
-    )
-    options = STEOptions(slices=excitation.get("slices", 20),
-                         coupling_length=excitation.get("coupling_length"),
-                         contact_model=excitation.get("contact_model", "weber"))
-    return pair, options
 
 
 def analytic_ste(piece: dict, geom: MeshGeometry, torques):
@@ -222,7 +179,7 @@ def iso_reference(pair, info: dict) -> dict:
 
 
 def compute_ste(piece: dict, table_path: str | None = None) -> xr.Dataset:
-    """The ``ste`` stage for one config slice (see :func:`pipeline.config.ste_slice`).
+    """The ``ste`` stage for one config slice (see :func:`pipeline.study.slices.ste_slice`).
 
     Parameters
     ----------
@@ -338,7 +295,7 @@ FOURIER_FROM_DEFINITION = ("quadrature of the excitation's STE function between 
 
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point of the stage (see the module docstring)."""
-    parser = stage_parser("pipeline.ste", __doc__)
+    parser = stage_parser("pipeline.stages.ste", __doc__)
     parser.add_argument("--table", default=None, help="STE table file (method table)")
     args = parser.parse_args(argv)
     run_stage("ste", args, lambda piece: compute_ste(piece, args.table), LOG)

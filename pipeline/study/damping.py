@@ -20,28 +20,42 @@ never on an inertial ground, so that the bearing loads balance the inertia of th
 - ``damping.rayleigh_mass`` α: refused (α M acts on the inertial ground: a force that no
   bearing carries, so the bearing loads would not balance the inertia of the train).
 
-The basis stage (:mod:`pipeline.basis`) stores the coefficients per group and the damped drive
-train itself in its file (:func:`pipeline.basis.damped_drive_train`), so that every stage and
-both response reductions use the same damping matrix.
+The basis stage (:mod:`pipeline.stages.basis`) stores the coefficients per group and the damped
+drive train itself in its file (:func:`pipeline.stages.basis.damped_drive_train`), so that
+every stage and both response reductions use the same damping matrix.
 """
 
 from __future__ import annotations
+
+from collections.abc import Mapping
 
 import numpy as np
 import scipy.sparse as sp
 import xarray as xr
 
-from pipeline import config as cfg
 from pipeline import registry
+from pipeline.config.errors import ConfigError
 from pipeline.fem import assembly
 from pipeline.fem.damping import damping_groups, ground_leak, with_group_damping
 from pipeline.fem.model import DriveTrain
 from pipeline.modal.damping_fit import DampingFit, fit_modal_ratio
 
-check_damping = cfg.check_damping
-
 #: largest accepted ground leak of the assembled damping (relative, see ``ground_leak``)
 LEAK_TOLERANCE = 1e-10
+
+
+def check_damping(cfg: Mapping, case: str | None = None) -> None:
+    """Refuse damping that would act on the inertial ground (``damping.rayleigh_mass`` > 0):
+    α M is a force on the train that no bearing carries, so the bearing loads would not
+    balance the inertia of the train (see :mod:`pipeline.study.damping`)."""
+    alpha = cfg.get("damping", {}).get("rayleigh_mass", 0.0)
+    if alpha:
+        raise ConfigError(
+            "damping.rayleigh_mass", alpha,
+            "mass-proportional damping alpha*M acts on the inertial ground: a force on the "
+            "train that no bearing carries, so the bearing loads would not balance the inertia "
+            "of the train; leave it at 0 and use damping.modal_ratio (fitted as internal "
+            "damping), damping.rayleigh_stiffness, or bearing and mesh damping", case)
 
 
 def physical_damping(model: DriveTrain, matrices: assembly.SystemMatrices,
@@ -73,7 +87,7 @@ def physical_damping(model: DriveTrain, matrices: assembly.SystemMatrices,
         try:
             fit = fit_modal_ratio(model, matrices, ratio, band_top, groups)
         except ValueError as err:
-            raise cfg.ConfigError("damping.modal_ratio", ratio, str(err), case) from None
+            raise ConfigError("damping.modal_ratio", ratio, str(err), case) from None
         beta = beta + fit.coefficients
         alpha = alpha + fit.mass_coefficients
     return with_group_damping(model, groups, beta, alpha), beta, alpha, fit

@@ -19,9 +19,9 @@ is solved for its periodic steady state at every speed of the block by the solve
   reduced solve where it diverges.
 
 The drive train is read from the model and basis stages' files alone
-(:func:`pipeline.basis.damped_drive_train`, with the basis file's group damping, checked
+(:func:`pipeline.stages.basis.damped_drive_train`, with the basis file's group damping, checked
 against the stored matrices) and its modes are the basis stage's
-(:func:`pipeline.basis.stored_modes`, the same modes as the modes stage's) up to
+(:func:`pipeline.stages.basis.stored_modes`, the same modes as the modes stage's) up to
 ``modal.max_frequency`` (default: 2 × ``solver.harmonics``
 × the highest mesh frequency of the block, the rule of docs/solvers.md §3, with the static
 residual correction); the
@@ -29,7 +29,7 @@ fluctuations k_m and the loaded STE δ_s,m are
 the stiffness stage's Fourier lines stored in the model file, each pinion clocked by
 ``meshes.<name>.clocking_deg`` (mesh phasing). Damping: the physical damping
 matrix of the basis stage (bearings, meshes, and the internal group damping that stands for
-``damping.rayleigh_stiffness`` and ``damping.modal_ratio``, :mod:`pipeline.damping`), the same
+``damping.rayleigh_stiffness`` and ``damping.modal_ratio``, :mod:`pipeline.study.damping`), the same
 for both reductions (the modal one projects it); nothing acts on an inertial ground, so the
 bearing loads balance the inertia of the train. Bearing loads are written in both forms of
 docs/equations.md §6: ``bearing_load`` = K_B q + C_B q̇ (the total load on the housing) and
@@ -40,7 +40,7 @@ presented as a steady state.
 
 Command line::
 
-    python -m pipeline.response --slice JSON --model results/.../model/T955.nc
+    python -m pipeline.stages.response --slice JSON --model results/.../model/T955.nc
         --basis results/.../basis/T955.nc --output ...nc
 """
 
@@ -55,9 +55,7 @@ import numpy as np
 import xarray as xr
 
 from pipeline import registry
-from pipeline.basis import damped_drive_train, stored_modes
 from pipeline.cli import run_stage, stage_parser
-from pipeline.config import speed_block
 from pipeline.dynamics.contact import minimum_over_period
 from pipeline.dynamics.harmonic_balance import solve_harmonic_balance
 from pipeline.dynamics.model import (
@@ -73,8 +71,10 @@ from pipeline.dynamics.stability import mark_unstable
 from pipeline.fem import assembly, static
 from pipeline.io import read_dataset
 from pipeline.modal.eigen import band_top
+from pipeline.stages.basis import damped_drive_train, stored_modes
+from pipeline.study.speeds import speed_block
 
-LOG = logging.getLogger("pipeline.response")
+LOG = logging.getLogger("pipeline.stages.response")
 
 #: speeds solved together between two progress lines of the log
 SPEEDS_PER_CHUNK = 16
@@ -203,8 +203,8 @@ def _spread(lines: np.ndarray, periods: int) -> np.ndarray:
 
 
 def compute_response(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset) -> xr.Dataset:
-    """The ``response`` stage for one config slice (see :func:`pipeline.config.response_slice`)
-    and its model-stage and basis-stage results."""
+    """The ``response`` stage for one config slice (see
+    :func:`pipeline.study.slices.response_slice`) and its model-stage and basis-stage results."""
 
     started = time.perf_counter()
     names = model_ds["mesh"].values.tolist()
@@ -400,7 +400,7 @@ def _valid(values: np.ndarray, stable) -> np.ndarray:
 
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point (see the module docstring)."""
-    parser = stage_parser("pipeline.response", __doc__)
+    parser = stage_parser("pipeline.stages.response", __doc__)
     parser.add_argument("--model", required=True, help="result of the model stage")
     parser.add_argument("--basis", required=True, help="result of the basis stage")
     args = parser.parse_args(argv)

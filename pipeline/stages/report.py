@@ -11,7 +11,8 @@ the page reads offline and can be mailed as one file.
 
 Command line (what the Snakemake rule runs)::
 
-    python -m pipeline.report --study JSON --results results --output results/report/index.html
+    python -m pipeline.stages.report --study JSON --results results
+        --output results/report/index.html
 """
 
 from __future__ import annotations
@@ -34,13 +35,13 @@ import xarray as xr  # noqa: E402
 
 from pipeline import __version__  # noqa: E402
 from pipeline.cli import configure_logging  # noqa: E402
-from pipeline.config import speed_block  # noqa: E402
 from pipeline.io import read_dataset  # noqa: E402
 from pipeline.paths import PATTERNS  # noqa: E402
 from pipeline.plots import modes as mode_plots  # noqa: E402
 from pipeline.plots import spectra as spectra_plots  # noqa: E402
+from pipeline.study.speeds import speed_block  # noqa: E402
 
-LOG = logging.getLogger("pipeline.report")
+LOG = logging.getLogger("pipeline.stages.report")
 
 CSS = """
 body{font-family:system-ui,-apple-system,Segoe UI,Roboto,sans-serif;margin:0;color:#1d2733}
@@ -337,7 +338,7 @@ def build_report(study: dict, results: str | Path) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point (see the module docstring)."""
-    parser = argparse.ArgumentParser(prog="python -m pipeline.report", description=__doc__,
+    parser = argparse.ArgumentParser(prog="python -m pipeline.stages.report", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--study", required=True, help="JSON summary of the study's cases")
     parser.add_argument("--results", default=".", help="folder holding results/")

@@ -4,7 +4,7 @@ Between the ``model`` stage and the two stages that need modes, once per (case, 
 independent of the speed blocks:
 
 1. the study's ``damping.rayleigh_stiffness`` and ``damping.modal_ratio`` become internal
-   damping per element group (:func:`pipeline.damping.physical_damping`: β_g K_g per shaft,
+   damping per element group (:func:`pipeline.study.damping.physical_damping`: β_g K_g per shaft,
    mesh and bearing, α_s M̃_s per shaft, the modal ratio fitted over the band below), added to
    the bearing and mesh damping the model file already holds (docs/equations.md §4);
 2. the modes of the mean system (K̄, M) up to the band's top
@@ -12,7 +12,7 @@ independent of the speed blocks:
    checked).
 
 The band's top is :func:`pipeline.modal.eigen.band_top` of the sweep's top speed rounded up to
-:data:`pipeline.config.DAMPING_BAND_STEP_RPM` (``modal.max_frequency`` when given), so a speed
+:data:`pipeline.study.slices.DAMPING_BAND_STEP_RPM` (``modal.max_frequency`` when given), so a speed
 edit within that step reruns neither this stage nor any existing response. The ``modes``
 stage keeps the basis modes up to its own limit (the sweep's exact top speed) and the
 ``response`` stage those up to its block's limit: both use the modes of this file, the same
@@ -26,7 +26,8 @@ the fit's diagnostics, and the modes (``natural_frequency``, ``mode_shape``,
 
 Command line::
 
-    python -m pipeline.basis --slice JSON --code FINGERPRINT --model results/.../model/T955.nc
+    python -m pipeline.stages.basis --slice JSON --code FINGERPRINT
+        --model results/.../model/T955.nc
         --output results/.../basis/T955.nc
 """
 
@@ -38,22 +39,23 @@ import sys
 import numpy as np
 import xarray as xr
 
-from pipeline import damping as physical
 from pipeline import registry
 from pipeline.cli import run_stage, stage_parser
 from pipeline.fem import assembly, record, static
 from pipeline.io import read_dataset
 from pipeline.modal.eigen import ModalBasis, band_top, mean_modes
-from pipeline.model import BuiltModel, stored_drive_train, triplets
+from pipeline.stages.model import stored_drive_train, triplets
+from pipeline.study import damping as physical
+from pipeline.study.train import BuiltModel
 
-LOG = logging.getLogger("pipeline.basis")
+LOG = logging.getLogger("pipeline.stages.basis")
 
 __all__ = ["compute_basis", "damped_drive_train", "stored_modes"]
 
 
 def compute_basis(piece: dict, model_ds: xr.Dataset,
                   modes_up_to: float | None = None) -> xr.Dataset:
-    """The ``basis`` stage for one config slice (:func:`pipeline.config.basis_slice`) and its
+    """The ``basis`` stage for one config slice (:func:`pipeline.study.slices.basis_slice`) and its
     model-stage result. ``modes_up_to`` [Hz] keeps modes beyond the band's top (the damping
     fit keeps the band): for studies of the modal truncation, e.g. a time integration on every
     mode."""
@@ -118,7 +120,7 @@ def basis_dataset(damped: assembly.DriveTrain, matrices: assembly.SystemMatrices
 def damped_drive_train(model_ds: xr.Dataset, basis_ds: xr.Dataset) -> BuiltModel:
     """The model file's drive train with the basis file's damping: the damped record of the
     basis file, checked against the model file's M and K and the basis file's C
-    (:class:`pipeline.model.StoredModelError` when they do not belong together)."""
+    (:class:`pipeline.stages.model.StoredModelError` when they do not belong together)."""
     return stored_drive_train(model_ds, record.loads(basis_ds.attrs["drive_train"]),
                               (("mass", model_ds, "model", "basis"),
                                ("stiffness", model_ds, "model", "basis"),
@@ -152,7 +154,7 @@ def stored_modes(basis_ds: xr.Dataset, frequency_limit: float | None = None,
 
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point of the stage (see the module docstring)."""
-    parser = stage_parser("pipeline.basis", __doc__)
+    parser = stage_parser("pipeline.stages.basis", __doc__)
     parser.add_argument("--model", required=True, help="result of the model stage")
     args = parser.parse_args(argv)
     run_stage("basis", args, lambda piece: compute_basis(piece, read_dataset(args.model)), LOG)
