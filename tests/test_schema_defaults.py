@@ -5,8 +5,8 @@ validator fills in every ``default`` of ``config/schema.yaml`` once, when the st
 (:func:`pipeline.config.load.validate_schema`); a stage or study module that reads such a key
 with ``mapping.get("key", fallback)`` restates the default and can drift from the schema. The
 test finds every ``.get`` call whose first argument is the name of a defaulted schema property
-and whose fallback is a literal equal to that property's default; :data:`RESTATED` is a ratchet of the ones still to be removed (it
-may only shrink).
+and whose fallback is a literal equal to that property's default; :data:`RESTATED` is a
+ratchet of the ones still to be removed (it may only shrink).
 """
 
 from __future__ import annotations
@@ -147,7 +147,7 @@ def restated(rel: str, source: str, keys: dict[str, list]) -> set[str]:
 
 def test_no_default_is_restated():
     keys = defaulted_keys(load_schema())
-    assert {"harmonics", "dedendum_coefficient", "mesh_ratio"} <= keys  # the reader works
+    assert {"harmonics", "dedendum_coefficient", "mesh_ratio"} <= set(keys)  # the reader works
     found = set()
     for path in sorted(PACKAGE_DIR.rglob("*.py")):
         rel = path.relative_to(PACKAGE_DIR).as_posix()
