@@ -1,9 +1,11 @@
 """gearbox-noise: the mechanical source of gear-mesh whine, from gear geometry to bearing loads.
 
-The package holds the physics as plain functions, one module per model. The Snakemake
-workflow (``Snakefile``, ``rules/``) calls one function per stage through ``python -m
-pipeline.<stage>``. Everything inside the package is SI (m, kg, s, N, rad); degrees and rpm
-are converted once, at the configuration boundary (:mod:`pipeline.config`).
+The package holds the physics as plain functions, one module per model, in five layers
+(docs/architecture.md §4): infrastructure (:mod:`pipeline.config` loading, I/O, registry),
+physics packages, the study layer (:mod:`pipeline.study`), the stages
+(:mod:`pipeline.stages`, run by the Snakemake rules as ``python -m pipeline.stages.<stage>``)
+and the workflow helpers. Everything inside the physics is SI (m, kg, s, N, rad); degrees and
+rpm are converted once, in the study layer.
 """
 
 from importlib.metadata import PackageNotFoundError, version

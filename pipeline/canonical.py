@@ -2,8 +2,8 @@
 
 The workflow passes each stage the canonical JSON of the slice it reads (Snakemake ``params``
 then trigger reruns), and every result file stores it with its SHA-256 (:mod:`pipeline.io`).
-Kept apart from :mod:`pipeline.config` so that the stages' code fingerprints
-(:mod:`pipeline.provenance`) depend on this small module, not on the whole config boundary.
+Kept apart from the configuration modules so that the stages' code fingerprints
+(:mod:`pipeline.provenance`) depend on this small module only.
 """
 
 from __future__ import annotations

@@ -123,9 +123,9 @@ def report_study(study: Study) -> str:
         cases.append({"name": case.name, "torques": case.torque_labels,
                       "hash": config_hash(case.config),
                       "config": {k: case.config[k] for k in keys}})
-    first = next(iter(study.cases.values())).config.get("study", {})
-    return canonical_json({"name": first.get("name", "study"),
-                               "description": first.get("description", ""), "cases": cases})
+    first = next(iter(study.cases.values())).config["study"]
+    return canonical_json({"name": first["name"],
+                               "description": first["description"], "cases": cases})
 
 
 def _case(study: Study, wildcards) -> Case:

@@ -19,10 +19,6 @@ from pipeline.provenance import PACKAGE_DIR
 #: ``file::function: key`` of the ``.get(key, fallback)`` calls still restating a default.
 RESTATED: set[str] = {
     "stages/model.py::face_contact: slices",
-    "stages/report.py::build_report: description",
-    "stages/report.py::build_report: name",
-    "stages/report.py::case_section: reduction",
-    "stages/report.py::case_section: shaft_harmonics",
     "stages/response.py::compute_response: gyroscopic",
     "stages/response.py::compute_response: reduction",
     "stages/response.py::compute_response: shaft_harmonics",
@@ -57,13 +53,6 @@ RESTATED: set[str] = {
     "study/checks.py::check_case: flank",
     "study/checks.py::check_case: inertias",
     "study/checks.py::check_case: inner_diameter",
-    "study/damping.py::check_damping: damping",
-    "study/damping.py::check_damping: rayleigh_mass",
-    "study/damping.py::physical_damping: rayleigh_stiffness",
-    "study/layout.py::helix_sense: hand",
-    "study/layout.py::mesh_lead_terms: helix_slope",
-    "study/layout.py::mesh_lead_terms: lead_crowning",
-    "study/layout.py::shaft_spin_senses: rotation",
     "study/pair.py::analytic_pair: addendum_coefficient",
     "study/pair.py::analytic_pair: bore_diameter",
     "study/pair.py::analytic_pair: dedendum_coefficient",
@@ -71,12 +60,6 @@ RESTATED: set[str] = {
     "study/pair.py::analytic_pair: profile_shift",
     "study/pair.py::analytic_pair: spiral_angle_deg",
     "study/pair.py::analytic_pair: tool_tip_radius_coefficient",
-    "study/slices.py::basis_slice: damping",
-    "study/slices.py::basis_slice: modal",
-    "study/slices.py::damping_band: modal",
-    "study/slices.py::model_slice: damping",
-    "study/slices.py::model_slice: slices",
-    "study/slices.py::response_slice: clocking_deg",
     "study/train.py::_add_mesh: flank",
     "study/train.py::_add_mesh: hand",
     "study/train.py::_add_mesh: helix_angle_deg",
@@ -95,9 +78,6 @@ RESTATED: set[str] = {
     "study/train.py::gear_body: dedendum_coefficient",
     "study/train.py::gear_body: helix_angle_deg",
     "study/train.py::gear_body: profile_shift",
-    "workflow.py::report_study: description",
-    "workflow.py::report_study: name",
-    "workflow.py::report_study: study",
 }
 
 

@@ -69,7 +69,7 @@ def compute_basis(piece: dict, model_ds: xr.Dataset,
     top = band_top(band["harmonics"], per_rpm, band["top_speed_rpm"], band.get("max_frequency"))
     damping = piece["damping"]
     physical.check_damping({"damping": damping}, piece.get("case"))
-    fit_top = top if damping.get("modal_ratio", 0.0) > 0 else None
+    fit_top = top if damping["modal_ratio"] > 0 else None
     damped, beta, alpha, fit = physical.physical_damping(built.model, matrices, damping,
                                                          fit_top, piece.get("case"))
     matrices = assembly.assemble(damped)

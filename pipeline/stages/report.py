@@ -128,9 +128,9 @@ def case_section(case: dict, results: Path) -> str:
             f"{m} ({meshes[m]['excitation']['method']})" for m in meshes)],
         ["input torques [N·m]", ", ".join(torques)],
         ["speed blocks [rpm]", "; ".join(_block_text(b) for b in blocks)],
-        ["solver", f"{cfg['solver']['method']} ({cfg['solver'].get('reduction', 'modal')}), "
+        ["solver", f"{cfg['solver']['method']} ({cfg['solver']['reduction']}), "
                    f"{cfg['solver']['harmonics']} harmonics per mesh, shaft orders (sidebands) "
-                   f"up to {cfg['solver'].get('shaft_harmonics', 3)}"],
+                   f"up to {cfg['solver']['shaft_harmonics']}"],
         ["damping", ", ".join(f"{k} = {v}" for k, v in cfg["damping"].items())],
         ["config hash", case["hash"][:16]],
     ]
@@ -328,10 +328,10 @@ def build_report(study: dict, results: str | Path) -> str:
         nav += '<a href="#comparison">comparison</a>'
     body = [case_section(case, results) for case in cases]
     body.append(comparison_section(cases, results))
-    title = html.escape(study.get("name", "study"))
+    title = html.escape(study["name"])
     return (f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>{title} — "
             f"gearbox-noise report</title><style>{CSS}</style></head><body><header><h1>"
-            f"{title}</h1><p>{html.escape(study.get('description', ''))}</p><p>gearbox-noise "
+            f"{title}</h1><p>{html.escape(study['description'])}</p><p>gearbox-noise "
             f"{__version__} · cases: {', '.join(c['name'] for c in cases)}</p></header>"
             f"<nav>{nav}</nav><main>{''.join(body)}</main></body></html>")
 

@@ -48,7 +48,7 @@ def check_damping(cfg: Mapping, case: str | None = None) -> None:
     """Refuse damping that would act on the inertial ground (``damping.rayleigh_mass`` > 0):
     α M is a force on the train that no bearing carries, so the bearing loads would not
     balance the inertia of the train (see :mod:`pipeline.study.damping`)."""
-    alpha = cfg.get("damping", {}).get("rayleigh_mass", 0.0)
+    alpha = cfg["damping"]["rayleigh_mass"]
     if alpha:
         raise ConfigError(
             "damping.rayleigh_mass", alpha,
@@ -77,10 +77,10 @@ def physical_damping(model: DriveTrain, matrices: assembly.SystemMatrices,
     :func:`pipeline.fem.damping.damping_groups`, the fit or None)
     """
     groups = damping_groups(model)
-    beta = np.full(len(groups), float(damping.get("rayleigh_stiffness", 0.0)))
+    beta = np.full(len(groups), float(damping["rayleigh_stiffness"]))
     alpha = np.zeros(len(groups))
     fit = None
-    ratio = float(damping.get("modal_ratio", 0.0))
+    ratio = float(damping["modal_ratio"])
     if ratio > 0:
         if band_top is None:
             raise ValueError("damping.modal_ratio > 0 needs the top of the fit's band")

@@ -111,7 +111,7 @@ def shaft_spin_senses(cfg: Mapping, case: str | None = None) -> dict[str, int]:
     the two derivations are compared in tests/test_face_stage.py.)
     """
     op = cfg["operating"]
-    senses = {op["input"]["shaft"]: 1 if op.get("rotation", "positive") == "positive" else -1}
+    senses = {op["input"]["shaft"]: 1 if op["rotation"] == "positive" else -1}
     pending = dict(cfg["meshes"])
     while pending:
         ready = [n for n, m in pending.items() if cfg["gears"][m["driver"]]["shaft"] in senses]
@@ -140,7 +140,7 @@ def helix_sense(cfg: Mapping, mesh: Mapping, case: str | None = None) -> int:
     vector (:func:`shaft_spin_senses`), so that the analytic model's face coordinate runs along
     +a₁, as the lead slope, the misalignment and the mesh element's slices do."""
     g1 = cfg["gears"][mesh["driver"]]
-    hand = {"right": 1, "left": -1}.get(g1.get("hand", "none"), 1)
+    hand = {"right": 1, "left": -1}.get(g1["hand"], 1)
     return int(hand * shaft_spin_senses(cfg, case)[g1["shaft"]])
 
 
@@ -158,7 +158,8 @@ def mesh_lead_terms(mesh: Mapping) -> list[float]:
     excitation = mesh.get("excitation", {})
     if excitation.get("method") != "analytic":
         return [0.0, 0.0, float(mesh.get("misalignment", 0.0))]
-    mods = excitation.get("modifications", {})
-    crown = sum(mods.get(r, {}).get("lead_crowning", 0.0) for r in ("driver", "driven"))
-    slope = sum(mods.get(r, {}).get("helix_slope", 0.0) for r in ("driver", "driven"))
+    # a gear without a modifications block has none (the schema fills the block's keys)
+    mods = [excitation.get("modifications", {}).get(r) for r in ("driver", "driven")]
+    crown = sum(m["lead_crowning"] for m in mods if m is not None)
+    slope = sum(m["helix_slope"] for m in mods if m is not None)
     return [float(crown), float(slope), float(excitation.get("misalignment", 0.0))]

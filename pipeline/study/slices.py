@@ -2,7 +2,7 @@
 
 Each stage job gets its slice on the command line and in its result file's provenance; the
 workflow fingerprints it, so Snakemake reruns exactly the jobs whose inputs changed
-(docs/architecture.md §2). A slice holds a stage's own keys only: what earlier stages wrote
+(docs/architecture.md §3). A slice holds a stage's own keys only: what earlier stages wrote
 comes from their files.
 """
 
@@ -95,21 +95,21 @@ def damping_band(config: Mapping) -> dict:
     top = max(max(speed_block(b).speeds_rpm) for b in config["operating"]["speeds_rpm"])
     top = DAMPING_BAND_STEP_RPM * math.ceil(top / DAMPING_BAND_STEP_RPM)
     return {"top_speed_rpm": float(top), "harmonics": int(config["solver"]["harmonics"]),
-            "max_frequency": config.get("modal", {}).get("max_frequency")}
+            "max_frequency": config["modal"].get("max_frequency")}
 
 
 def model_slice(case: Case, torque_label: str) -> dict:
     """Config slice of the ``model`` stage for one case at one input torque (a mesh with
     ``slices`` ≥ 2 carries its lead terms as ``lead``, :func:`mesh_lead_terms`)."""
     config = case.config
-    piece = {key: copy.deepcopy(config.get(key, {})) for key in MODEL_KEYS}
-    piece["damping"] = {k: v for k, v in config.get("damping", {}).items()
+    piece = {key: copy.deepcopy(config[key]) for key in MODEL_KEYS}
+    piece["damping"] = {k: v for k, v in config["damping"].items()
                         if k not in BASIS_DAMPING_KEYS}
     piece["meshes"] = {name: {k: v for k, v in mesh.items()
                               if k not in ("excitation", "clocking_deg")}
                        for name, mesh in config["meshes"].items()}
     for name, mesh in config["meshes"].items():
-        if mesh.get("slices", 1) > 1:
+        if mesh["slices"] > 1:
             piece["meshes"][name]["lead"] = mesh_lead_terms(mesh)
     operating = config["operating"]
     piece["operating"] = {k: copy.deepcopy(operating[k]) for k in ("input", "output", "rotation")
@@ -121,11 +121,11 @@ def basis_slice(case: Case, torque_label: str) -> dict:
     """Config slice of the ``basis`` stage: the group damping keys (``damping.modal_ratio``,
     ``damping.rayleigh_stiffness``), the band (:func:`damping_band`) and ``modal.num_modes``;
     the model comes from the model file."""
-    damping = case.config.get("damping", {})
+    damping = case.config["damping"]
     return {"case": case.name, "torque": torque_label,
-            "damping": {k: damping[k] for k in BASIS_DAMPING_KEYS if k in damping},
+            "damping": {k: damping[k] for k in BASIS_DAMPING_KEYS},
             "band": damping_band(case.config),
-            "num_modes": case.config.get("modal", {}).get("num_modes")}
+            "num_modes": case.config["modal"].get("num_modes")}
 
 
 def modes_slice(case: Case, torque_label: str) -> dict:
@@ -150,7 +150,7 @@ def response_slice(case: Case, torque_label: str, block: str) -> dict:
             "modal": {k: v for k, v in case.config["modal"].items() if k == "max_frequency"},
             "clocking_deg": {name: float(mesh["clocking_deg"])
                              for name, mesh in case.config["meshes"].items()
-                             if mesh.get("clocking_deg", 0.0)}}
+                             if mesh["clocking_deg"]}}
 
 
 def spectra_slice(case: Case, torque_label: str, block: str) -> dict:

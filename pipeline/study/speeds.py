@@ -1,5 +1,5 @@
 """Speed blocks of a study: the input-shaft speeds of one entry of ``operating.speeds_rpm``,
-the unit of recomputation of the response stage (docs/architecture.md §2)."""
+the unit of recomputation of the response stage (docs/architecture.md §3)."""
 
 from __future__ import annotations
 
