@@ -26,13 +26,16 @@ _TRAIN = ("stages/model.py", "study/train.py", "study/layout.py", "study/damping
 #: listed. No stage imports the configuration checks (:mod:`pipeline.study.checks`): they run
 #: when the workflow loads the study, before any job. The ``ste`` stage depends on its
 #: excitation method's modules only: an edit to the analytic tooth contact model does not
-#: rerun synthetic or tabulated meshes.
+#: rerun synthetic or tabulated meshes. Every method's run converts its slice with
+#: ``study/ste_inputs.py`` (the measuring geometry, the synthetic and table excitations);
+#: only the analytic method's branch of it calls ``study/pair.py``.
 STAGE_MODULES: dict[str, tuple[str, ...]] = {
-    "ste:synthetic": ("stages/ste.py", *_WRITE, "gears/geometry.py", "excitation/synthetic.py",
-                      "excitation/lines.py", "signal/fourier.py"),
-    "ste:table": ("stages/ste.py", *_WRITE, "gears/geometry.py", "excitation/table.py",
-                  "excitation/lines.py", "signal/fourier.py"),
-    "ste:analytic": ("stages/ste.py", *_WRITE, "gears", "study/pair.py"),
+    "ste:synthetic": ("stages/ste.py", "study/ste_inputs.py", *_WRITE, "gears/geometry.py",
+                      "excitation/synthetic.py", "excitation/lines.py", "signal/fourier.py"),
+    "ste:table": ("stages/ste.py", "study/ste_inputs.py", *_WRITE, "gears/geometry.py",
+                  "excitation/table.py", "excitation/lines.py", "signal/fourier.py"),
+    "ste:analytic": ("stages/ste.py", "study/ste_inputs.py", *_WRITE, "gears",
+                     "study/pair.py"),
     "stiffness": ("stages/stiffness.py", "signal/fourier.py", "excitation/lines.py", *_WRITE),
     "model": (*_TRAIN, *_WRITE),
     "model_figure": ("stages/model_figure.py", "plots/drivetrain.py", *_WRITE),

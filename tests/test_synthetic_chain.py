@@ -11,7 +11,7 @@ import pytest
 from pipeline.config.load import load_yaml
 from pipeline.excitation.synthetic import linear_mesh_ste, synthetic_stiffness
 from pipeline.signal.fourier import line_amplitudes, synthesize
-from pipeline.stages.ste import compute_ste, mesh_geometry
+from pipeline.stages.ste import compute_ste
 from pipeline.stages.stiffness import (
     StiffnessError,
     central_difference_stiffness,
@@ -19,6 +19,7 @@ from pipeline.stages.stiffness import (
 )
 from pipeline.study.cases import prepare_study
 from pipeline.study.slices import ste_slice
+from pipeline.study.ste_inputs import measuring_geometry
 
 from support import DEFAULT_CONFIG
 
@@ -106,13 +107,13 @@ def test_fourier_series_reproduces_signal():
 def test_bevel_measuring_radius_is_mean_radius(study):
     """Closed form: the bevel STE is measured at rm₁ = R_m sin δ₁ (eq. 3, ISO 23509)."""
     c = study.case("optimal")
-    geom = mesh_geometry(ste_slice(c, "bevel", "955"))
+    geom = measuring_geometry(ste_slice(c, "bevel", "955"))
     z1, z2, m, b = 23, 71, 0.005, 0.038
     delta1 = math.atan(z1 / z2)
     outer_cone = 0.5 * z1 * m / math.sin(delta1)
     assert geom.measuring_radius == pytest.approx((outer_cone - b / 2) * math.sin(delta1),
                                                   rel=1e-12)
-    spur = mesh_geometry(ste_slice(c, "spur", "955"))
+    spur = measuring_geometry(ste_slice(c, "spur", "955"))
     assert spur.measuring_radius == pytest.approx(31 * 0.0035 / 2 * math.cos(math.radians(20)),
                                                   rel=1e-12)
 

@@ -16,10 +16,11 @@ from pipeline.config.load import load_yaml
 from pipeline.excitation.lines import ExcitationLineError, mesh_lines
 from pipeline.excitation.table import breakpoints, interpolate_ste, read_ste_table
 from pipeline.signal.fourier import piecewise_lines, sampled_line_convergence
-from pipeline.stages.ste import compute_ste, mesh_geometry
+from pipeline.stages.ste import compute_ste
 from pipeline.stages.stiffness import FOURIER_FROM_SAMPLES, compute_stiffness
 from pipeline.study.cases import prepare_study
 from pipeline.study.slices import ste_slice
+from pipeline.study.ste_inputs import measuring_geometry
 
 from support import DEFAULT_CONFIG
 
@@ -42,7 +43,7 @@ def _square(theta, span):
 def _square_table(path, piece, points=1000):
     """A linear-mesh STE table, STE = T / (r k(θ)), of the square-wave stiffness: ``points``
     angles per mesh period plus the two jumps, each written as two rows at one angle."""
-    geom = mesh_geometry(piece)
+    geom = measuring_geometry(piece)
     span = 2 * np.pi / geom.driver_teeth
     radius = geom.measuring_radius
     jumps = [(START * span, K1, K2), ((START + DUTY) * span, K2, K1)]
@@ -231,7 +232,7 @@ def test_revolution_table_gives_the_mesh_period_lines(tmp_path, piece):
     """Second computation: a square-wave table over one pinion revolution (the mesh-period
     pattern repeated z₁ times, 40 rows per period) has the closed-form lines at whole mesh
     orders and nothing (1e-9 of the largest line) at the shaft orders between them."""
-    geom = mesh_geometry(piece)
+    geom = measuring_geometry(piece)
     z1 = geom.driver_teeth
     span = 2 * np.pi / z1
     radius = geom.measuring_radius

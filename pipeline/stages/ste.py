@@ -36,7 +36,6 @@ from __future__ import annotations
 import logging
 import math
 import sys
-from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
@@ -46,45 +45,17 @@ from pipeline.cli import run_stage, stage_parser
 from pipeline.excitation import lines as excitation_lines
 from pipeline.excitation import synthetic
 from pipeline.excitation import table as ste_table
-from pipeline.gears import geometry, iso6336
+from pipeline.gears import iso6336
 from pipeline.gears.analytic import loaded_ste
-from pipeline.study.pair import analytic_pair
+from pipeline.study.pair import AnalyticExcitation
+from pipeline.study.ste_inputs import (
+    MeasuringGeometry,
+    SyntheticExcitation,
+    TableExcitation,
+    ste_inputs,
+)
 
 LOG = logging.getLogger("pipeline.stages.ste")
-
-
-@dataclass(frozen=True)
-class MeshGeometry:
-    """What the ste and stiffness stages need of a pair's geometry (SI).
-
-    Attributes
-    ----------
-    kind : {"spur", "helical", "spiral_bevel"}
-    driver_teeth, driven_teeth : int
-    measuring_radius : float, m
-        r_b1 (cylindrical, eq. 2 and 4) or rm₁ (bevel, eq. 3 and 6).
-    """
-
-    kind: str
-    driver_teeth: int
-    driven_teeth: int
-    measuring_radius: float
-
-
-def mesh_geometry(piece: dict) -> MeshGeometry:
-    """The pair geometry of a ste slice, in SI (the config boundary: degrees → radians)."""
-    g1, g2 = piece["gears"]["driver"], piece["gears"]["driven"]
-    kind = g1["kind"]
-    if kind == "spiral_bevel":
-        sigma = math.radians(piece["shaft_angle_deg"])
-        radius, _ = geometry.bevel_mean_radii(g1["teeth"], g2["teeth"], g1["module"],
-                                              g1["face_width"], sigma)
-    else:
-        radius = float(geometry.base_radius(
-            g1["teeth"], g1["module"], math.radians(g1["pressure_angle_deg"]),
-            math.radians(g1.get("helix_angle_deg", 0.0)),
-        ))
-    return MeshGeometry(kind, int(g1["teeth"]), int(g2["teeth"]), float(radius))
 
 
 def angle_grid(pinion_teeth: int, points_per_period: int, mesh_periods: int = 1) -> np.ndarray:
@@ -99,32 +70,30 @@ def torque_levels(driver_torque: float, relative_step: float) -> np.ndarray:
     return driver_torque * np.array([1.0 - relative_step, 1.0, 1.0 + relative_step])
 
 
-def synthetic_ste(excitation: dict, geom: MeshGeometry, torques, angles) -> np.ndarray:
-    """Loaded STE [m] (n_torques, n_angles) of a synthetic excitation block."""
-    harmonics = excitation.get("harmonics", [])
+def synthetic_ste(excitation: SyntheticExcitation, geom: MeasuringGeometry, torques,
+                  angles) -> np.ndarray:
+    """Loaded STE δ_s = W / k(θ₁) [m] (n_torques, n_angles) of a synthetic excitation at the
+    driver torques ``torques`` [N·m] (W = T₁ / r) and pinion angles ``angles`` [rad]."""
     stiffness = synthetic.synthetic_stiffness(
-        geom.driver_teeth * angles,
-        excitation["mean_stiffness"],
-        [h["order"] for h in harmonics],
-        [h["amplitude"] for h in harmonics],
-        [math.radians(h.get("phase_deg", 0.0)) for h in harmonics],
-        excitation.get("waveform", "sine"),
+        geom.driver_teeth * angles, excitation.mean_stiffness, excitation.orders,
+        excitation.amplitudes, excitation.phases, excitation.waveform,
     )
     loads = np.asarray(torques)[:, None] / geom.measuring_radius
     return synthetic.linear_mesh_ste(loads, stiffness[None, :])
 
 
-
-def analytic_ste(piece: dict, geom: MeshGeometry, torques):
-    """Loaded STE of the analytic tooth-contact model (:mod:`pipeline.gears.analytic`).
+def analytic_ste(excitation: AnalyticExcitation, geom: MeasuringGeometry, torques,
+                 points_per_period: int):
+    """Loaded STE of the analytic tooth-contact model (:mod:`pipeline.gears.analytic`) at the
+    driver torques ``torques`` [N·m], ``points_per_period`` pinion positions per mesh period.
 
     Returns the pinion angles [rad], the STE [m] (n_torques, n_angles), the number of mesh
     periods covered, and extra variables (tooth-pair loads and contact states) for the file.
     """
-    pair, options = analytic_pair(piece)
+    pair = excitation.pair
     periods = geom.driver_teeth if pair.has_errors else 1
-    angles = angle_grid(geom.driver_teeth, piece["ste_settings"]["points_per_period"], periods)
-    result = loaded_ste(pair, torques, angles, options)
+    angles = angle_grid(geom.driver_teeth, points_per_period, periods)
+    result = loaded_ste(pair, torques, angles, excitation.options)
     if not math.isclose(result.reference_radius, geom.measuring_radius, rel_tol=1e-9):
         raise RuntimeError(f"analytic model radius {result.reference_radius} m differs from the "
                            f"measuring radius {geom.measuring_radius} m")
@@ -138,7 +107,7 @@ def analytic_ste(piece: dict, geom: MeshGeometry, torques):
         "tooth_pair_index": (("pinion_angle", "tooth_pair"), result.pair_index.astype(np.int32),
                              registry.attrs("tooth_pair_index")),
     }
-    if face_resolved(piece):
+    if excitation.face_resolved:
         extra["face_load"] = (("driver_torque", "pinion_angle", "face_position"),
                               result.face_load, registry.attrs("face_load"))
         extra["face_position"] = ("face_position", result.face_positions,
@@ -147,17 +116,6 @@ def analytic_ste(piece: dict, geom: MeshGeometry, torques):
             if isinstance(v, int | float | np.floating | np.integer)}
     extra.update(iso_reference(pair, result.info))
     return angles, result.ste, periods, extra, info
-
-
-def face_resolved(piece: dict) -> bool:
-    """True when the stage writes the load of every thin slice of the face (``face_load``):
-    an analytic cylindrical pair whose mesh element is distributed over the face width
-    (``meshes.<name>.slices`` ≥ 2), so that the stiffness stage can give each slice row its
-    own stiffness and STE lines (helix phase, lead modifications, misalignment). Bevel pairs
-    keep uniform shares: the virtual cylindrical pair has no cone geometry along the face."""
-    mesh = piece["mesh_config"]
-    return (mesh["excitation"]["method"] == "analytic" and int(mesh.get("slices", 1)) > 1
-            and piece["gears"]["driver"]["kind"] != "spiral_bevel")
 
 
 def iso_reference(pair, info: dict) -> dict:
@@ -181,6 +139,9 @@ def iso_reference(pair, info: dict) -> dict:
 def compute_ste(piece: dict, table_path: str | None = None) -> xr.Dataset:
     """The ``ste`` stage for one config slice (see :func:`pipeline.study.slices.ste_slice`).
 
+    The slice becomes its typed inputs once (:func:`pipeline.study.ste_inputs.ste_inputs`);
+    the rest reads those only.
+
     Parameters
     ----------
     piece : dict
@@ -193,44 +154,40 @@ def compute_ste(piece: dict, table_path: str | None = None) -> xr.Dataset:
     xarray.Dataset
         ``ste`` (driver_torque, pinion_angle) [m], ``normal_load`` [N], scalars.
     """
-    geom = mesh_geometry(piece)
-    excitation = piece["mesh_config"]["excitation"]
-    settings = piece["ste_settings"]
-    torques = torque_levels(piece["driver_torque"], settings["relative_torque_step"])
-    method = excitation["method"]
+    inputs = ste_inputs(piece)
+    geom, excitation = inputs.geometry, inputs.excitation
+    points = inputs.points_per_period
+    torques = torque_levels(inputs.driver_torque, inputs.relative_torque_step)
     periods = 1
     extra, info = {}, {}
     ste_at, kinks = None, ()
-    if method == "analytic":
-        angles, ste, periods, extra, info = analytic_ste(piece, geom, torques)
-    elif method == "table":
+    if isinstance(excitation, AnalyticExcitation):
+        angles, ste, periods, extra, info = analytic_ste(excitation, geom, torques, points)
+    elif isinstance(excitation, TableExcitation):
         if table_path is None:
             raise ValueError("method table needs the table file path")
-        span = excitation.get("angle_span", "mesh_period")
-        table = ste_table.read_ste_table(table_path, geom.driver_teeth, span,
-                                         excitation.get("interpolation", "spline"))
-        periods = geom.driver_teeth if span == "revolution" else 1
-        angles = angle_grid(geom.driver_teeth, settings["points_per_period"], periods)
+        table = ste_table.read_ste_table(table_path, geom.driver_teeth, excitation.angle_span,
+                                         excitation.interpolation)
+        periods = excitation.mesh_periods(geom.driver_teeth)
+        angles = angle_grid(geom.driver_teeth, points, periods)
         ste = ste_table.interpolate_ste(table, torques, angles)
 
         def ste_at(theta):
             return ste_table.interpolate_ste(table, torques, theta)
 
         kinks = ste_table.breakpoints(table)
-    elif method == "synthetic":
-        angles = angle_grid(geom.driver_teeth, settings["points_per_period"])
+    else:
+        angles = angle_grid(geom.driver_teeth, points)
         ste = synthetic_ste(excitation, geom, torques, angles)
 
         def ste_at(theta):
             return synthetic_ste(excitation, geom, torques, theta)
-    else:
-        raise ValueError(f"excitation method {method!r} is not available in the ste stage")
     LOG.info("mesh %s: method %s, driver torque %.6g N*m, %d angles over %d mesh period(s)",
-             piece["mesh"], method, piece["driver_torque"], angles.size, periods)
+             inputs.mesh, inputs.method, inputs.driver_torque, angles.size, periods)
     attrs = {}
     if ste_at is not None:
-        line_vars, attrs = definition_lines(piece["mesh"], ste_at, torques, geom, kinks,
-                                            settings["points_per_period"], periods)
+        line_vars, attrs = definition_lines(inputs.mesh, ste_at, torques, geom, kinks, points,
+                                            periods)
         extra.update(line_vars)
     ds = xr.Dataset(
         {
@@ -238,7 +195,7 @@ def compute_ste(piece: dict, table_path: str | None = None) -> xr.Dataset:
             "normal_load": ("driver_torque", torques / geom.measuring_radius,
                             registry.attrs("normal_load")),
             "measuring_radius": ((), geom.measuring_radius, registry.attrs("measuring_radius")),
-            "input_torque": ((), float(piece["input_torque"]), registry.attrs("input_torque")),
+            "input_torque": ((), inputs.input_torque, registry.attrs("input_torque")),
             "pinion_teeth": ((), geom.driver_teeth, registry.attrs("pinion_teeth")),
             "angle_span": ((), 2.0 * np.pi * periods / geom.driver_teeth,
                            registry.attrs("angle_span")),
@@ -248,13 +205,13 @@ def compute_ste(piece: dict, table_path: str | None = None) -> xr.Dataset:
             "driver_torque": ("driver_torque", torques, registry.attrs("driver_torque")),
             "pinion_angle": ("pinion_angle", angles, registry.attrs("pinion_angle")),
         },
-        attrs={"mesh": piece["mesh"], "excitation_method": method, "gear_kind": geom.kind,
+        attrs={"mesh": inputs.mesh, "excitation_method": inputs.method, "gear_kind": geom.kind,
                "mesh_periods": periods, **attrs, **info},
     )
     return ds
 
 
-def definition_lines(mesh: str, ste_at, torques, geom: MeshGeometry, kinks,
+def definition_lines(mesh: str, ste_at, torques, geom: MeasuringGeometry, kinks,
                      points_per_period: int, periods: int):
     """Lines of k (eq. 5) and of the STE at T₁ from the excitation's own STE function, as
     dataset variables on an ``order`` coordinate, and the file attributes saying how.

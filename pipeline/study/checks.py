@@ -29,6 +29,7 @@ from pipeline.study.damping import check_damping
 from pipeline.study.layout import (
     bevel_apex,
     bevel_shaft_angle,
+    helix_sense,
     mesh_is_bevel,
     mesh_torque_ratios,
     shaft_length,
@@ -36,7 +37,8 @@ from pipeline.study.layout import (
     station_position,
     unit_vector,
 )
-from pipeline.study.pair import analytic_pair
+from pipeline.study.pair import analytic_excitation
+from pipeline.study.ste_inputs import synthetic_excitation, table_excitation
 from pipeline.study.train import build_drive_train
 
 
@@ -312,10 +314,10 @@ def _check_excitation(cfg, name: str, mesh: Mapping, base_dir: Path, case: str |
         if "mean_stiffness" not in excitation:
             raise ConfigError(f"{path}.mean_stiffness", None,
                               "method synthetic needs mean_stiffness (N/m)", case)
-        orders = [h["order"] for h in excitation.get("harmonics", [])]
+        orders = [h["order"] for h in excitation["harmonics"]]
         if len(set(orders)) != len(orders):
             raise ConfigError(f"{path}.harmonics", orders, "each order may appear once", case)
-        total = sum(h["amplitude"] for h in excitation.get("harmonics", []))
+        total = sum(h["amplitude"] for h in excitation["harmonics"])
         if total >= 1.0:
             raise ConfigError(f"{path}.harmonics", excitation["harmonics"],
                               f"relative amplitudes sum to {total:.3g} ≥ 1: the stiffness could "
@@ -347,7 +349,7 @@ def _check_ste_settings(cfg: Mapping, base_dir: Path, case: str | None) -> None:
     for name, mesh in cfg["meshes"].items():
         excitation = mesh["excitation"]
         if excitation["method"] == "synthetic":
-            top = max([h["order"] for h in excitation.get("harmonics", [])], default=0)
+            top = max(synthetic_excitation(excitation).orders, default=0)
             if 2 * top >= points:
                 raise ConfigError("ste.points_per_period", points,
                                   f"too few for harmonic order {top} of mesh '{name}' (need more "
@@ -358,10 +360,10 @@ def _check_ste_settings(cfg: Mapping, base_dir: Path, case: str | None) -> None:
             file_path = resolve_path(excitation["file"], base_dir)
             key = f"meshes.{name}.excitation.file"
             driver = cfg["gears"][mesh["driver"]]
+            spec = table_excitation(excitation)
             try:
-                table = ste_table.read_ste_table(file_path, driver["teeth"],
-                                                 excitation.get("angle_span", "mesh_period"),
-                                                 excitation.get("interpolation", "spline"))
+                table = ste_table.read_ste_table(file_path, driver["teeth"], spec.angle_span,
+                                                 spec.interpolation)
             except ste_table.TableError as exc:
                 raise ConfigError(key, excitation["file"], str(exc), case) from exc
             for torque in cfg["operating"]["torques"]:
@@ -380,7 +382,9 @@ def _check_ste_settings(cfg: Mapping, base_dir: Path, case: str | None) -> None:
 def _check_analytic(cfg, name: str, mesh: Mapping, ratio: float, step: float,
                     case: str | None) -> None:
     """Run the analytic tooth model on a few positions at the extreme torques, so that
-    impossible geometry or modifications fail here, before any job."""
+    impossible geometry or modifications fail here, before any job. The pair is the stage's
+    (:func:`pipeline.study.pair.analytic_excitation` of the keys of
+    :func:`pipeline.study.slices.ste_slice`, helix sense included)."""
     piece = {"mesh": name, "mesh_config": mesh,
              "gears": {role: cfg["gears"][mesh[role]] for role in ("driver", "driven")},
              "materials": {role: cfg["materials"][cfg["gears"][mesh[role]]["material"]]
@@ -388,12 +392,14 @@ def _check_analytic(cfg, name: str, mesh: Mapping, ratio: float, step: float,
     if mesh_is_bevel(cfg, mesh):
         piece["shaft_angle_deg"] = math.degrees(
             bevel_shaft_angle(cfg, cfg["gears"][mesh["driver"]], cfg["gears"][mesh["driven"]]))
+    else:
+        piece["helix_sense"] = helix_sense(cfg, mesh, case)
     torques = [min(cfg["operating"]["torques"]) * ratio * (1 - step),
                max(cfg["operating"]["torques"]) * ratio * (1 + step)]
     try:
-        pair, options = analytic_pair(piece)
-        loaded_ste(pair, torques, np.linspace(0.0, 2 * np.pi / pair.teeth[0], 4,
-                                              endpoint=False), options)
+        spec = analytic_excitation(piece)
+        loaded_ste(spec.pair, torques, np.linspace(0.0, 2 * np.pi / spec.pair.teeth[0], 4,
+                                                   endpoint=False), spec.options)
     except ModificationError as exc:
         raise ConfigError(f"meshes.{name}.excitation.modifications",
                           mesh["excitation"].get("modifications", {}), str(exc), case) from None
