@@ -42,7 +42,7 @@ misalignment) has k_s → 0 there; g_s is then bounded by the floor k_s ≥ 1e-9
 product k_s g̃_s, the only thing that excites the train, is exact).
 
 Bevel pairs keep uniform shares: the virtual cylindrical pair of the tooth-contact model has
-no cone geometry along the face (:func:`pipeline.stages.ste.face_resolved`).
+no cone geometry along the face (:attr:`pipeline.study.pair.AnalyticExcitation.face_resolved`).
 """
 
 from __future__ import annotations
