@@ -17,9 +17,9 @@ _WRITE = ("cli.py", "io.py", "canonical.py", "registry.py")
 
 #: The drive train of the model file and what reads it back (the model stage and every stage
 #: that builds its system from the model file).
-_TRAIN = ("stages/model.py", "study/train.py", "study/layout.py", "study/damping.py",
-          "config/errors.py", "fem", "modal", "gears/geometry.py", "gears/spec.py",
-          "excitation/face.py", "signal/fourier.py")
+_TRAIN = ("stages/model.py", "study/train.py", "study/train_spec.py", "study/layout.py",
+          "study/damping.py", "config/errors.py", "fem", "modal", "gears/geometry.py",
+          "gears/spec.py", "excitation/face.py", "signal/fourier.py")
 
 #: Modules (files or sub-packages of ``pipeline``) each stage's result depends on;
 #: ``tests/test_provenance.py`` checks that every ``pipeline`` module these files import is

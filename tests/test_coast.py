@@ -25,6 +25,7 @@ from pipeline.stages.stiffness import compute_stiffness
 from pipeline.study.cases import prepare_study
 from pipeline.study.slices import response_slice, ste_slice
 from pipeline.study.train import build_drive_train
+from pipeline.study.train_spec import train_spec
 
 from support import basis_of, default_config
 
@@ -85,7 +86,7 @@ def test_a_mesh_in_tension_is_refused():
     rotation sense is flipped behind the model's back: the torque then opens the flanks)."""
     config = default_config()
     case = _study(config).case("optimal")
-    built = build_drive_train(case.config, {"spur": 8e8, "bevel": 7e8}, case.name)
+    built = build_drive_train(train_spec(case.config, case.name), {"spur": 8e8, "bevel": 7e8})
     flipped = type(built)(built.model, built.mesh_geometry, built.drive_sense, built.input_node,
                           built.output_node, -built.load_sense)
     matrices = assembly.assemble(built.model)

@@ -225,6 +225,7 @@ def test_full_bearing_matrix_is_accepted_and_equals_its_terms():
 
     from pipeline.fem.bearing import bearing_matrix
     from pipeline.study.train import build_drive_train
+    from pipeline.study.train_spec import train_spec
 
     c = default_config()
     terms = c["bearings"]["B1"]["stiffness"]
@@ -234,8 +235,8 @@ def test_full_bearing_matrix_is_accepted_and_equals_its_terms():
     base = DEFAULT_CONFIG_PATH.parent
     k_terms, k_matrix = (
         [b.stiffness for b in build_drive_train(
-            prepare_study(raw, base).case("optimal").config,
-            {"spur": 8e8, "bevel": 4e8}, "optimal").model.bearings]
+            train_spec(prepare_study(raw, base).case("optimal").config, "optimal"),
+            {"spur": 8e8, "bevel": 4e8}).model.bearings]
         for raw in (c, c_matrix))
     for a, b in zip(k_terms, k_matrix, strict=True):
         np.testing.assert_allclose(b, a, rtol=1e-12, atol=1e-9)
@@ -259,10 +260,11 @@ def test_bevel_axes_within_the_apex_tolerance_build_a_model():
     model used to refuse, with a plain ValueError, what the check had accepted)."""
     from pipeline.fem.builder import APEX_TOLERANCE
     from pipeline.study.train import build_drive_train
+    from pipeline.study.train_spec import train_spec
 
     c = default_config()
     c["shafts"]["output"]["origin"][1] += 0.5 * APEX_TOLERANCE
     study = prepare_study(c, DEFAULT_CONFIG_PATH.parent)
-    built = build_drive_train(study.case("optimal").config, {"spur": 8e8, "bevel": 4e8},
-                              "optimal")
+    built = build_drive_train(train_spec(study.case("optimal").config, "optimal"),
+                              {"spur": 8e8, "bevel": 4e8})
     assert [m.name for m in built.model.meshes] == ["spur", "bevel"]

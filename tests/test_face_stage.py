@@ -19,6 +19,7 @@ from pipeline.study.cases import prepare_study
 from pipeline.study.layout import helix_sense, shaft_spin_senses
 from pipeline.study.slices import response_slice, ste_slice
 from pipeline.study.train import build_drive_train
+from pipeline.study.train_spec import train_spec
 
 from support import basis_of, default_config
 
@@ -66,7 +67,7 @@ def test_spin_senses_agree_with_the_mesh_vectors():
     for config in (default_config(), mirrored(default_config()),
                    helical(rotation="negative")):
         case = prepare_study(config, DEFAULT_CONFIG_PATH.parent).case("optimal")
-        built = build_drive_train(case.config, {"spur": 8e8, "bevel": 7e8}, case.name)
+        built = build_drive_train(train_spec(case.config, case.name), {"spur": 8e8, "bevel": 7e8})
         assert shaft_spin_senses(case.config) == built.drive_sense
 
 
@@ -82,7 +83,7 @@ def test_helix_sense_matches_the_mesh_normal(hands, rotation):
     w·a₁ < 0 (helix_sense = −sign(w·a₁)); for both hands and both input senses."""
     config = helical(hands=hands, rotation=rotation)
     case = prepare_study(config, DEFAULT_CONFIG_PATH.parent).case("designed")
-    built = build_drive_train(case.config, {"spur": 8e8, "bevel": 7e8}, case.name)
+    built = build_drive_train(train_spec(case.config, case.name), {"spur": 8e8, "bevel": 7e8})
     geo = built.mesh_geometry["spur"]
     a1 = np.asarray(case.config["shafts"]["input"]["axis"], float)
     sense = helix_sense(case.config, case.config["meshes"]["spur"])

@@ -129,6 +129,7 @@ def test_gear_bodies_closed_form():
     import math
 
     from pipeline.study.train import bevel_gear_body, gear_body
+    from pipeline.study.train_spec import train_spec
 
     study = prepare_study(load_yaml(DEFAULT_CONFIG_PATH),
                               DEFAULT_CONFIG_PATH.parent)
@@ -143,7 +144,8 @@ def test_gear_bodies_closed_form():
     g = gears["spur_pinion"]
     m, z, b = g["module"], g["teeth"], g["face_width"]
     mass, ip = annulus(b, m * z - 2.5 * m, g["bore_diameter"])
-    got = gear_body(g, steel)
+    spec = train_spec(conf, "optimal")
+    got = gear_body(spec.gear("spur_pinion"))
     assert got[0] == pytest.approx(mass, rel=1e-12) and got[1] == pytest.approx(ip, rel=1e-12)
 
     p, w = gears["bevel_pinion"], gears["bevel_wheel"]
@@ -153,5 +155,6 @@ def test_gear_bodies_closed_form():
     r_m = r_e - b / 2
     m_mn = m_et * r_m / r_e * math.cos(math.radians(p["spiral_angle_deg"]))
     mass, ip = annulus(b, 2 * r_m * math.sin(delta1) - 2.5 * m_mn, p["bore_diameter"])
-    got = bevel_gear_body(p, w, steel, math.pi / 2, is_pinion=True)
+    got = bevel_gear_body(spec.gear("bevel_pinion"), spec.gear("bevel_wheel"), math.pi / 2,
+                          is_pinion=True)
     assert got[0] == pytest.approx(mass, rel=1e-12) and got[1] == pytest.approx(ip, rel=1e-12)

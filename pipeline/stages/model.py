@@ -55,6 +55,7 @@ from pipeline.fem.model import DOF_NAMES, DriveTrain
 from pipeline.io import read_dataset
 from pipeline.study import damping as physical
 from pipeline.study.train import BuiltModel, build_drive_train
+from pipeline.study.train_spec import TrainSpec, train_spec
 
 LOG = logging.getLogger("pipeline.stages.model")
 
@@ -139,24 +140,22 @@ def triplets(prefix: str, matrix: sp.spmatrix) -> dict:
     }
 
 
-def face_contact(config: dict, stiffness: dict[str, xr.Dataset]) -> dict[str, FaceRows]:
+def face_contact(spec: TrainSpec, stiffness: dict[str, xr.Dataset]) -> dict[str, FaceRows]:
     """Rows from the tooth contact (:func:`pipeline.excitation.face.face_rows`) of every
     distributed mesh (``meshes.<name>.slices`` ≥ 2) whose stiffness file has the thin-slice
     data (``face_stiffness``, ``face_load``: analytic cylindrical pairs)."""
     out = {}
-    for name, mesh in config["meshes"].items():
-        ds = stiffness[name]
-        count = int(mesh.get("slices", 1))
-        if count < 2 or "face_stiffness" not in ds:
+    for mesh in spec.meshes:
+        ds = stiffness[mesh.name]
+        if mesh.slices < 2 or "face_stiffness" not in ds:
             continue
-        width = min(config["gears"][mesh[r]]["face_width"] for r in ("driver", "driven"))
-        _, weights = face_slices(width, count)
+        _, weights = face_slices(mesh.face_width, mesh.slices)
         try:
-            out[name] = face_rows(width, ds["face_position"].values, weights,
-                                  ds["face_stiffness"].values, ds["face_load"].values,
-                                  ds["ste"].values)
+            out[mesh.name] = face_rows(mesh.face_width, ds["face_position"].values, weights,
+                                       ds["face_stiffness"].values, ds["face_load"].values,
+                                       ds["ste"].values)
         except ValueError as exc:
-            raise ConfigError(f"meshes.{name}.slices", count, str(exc)) from exc
+            raise ConfigError(f"meshes.{mesh.name}.slices", mesh.slices, str(exc)) from exc
     return out
 
 
@@ -330,12 +329,14 @@ def _row_variables(model: DriveTrain, matrices: assembly.SystemMatrices,
 
 def compute_model(case_config: dict, stiffness: dict[str, xr.Dataset], input_torque: float,
                   case: str | None = None) -> xr.Dataset:
-    """The ``model`` stage: build, assemble, solve the statics, collect the result. The model
+    """The ``model`` stage: the case's drive-train spec (:func:`train_spec` of the validated
+    ``case_config``), build, assemble, solve the statics, collect the result. The model
     holds the bearing and mesh damping; the group damping of ``damping.rayleigh_stiffness``
     and ``damping.modal_ratio`` is the ``basis`` stage's (:mod:`pipeline.stages.basis`)."""
     mean = {name: float(ds["mean_mesh_stiffness"]) for name, ds in stiffness.items()}
-    face = face_contact(case_config, stiffness)
-    built = build_drive_train(case_config, mean, case,
+    spec = train_spec(case_config, case)
+    face = face_contact(spec, stiffness)
+    built = build_drive_train(spec, mean,
                               {n: (rows.shares, rows.gaps) for n, rows in face.items()})
     for name, rows in face.items():
         LOG.info("mesh %s: %d slice rows from the tooth contact, mean stiffness shares %s, "

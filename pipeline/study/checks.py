@@ -38,6 +38,7 @@ from pipeline.study.layout import (
 )
 from pipeline.study.pair import analytic_pair
 from pipeline.study.train import build_drive_train
+from pipeline.study.train_spec import train_spec
 
 
 def _check_ref(cfg, kind: str, name: Any, path: str, case: str | None) -> None:
@@ -417,7 +418,7 @@ def check_supports(config: dict, case: str | None = None) -> None:
     for name, mesh in config["meshes"].items():
         nominal[name] = mesh["excitation"].get("mean_stiffness", 1.0e9)
     try:
-        built = build_drive_train(config, nominal, case)
+        built = build_drive_train(train_spec(config, case), nominal)
         k = assembly.stiffness_matrix(built.model)
         static.rigid_modes(k, expected=None, dofs=assembly.dof_table(built.model),
                            model=built.model)

@@ -11,13 +11,14 @@ from pipeline.config.load import DEFAULT_CONFIG_PATH, load_yaml
 from pipeline.fem import assembly, record
 from pipeline.study.cases import prepare_study
 from pipeline.study.train import build_drive_train
+from pipeline.study.train_spec import train_spec
 
 
 def _train(slices=1):
     raw = load_yaml(DEFAULT_CONFIG_PATH)
     raw["meshes"]["spur"]["slices"] = slices
     case = prepare_study(raw, DEFAULT_CONFIG_PATH.parent).case("realistic")
-    return build_drive_train(case.config, {"spur": 8e8, "bevel": 7e8}, case.name)
+    return build_drive_train(train_spec(case.config, case.name), {"spur": 8e8, "bevel": 7e8})
 
 
 @pytest.mark.parametrize("slices", [1, 4])
