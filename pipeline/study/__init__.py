@@ -4,7 +4,8 @@ Between the physics packages (below) and the stages (above): the study and its c
 (:mod:`~pipeline.study.cases`), the semantic checks (:mod:`~pipeline.study.checks`), where the
 parts sit and how they turn (:mod:`~pipeline.study.layout`), the config slices of every stage
 (:mod:`~pipeline.study.slices`), and the typed inputs of the physics: the drive train
-(:mod:`~pipeline.study.train`), the gear pair of the tooth-contact model
-(:mod:`~pipeline.study.pair`) and the group damping (:mod:`~pipeline.study.damping`).
+(its frozen SI spec :mod:`~pipeline.study.train_spec`, built by :mod:`~pipeline.study.train`),
+the gear pair of the tooth-contact model (:mod:`~pipeline.study.pair`) and the group damping
+(:mod:`~pipeline.study.damping`).
 Nothing here imports a stage (docs/architecture.md §4).
 """
