@@ -18,7 +18,6 @@ from pipeline.provenance import PACKAGE_DIR
 
 #: ``file::function: key`` of the ``.get(key, fallback)`` calls still restating a default.
 RESTATED: set[str] = {
-    "stages/model.py::face_contact: slices",
     "stages/response.py::compute_response: gyroscopic",
     "stages/response.py::compute_response: reduction",
     "stages/response.py::compute_response: shaft_harmonics",
@@ -42,24 +41,6 @@ RESTATED: set[str] = {
     "study/checks.py::check_case: flank",
     "study/checks.py::check_case: inertias",
     "study/checks.py::check_case: inner_diameter",
-    "study/train.py::_add_mesh: flank",
-    "study/train.py::_add_mesh: hand",
-    "study/train.py::_add_mesh: helix_angle_deg",
-    "study/train.py::_add_mesh: slices",
-    "study/train.py::_add_mesh: spiral_angle_deg",
-    "study/train.py::bevel_gear_body: bore_diameter",
-    "study/train.py::bevel_gear_body: dedendum_coefficient",
-    "study/train.py::bevel_gear_body: spiral_angle_deg",
-    "study/train.py::build_drive_train: damping",
-    "study/train.py::build_drive_train: disks",
-    "study/train.py::build_drive_train: flank",
-    "study/train.py::build_drive_train: inertias",
-    "study/train.py::build_drive_train: inner_diameter",
-    "study/train.py::build_drive_train: rotation",
-    "study/train.py::gear_body: bore_diameter",
-    "study/train.py::gear_body: dedendum_coefficient",
-    "study/train.py::gear_body: helix_angle_deg",
-    "study/train.py::gear_body: profile_shift",
 }
 
 
