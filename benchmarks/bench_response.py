@@ -26,6 +26,7 @@ import numpy as np
 from pipeline.dynamics import OutputOperator, mesh_excitations, modal_reduction
 from pipeline.dynamics import solve_harmonic_balance as hbm
 from pipeline.dynamics.newmark import solve_newmark
+from pipeline.dynamics.options import SolverOptions
 from pipeline.fem import assemble, bearing_load_operators
 from pipeline.fem.examples import gear_chain
 
@@ -58,7 +59,7 @@ def main() -> None:
     print(f"modal reduction: {basis.n_modes} modes + residual, {time.perf_counter() - t:.3f} s")
     f_shaft = np.linspace(5.0, 100.0, 1000)                     # Hz
     fe = f_shaft[:, None] * np.array(TEETH, float)[None]
-    kw = dict(harmonics=6, basis=basis)
+    kw = dict(options=SolverOptions(harmonics=6), basis=basis)
 
     hbm(system, meshes, fe[:2], outputs, **kw)                  # warm-up
     times = []
@@ -80,7 +81,8 @@ def main() -> None:
           f"{dt:.2f} s, "
           f"{int((~r.stable).sum())} unstable speed(s)")
     t = time.perf_counter()
-    hbm(system, meshes, fe[:20], outputs, harmonics=6, method="direct", stability="none")
+    hbm(system, meshes, fe[:20], outputs, SolverOptions(harmonics=6, reduction="direct"),
+        stability="none")
     dt = time.perf_counter() - t
     print(f"direct sparse path (per-speed Z(ω) LU, for gyroscopics): {1e3 * dt / 20:.1f} ms "
           "per speed point (20 points)")
@@ -90,8 +92,8 @@ def main() -> None:
     ref = hbm(system, meshes, point, outputs, stability="none", **kw)
     t_hb = time.perf_counter() - t
     t = time.perf_counter()
-    nm = solve_newmark(system, meshes, point, outputs, harmonics=6, basis=basis,
-                       steps_per_period=100, richardson=True)
+    nm = solve_newmark(system, meshes, point, outputs,
+                       SolverOptions(harmonics=6, steps_per_period=100, richardson=True), basis)
     t_nm = time.perf_counter() - t
     err, fb = [], []
     for m in range(len(meshes)):

@@ -28,6 +28,7 @@ from scipy.optimize import brentq
 from pipeline.dynamics import mesh_excitations, modal_reduction, solve_harmonic_balance
 from pipeline.dynamics import stability as stab
 from pipeline.dynamics.monodromy import floquet_margin
+from pipeline.dynamics.options import SolverOptions
 from pipeline.fem import assemble
 from pipeline.fem.examples import two_shaft_helical
 
@@ -58,8 +59,8 @@ def part1(dop853: bool) -> None:
     fe = np.linspace(300.0, 9000.0, 300)
     speeds = {s: 2 * np.pi * fe / (30 if s == "pinion" else 60) for s in basis.gyroscopic}
     t = time.perf_counter()
-    solve_harmonic_balance(system, meshes, fe, harmonics=40, basis=basis, shaft_speeds=speeds,
-                           stability="none")
+    solve_harmonic_balance(system, meshes, fe, options=SolverOptions(harmonics=40), basis=basis,
+                           shaft_speeds=speeds, stability="none")
     t_hb = time.perf_counter() - t
     t = time.perf_counter()
     chk = stab.check_stability(basis, meshes, fe, "monodromy", speeds)

@@ -38,6 +38,7 @@ from pipeline.stages.ste import compute_ste
 from pipeline.stages.stiffness import compute_stiffness
 from pipeline.study.cases import prepare_study
 from pipeline.study.slices import response_slice, ste_slice
+from pipeline.study.solver import solver_options
 
 from support import basis_of
 
@@ -99,8 +100,8 @@ def _solve(piece, model_ds, basis_ds, basis_hook=None):
     basis = modal_reduction(matrices, max_frequency=top, damping_ratio=None)
     if basis_hook is not None:
         basis = basis_hook(basis)
-    resp = solve_harmonic_balance(matrices, meshes, fe, outputs, harmonics, basis,
-                                  piece["solver"]["reduction"], shaft_speeds, load,
+    resp = solve_harmonic_balance(matrices, meshes, fe, outputs, solver_options(piece["solver"]),
+                                  basis, shaft_speeds=shaft_speeds, static_load=load,
                                   stability="none")
     return resp, model, matrices, shaft_speeds, load
 

@@ -2,6 +2,7 @@
 
 Modules
 -------
+options           SolverOptions: every solver choice, one name per choice
 model             linear system, mesh excitations, output operators, modal reduction (+ residual)
 lattice           frequency lattice (mesh and shaft orders) and exact physical-line grouping
 placement         excitation lines on the lattice (mesh and shaft orders, sidebands)
@@ -17,7 +18,7 @@ convergence       convergence checks (harmonics, modal truncation)
 """
 
 from .convergence import ConvergenceReport, check_convergence
-from .harmonic_balance import DEFAULT_HARMONICS, solve_harmonic_balance
+from .harmonic_balance import solve_harmonic_balance
 from .model import (
     LinearSystem,
     MeshExcitation,
@@ -32,6 +33,7 @@ from .model import (
 )
 from .monodromy import floquet_margin
 from .newmark import solve_newmark
+from .options import SolverOptions
 from .result import Response, SolverTrouble
 from .spectral import solve_spectral
 from .stability import (
@@ -43,8 +45,9 @@ from .stability import (
 )
 
 __all__ = [
-    "DEFAULT_HARMONICS", "ConvergenceReport", "LinearSystem", "MeshExcitation", "ModalReduction",
-    "OutputOperator", "ParametricInstability", "Response", "SolverTrouble", "bearing_output",
+    "ConvergenceReport", "LinearSystem", "MeshExcitation", "ModalReduction",
+    "OutputOperator", "ParametricInstability", "Response", "SolverOptions", "SolverTrouble",
+    "bearing_output",
     "check_convergence", "check_stability", "displacement_output", "floquet_margin",
     "floquet_multipliers", "linear_system",
     "mesh_excitations", "mesh_frequencies", "modal_reduction", "solve_harmonic_balance",

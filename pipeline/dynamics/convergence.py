@@ -1,7 +1,8 @@
 """Convergence checks of the harmonic balance (harmonics per mesh, modal truncation).
 
-Defaults (documented in :mod:`pipeline.dynamics.harmonic_balance`): N = 6 harmonics per mesh on
-the box lattice |k_m| ≤ N; all modes with the static residual correction. The user checks a
+Defaults (:class:`~pipeline.dynamics.options.SolverOptions`, documented in
+:mod:`pipeline.dynamics.harmonic_balance`): N = 6 harmonics per mesh on the box lattice
+|k_m| ≤ N; all modes with the static residual correction. The user checks a
 choice by :func:`check_convergence`: it solves again with N → ``factor``·N and, for the modal
 method, with the direct method or a richer basis, and reports the largest relative line
 difference per output over the lines both runs hold.
@@ -10,12 +11,13 @@ difference per output over the lines both runs hold.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .harmonic_balance import DEFAULT_HARMONICS, solve_harmonic_balance
+from .harmonic_balance import solve_harmonic_balance
 from .model import MeshExcitation, ModalReduction, OutputOperator
+from .options import DEFAULT_OPTIONS, SolverOptions
 from .result import Response
 
 __all__ = ["ConvergenceReport", "check_convergence", "compare_responses"]
@@ -63,31 +65,32 @@ def compare_responses(a: Response, b: Response) -> dict:
 
 
 def check_convergence(system, meshes: Sequence[MeshExcitation], mesh_frequencies: np.ndarray,
-                      outputs: Sequence[OutputOperator] = (), harmonics: int = DEFAULT_HARMONICS,
+                      outputs: Sequence[OutputOperator] = (),
+                      options: SolverOptions = DEFAULT_OPTIONS,
                       basis: ModalReduction | None = None, factor: int = 2,
                       reference_basis: ModalReduction | str | None = "direct",
                       shaft_speeds: Mapping[str, np.ndarray] | None = None,
-                      tolerance: float = 1e-3,
-                      shaft_harmonics: int | None = None) -> ConvergenceReport:
-    """Solve with N and ``factor``·N harmonics, and J and J + 2 shaft orders when
-    ``shaft_harmonics`` J is given (and the basis against ``reference_basis``: "direct"
-    sparse solves, another :class:`ModalReduction`, or None to skip) at the speeds
-    ``mesh_frequencies`` [Hz]; relative tolerance ``tolerance`` [1]."""
+                      tolerance: float = 1e-3) -> ConvergenceReport:
+    """Solve with the N = ``options.harmonics`` and ``factor``·N harmonics, and J and J + 2
+    shaft orders when ``options.shaft_harmonics`` J is not None (and the basis against
+    ``reference_basis``: "direct" sparse solves, another :class:`ModalReduction`, or None to
+    skip) at the speeds ``mesh_frequencies`` [Hz]; relative tolerance ``tolerance`` [1]."""
     kw = dict(outputs=outputs, shaft_speeds=shaft_speeds, stability="none")
-    base = solve_harmonic_balance(system, meshes, mesh_frequencies, harmonics=harmonics,
-                                  basis=basis, shaft_harmonics=shaft_harmonics, **kw)
-    fine = solve_harmonic_balance(
-        system, meshes, mesh_frequencies, harmonics=factor * harmonics, basis=basis,
-        shaft_harmonics=None if shaft_harmonics is None else shaft_harmonics + 2, **kw)
-    kw["shaft_harmonics"] = shaft_harmonics
+    j = options.shaft_harmonics
+    base = solve_harmonic_balance(system, meshes, mesh_frequencies, options=options,
+                                  basis=basis, **kw)
+    finer = replace(options, harmonics=factor * options.harmonics,
+                    shaft_harmonics=None if j is None else j + 2)
+    fine = solve_harmonic_balance(system, meshes, mesh_frequencies, options=finer, basis=basis,
+                                  **kw)
     dh = compare_responses(base, fine)
     db = {}
     if isinstance(reference_basis, str):
-        ref = solve_harmonic_balance(system, meshes, mesh_frequencies, harmonics=harmonics,
-                                     method=reference_basis, **kw)
+        ref = solve_harmonic_balance(system, meshes, mesh_frequencies,
+                                     options=replace(options, reduction=reference_basis), **kw)
         db = compare_responses(base, ref)
     elif reference_basis is not None:
-        ref = solve_harmonic_balance(system, meshes, mesh_frequencies, harmonics=harmonics,
+        ref = solve_harmonic_balance(system, meshes, mesh_frequencies, options=options,
                                      basis=reference_basis, **kw)
         db = compare_responses(base, ref)
     worst = max(list(dh.values()) + list(db.values()) + [0.0])

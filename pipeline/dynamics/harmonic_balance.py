@@ -25,13 +25,15 @@ for every
 row, so a mesh of S slices contributes the rank-S parametric term Σ_s δk_s(t) D_sᵀ D_s.
 The unknown (k, r) sits at index k·R + r (R rows).
 
-Receptances come either from the modal basis of the mean system (``method="modal"``: diagonal
-modal damping or the projected damping + gyroscopic matrices, plus the static residual
-K̄⁺Dᵀ − Σ_kept φ_j b_jᵀ/ω_j²) or from sparse direct solves of Z(ω) (``method="direct"``, for
-strong gyroscopic coupling). At ω = 0 (the mean, and commensurate lattice points summing to
-0 Hz) Z is singular because of the rigid kinematic mode; K̄⁺ (M-orthogonal to it) is used.
+Receptances come either from the modal basis of the mean system (``reduction="modal"``:
+diagonal modal damping or the projected damping + gyroscopic matrices, plus the static residual
+K̄⁺Dᵀ − Σ_kept φ_j b_jᵀ/ω_j²) or from sparse direct solves of Z(ω) (``reduction="direct"``,
+for strong gyroscopic coupling; :class:`~pipeline.dynamics.options.SolverOptions`). At ω = 0
+(the mean, and commensurate lattice points summing to 0 Hz) Z is singular because of the rigid
+kinematic mode; K̄⁺ (M-orthogonal to it, docs/solvers.md §2.4) is used.
 
-Convergence controls (defaults): ``harmonics`` N = 6 per mesh (docs/solvers.md §2.3: N = 6 matches
+Convergence controls (defaults of :class:`~pipeline.dynamics.options.SolverOptions`, the same
+for every solver): ``harmonics`` N = 6 per mesh (docs/solvers.md §2.3: N = 6 matches
 14 to 6–7 digits with 3 stiffness/STE lines); the box lattice |k_m| ≤ N; the modal basis as built
 by :func:`pipeline.dynamics.model.modal_reduction` (all modes, residual correction on). Lines of the
 excitation above N are truncated. Check with
@@ -61,13 +63,12 @@ from .model import (
     row_dimensions,
     static_pinv,
 )
+from .options import DEFAULT_OPTIONS, SolverOptions
 from .receptances import receptance_chunks
 from .reduced_problem import ReducedProblem, apply_coupling, reduced_problem
 from .result import Response, SolverTrouble, finish_response
 
-__all__ = ["DEFAULT_HARMONICS", "prepare", "solve_harmonic_balance", "solve_reduced"]
-
-DEFAULT_HARMONICS = 6
+__all__ = ["prepare", "solve_harmonic_balance", "solve_reduced"]
 
 
 def _real_coupling(prob: ReducedProblem):
@@ -203,21 +204,20 @@ def _check_meshes(system, meshes: Sequence[MeshExcitation]) -> None:
                              f"from the mean stiffness in K̄, {kbar[i]:.6g} N/m")
 
 
-def prepare(system, meshes: Sequence[MeshExcitation], mesh_frequencies, harmonics: int,
-            basis: ModalReduction | None, method: str, shaft_harmonics: int | None = None):
+def prepare(system, meshes: Sequence[MeshExcitation], mesh_frequencies,
+            options: SolverOptions, basis: ModalReduction | None):
     """Checks and speed-independent set-up shared by the lattice solvers: returns
-    (fe (n_speed, n_dimension) [Hz], ReducedProblem, basis, K̄⁺Dᵀ or None)."""
+    (fe (n_speed, n_dimension) [Hz], ReducedProblem, basis, K̄⁺Dᵀ or None) for the
+    ``harmonics``, ``shaft_harmonics`` and ``reduction`` of ``options``."""
     dims = row_dimensions(meshes)
     fe = as_speed_mesh(mesh_frequencies, int(dims.max()) + 1 if dims.size else 0)
-    if method not in ("modal", "direct"):
-        raise ValueError(f"method must be 'modal' or 'direct', got {method!r}")
     _check_meshes(system, meshes)
     ratios = mesh_frequency_ratios(fe)
-    prob = reduced_problem(meshes, ratios, harmonics, shaft_harmonics)
-    if method == "modal" and basis is None:
+    prob = reduced_problem(meshes, ratios, options.harmonics, options.shaft_harmonics)
+    if options.reduction == "modal" and basis is None:
         basis = modal_reduction(system)
     static = None
-    if method == "direct":
+    if options.reduction == "direct":
         static = static_pinv(system, sp.csr_matrix(system.mesh_vectors).toarray().T,
                              basis.rigid if basis is not None else None)
     return fe, prob, basis, static
@@ -228,14 +228,13 @@ def solve_harmonic_balance(
     meshes: Sequence[MeshExcitation],
     mesh_frequencies: np.ndarray,
     outputs: Sequence[OutputOperator] = (),
-    harmonics: int = DEFAULT_HARMONICS,
+    options: SolverOptions = DEFAULT_OPTIONS,
     basis: ModalReduction | None = None,
-    method: str = "modal",
+    *,
     shaft_speeds: Mapping[str, np.ndarray] | None = None,
     static_load: np.ndarray | None = None,
     stability: str = "monodromy",
     on_unstable: str = "nan",
-    shaft_harmonics: int | None = None,
 ) -> Response:
     """Steady-state periodic response by the reduced harmonic balance (docs/solvers.md §2).
 
@@ -248,9 +247,15 @@ def solve_harmonic_balance(
         (n_dimension,) for one speed, or (n_speed,) for one mesh); ratios fe_d/fe_0 must be
         the same at every speed
     outputs : :class:`OutputOperator` list (displacements, bearing loads, …)
-    harmonics : N, |k_m| ≤ N per mesh (default 6)
-    basis : modal reduction (method "modal"); None builds :func:`modal_reduction` with all modes
-    method : "modal" (default) or "direct" (sparse solves of Z(ω), physical C(Ω))
+    options : :class:`~pipeline.dynamics.options.SolverOptions`; read here: ``harmonics`` N
+        (|k_m| ≤ N per mesh), ``shaft_harmonics`` J (shaft orders |j_s| ≤ J kept around every
+        mesh line for excitations with ``mesh_periods`` > 1: pitch errors, runout, sidebands
+        n·fe_m + j·f_s; None: every shaft order the excitation carries within |n| ≤ N; 0:
+        none, the plain mesh lattice, lines at fractional mesh orders left out),
+        ``reduction`` ("modal": modal receptances plus the static residual; "direct": sparse
+        solves of Z(ω), physical C(Ω)) and ``gyroscopic``
+    basis : modal reduction (reduction "modal"); None builds :func:`modal_reduction` with all
+        modes
     shaft_speeds : Ω_s [rad/s] per shaft name, each (n_speed,), for the gyroscopic terms
     static_load : applied load F (n_dof,) [N, N·m]; adds Δ = K̄⁺(F − Σ W_m D_mᵀ) to the 0 Hz
         line of the outputs (docs/equations.md §2; the mean bearing loads then balance F)
@@ -259,18 +264,15 @@ def solve_harmonic_balance(
         (first-order screen, DOP853 Floquet at flagged speeds; misses higher-order tongues),
         "floquet" (DOP853 at every speed) or "none"
     on_unstable : "nan" (amplitudes at unstable speeds set to NaN), "raise" or "keep"
-    shaft_harmonics : J, shaft orders |j_s| ≤ J kept around every mesh line for excitations
-        with ``mesh_periods`` > 1 (pitch errors, runout: sidebands n·fe_m + j·f_s); None
-        (default): every shaft order the excitation carries within |n| ≤ N; 0: none (the
-        plain mesh lattice; lines at fractional mesh orders are then left out)
 
     Returns
     -------
     :class:`Response`; unstable speeds have ``stable`` False and a reason; the margin per
     speed is ``stability_margin``.
     """
-    fe, prob, basis, static = prepare(system, meshes, mesh_frequencies, harmonics, basis,
-                                      method, shaft_harmonics)
+    fe, prob, basis, static = prepare(system, meshes, mesh_frequencies, options, basis)
+    shaft_speeds = options.spin(shaft_speeds)
+    method = options.reduction
     y, yo = [], []
     for _sl, h, out_fn in receptance_chunks(system, prob, fe, outputs, method, basis,
                                             shaft_speeds, static):

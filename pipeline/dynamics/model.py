@@ -33,7 +33,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from pipeline.fem.static import null_space
+from pipeline.fem.static import null_space, solve_static
 from pipeline.registry import COMPONENTS
 
 if TYPE_CHECKING:
@@ -418,32 +418,17 @@ def output_stack(outputs: Sequence[OutputOperator],
 
 
 def static_pinv(system, rhs: np.ndarray, rigid: np.ndarray | None = None) -> np.ndarray:
-    """K̄⁺ rhs: static response, M-orthogonal to the rigid modes [m, rad].
+    """K̄⁺ rhs of the mean system [m, rad]: :func:`pipeline.fem.static.solve_static` with the
+    system's mass matrix, so M-orthogonal to the rigid modes, (M N)ᵀ q = 0 (docs/solvers.md
+    §2.4). ``rigid``: Euclid-orthonormal rigid-mode basis N (None: the null space of K̄,
+    count unchecked, so a grounded system has none).
 
     rhs (n,) or (n, k) [N, N·m] must do no work on the rigid modes (Nᵀ rhs = 0 to 1e-8
     relative), else ValueError: such a load drives the free kinematic motion.
     """
-    k = sp.csc_matrix(system.stiffness)
-    m = sp.csr_matrix(system.mass)
-    n = k.shape[0]
-    rhs = np.asarray(rhs, dtype=float)
-    vec = rhs.ndim == 1
-    f = rhs[:, None] if vec else rhs
-    nb = null_space(k) if rigid is None else rigid
-    r = nb.shape[1]
-    if r == 0:
-        q = spla.splu(k).solve(f)
-    else:
-        work = np.linalg.norm(nb.T @ f, axis=0)
-        if np.any(work > 1e-8 * np.maximum(np.linalg.norm(f, axis=0), 1e-300)):
-            raise ValueError("static load does work on the rigid kinematic mode "
-                             f"(|Nᵀ F| = {work.tolist()}); it must be self-equilibrated")
-        scale = float(np.abs(k.diagonal()).mean()) or 1.0
-        mn = sp.csc_matrix(scale * (m @ nb))
-        a = sp.bmat([[k, mn], [mn.T, None]], format="csc")
-        sol = spla.splu(a).solve(np.vstack([f - nb @ (nb.T @ f), np.zeros((r, f.shape[1]))]))
-        q = sol[:n]
-    return q[:, 0] if vec else q
+    k = system.stiffness
+    return solve_static(k, rhs, basis=null_space(k) if rigid is None else rigid,
+                        mass=system.mass)
 
 
 @dataclass(frozen=True, eq=False)

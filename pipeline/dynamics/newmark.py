@@ -1,8 +1,9 @@
 """Reference solver: Newmark average acceleration with Woodbury mesh updates (docs/solvers.md §4).
 
 Average acceleration (β = 1/4, γ = 1/2, unconditionally stable, no numerical damping) on
-either the modal system (all or some modes of the mean system; ``space="modal"``) or the full
-sparse system (``space="full"``). The effective matrix A(t) = A₀ + Σ_m δk_m(t) D_mᵀ D_m with
+either the modal system (all or some modes of the mean system; ``reduction="modal"``) or the
+full sparse system (``reduction="direct"``; :class:`~pipeline.dynamics.options.SolverOptions`).
+The effective matrix A(t) = A₀ + Σ_m δk_m(t) D_mᵀ D_m with
 A₀ = K̄ + M/(βΔt²) + γC/(βΔt) is factored once; each step applies the rank-n_mesh update by
 the Woodbury identity (Sherman–Morrison for one mesh):
 
@@ -12,10 +13,10 @@ Start from the static solution of the mean system; discard a transient of
 ``transient_time_constants`` / (ζ ω) of the lowest mode carrying mesh energy (default 5,
 rounded up to whole common periods); then harmonics come from an exact number of common
 periods by a DFT on the absolute sample times t_n (this is the phase correction of
-docs/solvers.md §4: samples start one Δt after a period boundary). Steps per period of the fastest
-mesh: ≥ 200 (default; docs/solvers.md §4: 200 steps give 0.03–0.1 % on harmonic 1 and 0.3–0.4 % on
-harmonic 2). The modal path carries no residual correction: keep all modes (default) for a
-reference.
+docs/solvers.md §4: samples start one Δt after a period boundary). Steps per period of the
+fastest mesh (``steps_per_period``): ≥ 200 (default; docs/solvers.md §4: 200 steps give
+0.03–0.1 % on harmonic 1 and 0.3–0.4 % on harmonic 2). The modal path carries no residual
+correction: keep all modes (default) for a reference.
 """
 
 from __future__ import annotations
@@ -38,14 +39,14 @@ from .model import (
     row_dimensions,
     static_pinv,
 )
+from .options import DEFAULT_OPTIONS, SolverOptions
 from .receptances import modal_damping
 from .reduced_problem import reduced_problem
 from .result import Response, line_response, static_offset
 from .stability import ParametricInstability, unstable_speeds
 
-__all__ = ["DEFAULT_STEPS_PER_PERIOD", "solve_newmark", "transient_time"]
+__all__ = ["solve_newmark", "transient_time"]
 
-DEFAULT_STEPS_PER_PERIOD = 200
 BETA, GAMMA = 0.25, 0.5
 
 
@@ -77,18 +78,15 @@ def solve_newmark(
     meshes: Sequence[MeshExcitation],
     mesh_frequencies: np.ndarray,
     outputs: Sequence[OutputOperator] = (),
-    harmonics: int = 3,
+    options: SolverOptions = DEFAULT_OPTIONS,
     basis: ModalReduction | None = None,
-    space: str = "modal",
-    steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
+    *,
     transient: float | None = None,
     transient_time_constants: float = 5.0,
     record_periods: int = 1,
-    richardson: bool = False,
     stability: str = "monodromy",
     static_load: np.ndarray | None = None,
     shaft_speeds: dict | None = None,
-    shaft_harmonics: int | None = None,
     periodic_tol: float = 0.05,
 ) -> Response:
     """Periodic steady state by Newmark time integration, as line spectra (same
@@ -98,14 +96,18 @@ def solve_newmark(
     ----------
     system, meshes, mesh_frequencies, outputs : as :func:`solve_harmonic_balance`
         (fe_m [Hz], (n_speed, n_mesh))
-    harmonics : N of the reported lattice lines (|k_m| ≤ N)
-    shaft_harmonics : J of the reported shaft orders (|j_s| ≤ J; None: all the excitation
-        carries); the integration itself uses every excitation line
-    basis : modal reduction (``space="modal"``; None: all modes of the mean system); also sets the
-        transient length
-    space : "modal" (modal coordinates, speeds integrated together) or "full" (sparse LU of the
-        full system once per speed, physical C(Ω))
-    steps_per_period : time steps per period of the fastest mesh [1] (≥ 200 recommended)
+    options : :class:`~pipeline.dynamics.options.SolverOptions`; read here: ``harmonics`` N of
+        the reported lattice lines (|k_m| ≤ N) and ``shaft_harmonics`` J of the reported shaft
+        orders (|j_s| ≤ J; None: all the excitation carries; the integration itself uses every
+        excitation line), ``reduction`` ("modal": modal coordinates, speeds integrated
+        together; "direct": sparse LU of the full system once per speed, physical C(Ω)),
+        ``steps_per_period`` (time steps per period of the fastest mesh, ≥ 200 recommended),
+        ``richardson`` (run with ``steps_per_period`` and twice as many and extrapolate the
+        lines, X = (4 X_2n − X_n)/3, the average-acceleration error being O(Δt²); the
+        estimated error of X_2n, |X_2n − X_n|/3, goes to ``diagnostics["error_estimate"]``,
+        per output name) and ``gyroscopic``
+    basis : modal reduction (reduction "modal"; None: all modes of the mean system); also sets
+        the transient length
     transient : simulated time discarded [s]; None: ``transient_time_constants``/(ζ ω) of the
         lowest mesh-excited mode (:func:`transient_time`)
     record_periods : common periods used for the DFT [1]
@@ -124,22 +126,21 @@ def solve_newmark(
         as a steady state. The default 5 % tolerates the remnant of a non-synchronous free
         transient after 5 time constants (e⁻⁵ ≈ 0.7 % of its start, up to twice that between
         periods); ``diagnostics["period_change"]`` gives the measured change per speed
-    richardson : run with ``steps_per_period`` and twice as many and extrapolate the lines,
-        X = (4 X_2n − X_n)/3 (the average-acceleration error is O(Δt²)); the estimated error of
-        X_2n, |X_2n − X_n|/3, goes to ``diagnostics["error_estimate"]`` (per output name)
 
     ``diagnostics`` holds dt [s], steps, transient [s], simulated time [s] per speed.
     """
-    if richardson:
-        kw = dict(outputs=outputs, harmonics=harmonics, basis=basis, space=space,
-                  transient=transient, transient_time_constants=transient_time_constants,
+    steps_per_period = options.steps_per_period
+    if options.richardson:
+        kw = dict(basis=basis, transient=transient,
+                  transient_time_constants=transient_time_constants,
                   record_periods=record_periods, stability=stability,
                   static_load=static_load, shaft_speeds=shaft_speeds,
-                  shaft_harmonics=shaft_harmonics, periodic_tol=periodic_tol)
-        r1 = solve_newmark(system, meshes, mesh_frequencies, steps_per_period=steps_per_period,
+                  periodic_tol=periodic_tol)
+        single = dataclasses.replace(options, richardson=False)
+        r1 = solve_newmark(system, meshes, mesh_frequencies, outputs, single, **kw)
+        r2 = solve_newmark(system, meshes, mesh_frequencies, outputs,
+                           dataclasses.replace(single, steps_per_period=2 * steps_per_period),
                            **kw)
-        r2 = solve_newmark(system, meshes, mesh_frequencies,
-                           steps_per_period=2 * steps_per_period, **kw)
 
         def extra(a, b):
             return (4.0 * b - a) / 3.0
@@ -160,11 +161,11 @@ def solve_newmark(
     dims = row_dimensions(meshes)
     fe = as_speed_mesh(mesh_frequencies, int(dims.max()) + 1)
     ratios = mesh_frequency_ratios(fe)
-    prob = reduced_problem(meshes, ratios, harmonics, shaft_harmonics)
+    prob = reduced_problem(meshes, ratios, options.harmonics, options.shaft_harmonics)
     if basis is None:
         basis = modal_reduction(system)
-    if steps_per_period < 8:
-        raise ValueError("steps_per_period must be ≥ 8 (≥ 200 recommended)")
+    shaft_speeds = options.spin(shaft_speeds)
+    space = options.reduction
     if stability != "none":
         bad, why = unstable_speeds(basis, meshes, fe, mode=stability,
                                    shaft_speeds=shaft_speeds)
@@ -191,15 +192,13 @@ def solve_newmark(
             cms = np.stack([diag if x is None else x for x in cl])
         rec = _run_modal(system, basis, meshes, omega_m, outputs, dt, n_c, n_periods,
                          record_periods, cms)
-    elif space == "full":
+    else:
         rec = [_run_full(system, basis, meshes, omega_m[i:i + 1], outputs, dt[i], n_c[i],
                          n_periods, record_periods,
                          {k: float(np.asarray(v).ravel()[i])
                           for k, v in (shaft_speeds or {}).items()})
                for i in range(fe.shape[0])]
         rec = tuple(np.concatenate([r[k] for r in rec]) for k in range(4))
-    else:
-        raise ValueError(f"space must be 'modal' or 'full', got {space!r}")
     t_rec, dte_t, out_t, diff = rec                              # (S,K), (S,K,M), (S,K,R)
     periodic, change, why = periodicity(dte_t, diff, periodic_tol)
     dead = ~np.isfinite(change)                                  # diverged: lines are NaN
@@ -232,7 +231,7 @@ def solve_newmark(
         r0 += o.n_rows
     diag = {"dt": dt, "steps": n_periods * n_c, "steps_per_common_period": n_c,
             "transient": n_tr * periods, "simulated_time": n_periods * periods,
-            "space": space}
+            "reduction": space}
     diag["period_change"] = change
     bad = ~periodic
     if bad.any():

@@ -12,8 +12,9 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from .harmonic_balance import DEFAULT_HARMONICS, prepare, solve_reduced
+from .harmonic_balance import prepare, solve_reduced
 from .model import MeshExcitation, ModalReduction, OutputOperator
+from .options import DEFAULT_OPTIONS, SolverOptions
 from .receptances import receptance_chunks
 from .reduced_problem import apply_coupling
 from .result import Response, finish_response
@@ -66,30 +67,31 @@ def solve_spectral(
     meshes: Sequence[MeshExcitation],
     mesh_frequencies: np.ndarray,
     outputs: Sequence[OutputOperator] = (),
-    harmonics: int = DEFAULT_HARMONICS,
+    options: SolverOptions = DEFAULT_OPTIONS,
     basis: ModalReduction | None = None,
-    method: str = "modal",
+    *,
     shaft_speeds: Mapping[str, np.ndarray] | None = None,
     static_load: np.ndarray | None = None,
-    tol: float = 1e-12,
     max_iter: int = 200,
     stability: str = "monodromy",
     on_unstable: str = "nan",
-    shaft_harmonics: int | None = None,
 ) -> Response:
     """Response by the spectral iteration, with the direct reduced solve as fallback.
 
-    Parameters as :func:`~pipeline.dynamics.harmonic_balance.solve_harmonic_balance`, plus
-    tol : relative increment to stop [1]; max_iter : iterations before falling back.
+    Parameters as :func:`~pipeline.dynamics.harmonic_balance.solve_harmonic_balance`, with
+    ``options.tolerance`` the relative increment that stops the iteration [1], plus
+    max_iter : iterations before falling back.
     ``diagnostics``: ``converged``, ``fell_back`` (speeds solved directly), ``iterations``,
     ``radius_estimate`` (ratio of successive increments ≈ spectral radius of H T).
     """
-    fe, prob, basis, static = prepare(system, meshes, mesh_frequencies, harmonics, basis,
-                                      method, shaft_harmonics)
+    fe, prob, basis, static = prepare(system, meshes, mesh_frequencies, options, basis)
+    shaft_speeds = options.spin(shaft_speeds)
+    method = options.reduction
     ys, gs, conv, its, rad, back = [], [], [], [], [], []
     for _sl, h, out_fn in receptance_chunks(system, prob, fe, outputs, method, basis,
                                             shaft_speeds, static):
-        y, c, it, r = neumann_iteration(h, prob.coupling, prob.forcing, tol, max_iter)
+        y, c, it, r = neumann_iteration(h, prob.coupling, prob.forcing, options.tolerance,
+                                        max_iter)
         fb = ~c
         if fb.any():
             y[fb] = solve_reduced(prob, h[fb])

@@ -12,8 +12,18 @@ by a ground spring:
    part in the zero-energy motions (diagonal of the projector N Nᵀ, basis-independent).
 3. :func:`solve_static` requires F to be self-equilibrated (|Nᵀ F| ≤ rtol |F|: the input
    torque balanced by the output reaction), projects it, F_p = F − N Nᵀ F, and solves the
-   bordered system [[K, c N], [c Nᵀ, 0]] [q; λ] = [F_p; 0], which gives the solution
-   orthogonal to the null space (q = K⁺ F_p).
+   bordered system [[K, c M N], [c (M N)ᵀ, 0]] [q; λ] = [F_p; 0] (M = I without a mass
+   matrix), which gives the solution of K q = F_p that is M-orthogonal to the null space,
+   q = K̄⁺ F_p with (M N)ᵀ q = 0 (docs/solvers.md §2.4).
+
+The one rigid-mode convention (docs/solvers.md §2.4): a static solution is M-orthogonal to
+the rigid modes whenever the mass matrix is known, (M N)ᵀ q = 0 (zero momentum of the
+kinematic spin). That is what the modal expansion needs: the elastic modes are M-orthogonal
+to N, so the static residual K̄⁺Dᵀ − Σ φ_j b_jᵀ/ω_j² lies in their span only with this
+convention; the dynamic solvers' K̄⁺ (:func:`pipeline.dynamics.model.static_pinv`) is this
+function with the mass matrix. Without one (stiffness-only checks) the metric is the identity,
+Nᵀ q = 0. Two conventions differ by a multiple of the kinematic mode only, which strains
+nothing: mesh forces and bearing loads are the same.
 
 Loads: mesh force k̄ D q along the STE direction (:func:`mesh_forces`; a mesh distributed over
 the face width sums its slices, Σ_s k̄ w_s (D_s q − e_s), and the slice separations e_s enter
@@ -264,16 +274,22 @@ def rigid_modes(k: ArrayLike | sp.spmatrix, expected: int | None = None,
 
 def solve_static(k: ArrayLike | sp.spmatrix, f: ArrayLike, basis: np.ndarray | None = None,
                  expected: int | None = None, dofs: DofTable | None = None, rtol: float = 1e-8,
-                 model: DriveTrain | None = None) -> np.ndarray:
-    """Static displacement q [m, rad] of K q = F, orthogonal to the rigid mode(s).
+                 model: DriveTrain | None = None,
+                 mass: ArrayLike | sp.spmatrix | None = None) -> np.ndarray:
+    """Static displacement q = K̄⁺ F [m, rad] of K q = F, M-orthogonal to the rigid mode(s),
+    (M N)ᵀ q = 0 (Nᵀ q = 0 without ``mass``; the convention of the module docstring,
+    docs/solvers.md §2.4).
 
     Parameters
     ----------
     k : stiffness matrix (n × n) [N/m …]
     f : load vector (n,) or (n, m) [N, N·m]; must be self-equilibrated
-    basis : null-space basis (from :func:`rigid_modes`); computed when None
+    basis : null-space basis N, Euclid-orthonormal (from :func:`rigid_modes` or
+        :func:`null_space`); computed by :func:`rigid_modes` when None
     expected, dofs, model : passed to :func:`rigid_modes`
     rtol : allowed work of F on the rigid modes, |Nᵀ F| ≤ rtol |F| [1]
+    mass : mass matrix M (n × n) [kg …] of the orthogonality (M N)ᵀ q = 0; None: the
+        identity, Nᵀ q = 0
 
     Raises
     ------
@@ -300,7 +316,7 @@ def solve_static(k: ArrayLike | sp.spmatrix, f: ArrayLike, basis: np.ndarray | N
         q = spla.splu(k).solve(fp)
     else:
         c = float(np.abs(k.diagonal()).mean()) or 1.0
-        nb = sp.csc_matrix(c * basis)
+        nb = sp.csc_matrix(c * (basis if mass is None else sp.csr_matrix(mass) @ basis))
         a = sp.bmat([[k, nb], [nb.T, None]], format="csc")
         rhs = np.vstack([fp, np.zeros((r, fp.shape[1]))])
         sol = spla.splu(a).solve(rhs)

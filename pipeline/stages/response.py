@@ -14,7 +14,8 @@ is solved for its periodic steady state at every speed of the block by the solve
   gyroscopic effects); a lattice p·fe₁ + q·fe₂ for two meshes, coincident lines summed,
   with shaft-order dimensions (sidebands n·fe ± j·f_shaft, |j| ≤ ``solver.shaft_harmonics``)
   when the stiffness stage's lines cover a pinion revolution (:func:`revolution_lines`);
-- ``newmark``: the time-domain reference (average acceleration, rank-1 updates);
+- ``newmark``: the time-domain reference (average acceleration, rank-1 updates; in modal
+  coordinates for ``solver.reduction: modal``, on the full sparse system for ``direct``);
 - ``spectral_iteration``: the spectral iterative method with a fallback to the direct
   reduced solve where it diverges.
 
@@ -72,6 +73,7 @@ from pipeline.fem import assembly, static
 from pipeline.io import read_dataset
 from pipeline.modal.eigen import band_top
 from pipeline.stages.basis import damped_drive_train, stored_modes
+from pipeline.study.solver import solver_options
 from pipeline.study.speeds import speed_block
 
 LOG = logging.getLogger("pipeline.stages.response")
@@ -219,14 +221,15 @@ def compute_response(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset) ->
     ratio = dict(zip(model_ds["shaft"].values.tolist(),
                      model_ds["shaft_speed_ratio"].values.tolist(), strict=True))
     per_rpm = static.mesh_frequency_per_rpm(model, ratio, model_ds["pinion_teeth"].values)
-    shaft_harmonics = piece["solver"].get("shaft_harmonics", 3)
+    options = solver_options(piece["solver"])
     fe = speeds[:, None] * per_rpm[None, :]
     # signed spin of every shaft about its axis: the ratios are per unit spin of the input
     # shaft about its axis, which turns in the drive sense (operating.rotation)
     sense = built.drive_sense[model.nodes[built.input_node].shaft]
     omega_in = sense * 2.0 * np.pi * speeds / 60.0
-    with_gyro = piece["solver"].get("gyroscopic", True)
-    shaft_speeds = {s: ratio[s] * omega_in * (1.0 if with_gyro else 0.0) for s in ratio}
+    # the speeds the gyroscopic terms see (zero without solver.gyroscopic), also for the
+    # stability check below
+    shaft_speeds = options.spin({s: ratio[s] * omega_in for s in ratio})
     bk, bc = static.bearing_load_operators(model)
     outputs = [OutputOperator("bearings", bk, bc if bc.nnz else None, unit="N or N*m"),
                OutputOperator("bearings_elastic", bk, None, unit="N or N*m")]
@@ -234,12 +237,8 @@ def compute_response(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset) ->
     load, _ = static.balanced_torque_load(model, basis_matrix, built.input_node,
                                           built.input_torque(float(model_ds["input_torque"])),
                                           built.output_node)
-    solver = piece["solver"]
-    harmonics = solver["harmonics"]
-    max_frequency = band_top(harmonics, per_rpm, speeds.max(),
+    max_frequency = band_top(options.harmonics, per_rpm, speeds.max(),
                              piece["modal"].get("max_frequency"))
-    method = solver["method"]
-    reduction = solver.get("reduction", "modal")
     # the basis stage's modes of the mean system up to the block's limit (the modes stage
     # keeps the same modes up to the sweep's), with the projected physical damping
     basis = modal_reduction(matrices, max_frequency=max_frequency, damping_ratio=None,
@@ -248,24 +247,16 @@ def compute_response(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset) ->
              " %s (%s), %d harmonics", block.name, speeds.size, speeds.min(), speeds.max(),
              np.array2string(fe[-1], precision=6), basis.n_modes,
              basis.frequencies.max() if basis.n_modes else 0.0,
-             method, reduction, harmonics)
+             options.method, options.reduction, options.harmonics)
+
+    solvers = {"harmonic_balance": solve_harmonic_balance, "newmark": solve_newmark,
+               "spectral_iteration": solve_spectral}
+
     def solve(chunk):
-        fe_c = fe[chunk]
         gyro = {k: v[chunk] for k, v in shaft_speeds.items()}
         # the stability check runs once over the whole block, below
-        if method == "harmonic_balance":
-            return solve_harmonic_balance(matrices, meshes, fe_c, outputs, harmonics, basis,
-                                          reduction, gyro, load, stability="none",
-                                          shaft_harmonics=shaft_harmonics)
-        if method == "spectral_iteration":
-            return solve_spectral(matrices, meshes, fe_c, outputs, harmonics, basis, reduction,
-                                  gyro, load, tol=solver.get("tolerance", 1e-10),
-                                  stability="none", shaft_harmonics=shaft_harmonics)
-        return solve_newmark(matrices, meshes, fe_c, outputs, harmonics, basis,
-                             steps_per_period=solver.get("steps_per_period", 200),
-                             richardson=solver.get("richardson", False), stability="none",
-                             static_load=load, shaft_speeds=gyro,
-                             shaft_harmonics=shaft_harmonics)
+        return solvers[options.method](matrices, meshes, fe[chunk], outputs, options, basis,
+                                       shaft_speeds=gyro, static_load=load, stability="none")
 
     chunks = [np.arange(i, min(i + SPEEDS_PER_CHUNK, speeds.size))
               for i in range(0, speeds.size, SPEEDS_PER_CHUNK)]

@@ -17,6 +17,7 @@ from pipeline.dynamics import (
     solve_harmonic_balance,
 )
 from pipeline.dynamics.newmark import solve_newmark
+from pipeline.dynamics.options import SolverOptions
 from pipeline.fem import assemble, bearing_load_operators, static
 from pipeline.fem.distributed_mesh import distributed_mesh, tilt_axis
 from pipeline.fem.examples import two_shaft_helical
@@ -54,7 +55,7 @@ def test_single_slice_reproduces_the_harmonic_balance_of_the_point_element():
         bk, bc = bearing_load_operators(mod)
         basis = modal_reduction(system)
         out.append(solve_harmonic_balance(system, meshes, fe, [OutputOperator("b", bk, bc)],
-                                          6, basis, stability="none"))
+                                          SolverOptions(harmonics=6), basis, stability="none"))
     a, r = out
     for x, y in ((a.dte, r.dte), (a.mesh_force, r.mesh_force),
                  (a.outputs["b"], r.outputs["b"])):
@@ -148,7 +149,8 @@ def test_moment_line_of_a_misaligned_pair_matches_the_lumped_tilt_model():
         bk, _ = bearing_load_operators(model)
         outputs = [OutputOperator("b", bk)]
         basis = modal_reduction(system, damping_ratio=ZETA)
-        resp = solve_harmonic_balance(system, meshes, fe, outputs, 8, basis, stability="none")
+        resp = solve_harmonic_balance(system, meshes, fe, outputs, SolverOptions(harmonics=8),
+                                      basis, stability="none")
         moment = np.einsum("c,scl->sl", t, resp.outputs["b"][:, 3:6])   # driver bearing, about t
         res[count] = (resp, moment, system, meshes, outputs, basis)
         axis = t
@@ -160,8 +162,9 @@ def test_moment_line_of_a_misaligned_pair_matches_the_lumped_tilt_model():
         ref = lumped_tilt_line(k_lines, b, kt, fma, inertia, f)
         got = m_dist[i, [resp.line(0), *lines_idx]]
         np.testing.assert_allclose(got, ref, rtol=1e-6, atol=1e-6 * np.abs(ref).max())
-    nm = solve_newmark(system, meshes, fe[:1], outputs, 8, basis, steps_per_period=200,
-                       richardson=True, stability="none", transient_time_constants=20)
+    nm = solve_newmark(system, meshes, fe[:1], outputs,
+                       SolverOptions(harmonics=8, steps_per_period=200, richardson=True), basis,
+                       stability="none", transient_time_constants=20)
     got = np.einsum("c,scl->sl", axis, nm.outputs["b"][:, 3:6])
     line = nm.line(1)
     assert abs(got[0, line] - m_dist[0, lines_idx[0]]) <= 1e-6 * abs(m_dist[0, lines_idx[0]])
@@ -197,7 +200,8 @@ def test_static_slice_loads_agree_with_the_harmonic_balance_mean():
     q = static.solve_static(system.stiffness, f + static.gap_load(model), basis=basis_k)
     ref = static.bearing_loads(model, q)[0, 3:6] @ t
     bk, _ = bearing_load_operators(model)
-    resp = solve_harmonic_balance(system, meshes, [100.0], [OutputOperator("b", bk)], 2,
+    resp = solve_harmonic_balance(system, meshes, [100.0], [OutputOperator("b", bk)],
+                                  SolverOptions(harmonics=2),
                                   modal_reduction(system, damping_ratio=ZETA), static_load=f,
                                   stability="none")
     got = (resp.outputs["b"][0, 3:6, resp.line(0)] @ t).real

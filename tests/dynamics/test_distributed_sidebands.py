@@ -14,6 +14,7 @@ import scipy.sparse as sp
 from pipeline.dynamics import OutputOperator, modal_reduction, solve_harmonic_balance
 from pipeline.dynamics.model import MeshExcitation, clocked, distribute
 from pipeline.dynamics.newmark import solve_newmark
+from pipeline.dynamics.options import SolverOptions
 from pipeline.dynamics.reduced_problem import reduced_problem
 from pipeline.fem import assemble, bearing_load_operators
 from pipeline.fem.distributed_mesh import distributed_mesh
@@ -62,8 +63,8 @@ def test_single_slice_with_sidebands_reproduces_the_point_element():
         meshes = distribute(system, [per_mesh(system, k, s, 5e3, 0.3)])
         bk, bc = bearing_load_operators(mod)
         out.append(solve_harmonic_balance(system, meshes, fe, [OutputOperator("b", bk, bc)],
-                                          4, modal_reduction(system), stability="none",
-                                          shaft_harmonics=2))
+                                          SolverOptions(harmonics=4, shaft_harmonics=2),
+                                          modal_reduction(system), stability="none"))
     a, r = out
     assert a.shafts == r.shafts == ("p",)
     for x, y in ((a.dte, r.dte), (a.mesh_force, r.mesh_force),
@@ -98,11 +99,13 @@ def test_slices_on_a_shaft_dimension_against_newmark():
     basis = modal_reduction(system, damping_ratio=ZETA)
     wt = np.sqrt((kt + k * b**2 / 12.0) / inertia)
     fe = np.array([0.55 * wt / (2.0 * np.pi)])
-    hb = solve_harmonic_balance(system, meshes, fe, outputs, 4, basis, shaft_harmonics=2)
+    hb = solve_harmonic_balance(system, meshes, fe, outputs,
+                                SolverOptions(harmonics=4, shaft_harmonics=2), basis)
     assert hb.stable.all()
-    nm = solve_newmark(system, meshes, fe, outputs, 4, basis, steps_per_period=200,
-                       richardson=True, stability="none", transient_time_constants=20,
-                       shaft_harmonics=2)
+    nm = solve_newmark(system, meshes, fe, outputs,
+                       SolverOptions(harmonics=4, shaft_harmonics=2, steps_per_period=200,
+                                     richardson=True),
+                       basis, stability="none", transient_time_constants=20)
     m_hb = np.einsum("c,scl->sl", t, hb.outputs["b"][:, 3:6])[0]
     m_nm = np.einsum("c,scl->sl", t, nm.outputs["b"][:, 3:6])[0]
     picks = [(1, 0), (1, 1), (1, -1), (0, 1), (2, 0)]

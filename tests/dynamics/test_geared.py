@@ -17,6 +17,7 @@ from pipeline.dynamics import (
 )
 from pipeline.dynamics.convergence import check_convergence
 from pipeline.dynamics.newmark import solve_newmark
+from pipeline.dynamics.options import SolverOptions
 from pipeline.fem import (
     assemble,
     balanced_torque_load,
@@ -76,12 +77,13 @@ def test_harmonic_balance_against_newmark(geared):
     fe = np.array([3000.0, 0.98 * f_hi])
     trunc = modal_reduction(g["system"], max_frequency=2 * 3 * fe.max())
     assert trunc.n_modes < g["basis"].n_modes
-    hb = solve_harmonic_balance(g["system"], g["meshes"], fe, g["outputs"], harmonics=6,
-                                basis=trunc)
-    hd = solve_harmonic_balance(g["system"], g["meshes"], fe, g["outputs"], harmonics=6,
-                                method="direct")
-    nm = solve_newmark(g["system"], g["meshes"], fe, g["outputs"], harmonics=6,
-                       basis=g["basis"], steps_per_period=100, richardson=True)
+    hb = solve_harmonic_balance(g["system"], g["meshes"], fe, g["outputs"],
+                                SolverOptions(harmonics=6), trunc)
+    hd = solve_harmonic_balance(g["system"], g["meshes"], fe, g["outputs"],
+                                SolverOptions(harmonics=6, reduction="direct"))
+    nm = solve_newmark(g["system"], g["meshes"], fe, g["outputs"],
+                       SolverOptions(harmonics=6, steps_per_period=100, richardson=True),
+                       g["basis"])
     assert hb.stable.all() and hd.stable.all()
     lines = [1, 2, 3]
     for h in (hb, hd):
@@ -122,8 +124,8 @@ def test_quasi_static_limit(geared):
     k_lines = kbar * np.array([1.0, 0.15, 0.05 * np.exp(0.5j)])
     meshes = mesh_excitations(system, [k_lines], [s_lines], mean_loads=[w_static])
     n = 10
-    r = solve_harmonic_balance(system, meshes, 0.01, g["outputs"][:1], harmonics=n,
-                               basis=basis, static_load=f)
+    r = solve_harmonic_balance(system, meshes, 0.01, g["outputs"][:1],
+                               SolverOptions(harmonics=n), basis, static_load=f)
     dte = r.dte[0, 0, :9]
     assert np.linalg.norm(dte - s_lines) < 1e-6 * np.linalg.norm(s_lines)
     fb = bearing_loads(model, q_static).reshape(-1)
@@ -146,12 +148,14 @@ def test_resonance_estimate(geared):
     j, f_j, rho = _high_rho_mode(basis)
     kbar = g["system"].mesh_stiffness[0]
     meshes = mesh_excitations(g["system"], [[kbar]], [[W / kbar, 1e-6]])
-    r = solve_harmonic_balance(g["system"], meshes, f_j, harmonics=2, basis=basis)
+    r = solve_harmonic_balance(g["system"], meshes, f_j, options=SolverOptions(harmonics=2),
+                               basis=basis)
     ratio = abs(r.dte[0, 0, 1]) / 1e-6
     estimate = rho / (2 * 0.02)
     assert 0.65 * estimate < ratio < 1.35 * estimate, (ratio, estimate)
     # and far from resonance the DTE/STE ratio is of order 1 (quasi-static: exactly 1)
-    r0 = solve_harmonic_balance(g["system"], meshes, 1.0, harmonics=2, basis=basis)
+    r0 = solve_harmonic_balance(g["system"], meshes, 1.0, options=SolverOptions(harmonics=2),
+                                basis=basis)
     assert abs(abs(r0.dte[0, 0, 1]) / 1e-6 - 1) < 1e-4
 
 
@@ -164,10 +168,12 @@ def test_static_residual_correction(geared):
     fe = 3000.0
     with_res = modal_reduction(g["system"], max_frequency=30e3)
     without = modal_reduction(g["system"], max_frequency=30e3, residual=False)
-    ref = solve_harmonic_balance(g["system"], g["meshes"], fe, harmonics=6, method="direct")
+    ref = solve_harmonic_balance(g["system"], g["meshes"], fe,
+                                 options=SolverOptions(harmonics=6, reduction="direct"))
     e = []
     for b in (with_res, without):
-        r = solve_harmonic_balance(g["system"], g["meshes"], fe, harmonics=6, basis=b)
+        r = solve_harmonic_balance(g["system"], g["meshes"], fe,
+                                   options=SolverOptions(harmonics=6), basis=b)
         e.append(np.abs(r.dte[0, 0, :4] / ref.dte[0, 0, :4] - 1).max())
     assert e[0] < 5e-4 and e[0] * 10 < e[1], e
 
@@ -177,11 +183,12 @@ def test_convergence_check(geared):
     (docs/solvers.md §2.3: N = 6 matches N = 14 to 6–7 digits). With N = 6 the check passes at
     1e-4; with N = 1 (harmonic 2 and 3 of the excitation truncated) it fails."""
     g = geared
-    ok = check_convergence(g["system"], g["meshes"], 3000.0, g["outputs"][:1], harmonics=6,
-                           basis=g["basis"], tolerance=1e-4)
+    ok = check_convergence(g["system"], g["meshes"], 3000.0, g["outputs"][:1],
+                           SolverOptions(harmonics=6), g["basis"], tolerance=1e-4)
     assert ok.converged, ok
-    bad = check_convergence(g["system"], g["meshes"], 3000.0, g["outputs"][:1], harmonics=1,
-                            basis=g["basis"], reference_basis=None, tolerance=1e-4)
+    bad = check_convergence(g["system"], g["meshes"], 3000.0, g["outputs"][:1],
+                            SolverOptions(harmonics=1), g["basis"], reference_basis=None,
+                            tolerance=1e-4)
     assert not bad.converged and bad.harmonics["dte"] > 1e-3
 
 
@@ -199,7 +206,8 @@ def test_parametric_instability_of_the_geared_model(geared):
     fe = np.array([0.8, 0.995, 1.0, 1.005]) * 2 * f_j
     for eps, expect in ((0.4, [False, True, True, True]), (0.15, [False] * 4)):
         meshes = mesh_excitations(g["system"], [kbar * np.array([1.0, eps])], [[3e-6, 1e-6]])
-        r = solve_harmonic_balance(g["system"], meshes, fe, harmonics=4, basis=basis)
+        r = solve_harmonic_balance(g["system"], meshes, fe, options=SolverOptions(harmonics=4),
+                                   basis=basis)
         np.testing.assert_array_equal(~r.stable, expect)
         assert all(("Floquet" in s) == e for s, e in zip(r.stability_reason, expect,
                                                          strict=True))

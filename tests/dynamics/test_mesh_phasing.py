@@ -7,6 +7,7 @@ import numpy as np
 
 from pipeline.dynamics import MeshExcitation, OutputOperator, linear_system, solve_harmonic_balance
 from pipeline.dynamics.model import clocked
+from pipeline.dynamics.options import SolverOptions
 
 Z_IDLER = 37          # idler teeth: both meshes run at fe = 37 × the idler speed
 R = 0.06              # idler base radius [m]
@@ -49,7 +50,7 @@ def test_in_phase_and_anti_phase_idler_closed_form():
     closed, solved = {}, {}
     for phi in (0.0, 0.3 / Z_IDLER, np.pi / Z_IDLER, 2 * np.pi / Z_IDLER):
         meshes = [base[0], clocked(base[1], phi, Z_IDLER)]
-        r = solve_harmonic_balance(system, meshes, fe, [bearing], harmonics=3,
+        r = solve_harmonic_balance(system, meshes, fe, [bearing], SolverOptions(harmonics=3),
                                    stability="none")
         f1 = solved[phi] = r.outputs["bearing"][:, 0, r.line([1, 0])]
         closed[phi] = ((K_BEARING + 1j * om * C_Y) * K_MESH * s1
@@ -81,7 +82,7 @@ def test_anti_phase_idler_cancels_odd_orders_with_parametric_stiffness():
     out = {}
     for name, phi in (("in phase", 0.0), ("anti-phase", np.pi / Z_IDLER)):
         meshes = [base[0], clocked(base[1], phi, Z_IDLER)]
-        r = solve_harmonic_balance(system, meshes, fe, [bearing], harmonics=8,
+        r = solve_harmonic_balance(system, meshes, fe, [bearing], SolverOptions(harmonics=8),
                                    stability="none")
         out[name] = (r, r.outputs["bearing"][:, 0])
     r, anti = out["anti-phase"]

@@ -20,6 +20,7 @@ from pipeline.dynamics import (
     solve_harmonic_balance,
 )
 from pipeline.dynamics.newmark import solve_newmark
+from pipeline.dynamics.options import SolverOptions
 from pipeline.fem import assemble, bearing_load_operators
 from pipeline.fem.examples import two_shaft_helical
 
@@ -48,12 +49,13 @@ def test_gyroscopic_modal_against_direct():
     fe = np.array([2000.0 * 30 / (2 * np.pi)])
     basis = modal_reduction(system)
     assert basis.damping_matrix is None
-    rm = solve_harmonic_balance(system, meshes, fe, outs, harmonics=3, basis=basis,
+    rm = solve_harmonic_balance(system, meshes, fe, outs, SolverOptions(harmonics=3), basis,
                                 shaft_speeds=speeds, stability="none")
-    rd = solve_harmonic_balance(system, meshes, fe, outs, harmonics=3, method="direct",
+    rd = solve_harmonic_balance(system, meshes, fe, outs,
+                                SolverOptions(harmonics=3, reduction="direct"),
                                 shaft_speeds=speeds, stability="none")
-    r0 = solve_harmonic_balance(system, meshes, fe, outs, harmonics=3, method="direct",
-                                stability="none")
+    r0 = solve_harmonic_balance(system, meshes, fe, outs,
+                                SolverOptions(harmonics=3, reduction="direct"), stability="none")
     for name in ("bearing", "gear"):
         scale = np.abs(rd.outputs[name]).max()
         np.testing.assert_allclose(rm.outputs[name], rd.outputs[name], rtol=0,
@@ -75,9 +77,10 @@ def test_full_space_newmark_two_meshes():
     fe1 = 0.5 * fn[0]
     fe = np.array([[fe1, RATIO * fe1]])
     out = [displacement_output("theta", [0, 1, 2], 3)]
-    hb = solve_harmonic_balance(system, meshes, fe, out, harmonics=6)
-    nm = solve_newmark(system, meshes, fe, out, harmonics=6, space="full", steps_per_period=100,
-                       richardson=True)
+    hb = solve_harmonic_balance(system, meshes, fe, out, SolverOptions(harmonics=6))
+    nm = solve_newmark(system, meshes, fe, out,
+                       SolverOptions(harmonics=6, reduction="direct", steps_per_period=100,
+                                     richardson=True))
     for m in range(2):
         big = np.abs(hb.dte[0, m]).max()
         top = np.argsort(-np.abs(hb.dte[0, m]))[:8]
@@ -101,8 +104,9 @@ def test_input_checks():
         solve_harmonic_balance(system, bad, [100.0, 40.0])
     with pytest.raises(ValueError, match="ratios"):
         solve_harmonic_balance(system, meshes, [[100.0, 40.0], [200.0, 90.0]])
-    with pytest.raises(ValueError, match="method"):
-        solve_harmonic_balance(system, meshes, [100.0, 40.0], method="fast")
+    with pytest.raises(ValueError, match="reduction"):
+        solve_harmonic_balance(system, meshes, [100.0, 40.0],
+                               options=SolverOptions(reduction="fast"))
     with pytest.raises(ValueError, match="frequency_per_rpm"):
         mesh_frequencies(meshes, [1000.0])
     tagged = [dataclasses.replace(me, frequency_per_rpm=f) for me, f in zip(
@@ -130,11 +134,14 @@ def test_gyroscopic_newmark_against_direct():
     fe = np.array([340.0])
     om = 2 * np.pi * fe / 30
     speeds = {"pinion": om, "wheel": -om * 45 / 120}
-    rd = solve_harmonic_balance(system, meshes, fe, outs, harmonics=4, method="direct",
+    rd = solve_harmonic_balance(system, meshes, fe, outs,
+                                SolverOptions(harmonics=4, reduction="direct"),
                                 shaft_speeds=speeds)
-    r0 = solve_harmonic_balance(system, meshes, fe, outs, harmonics=4, method="direct")
-    nm = solve_newmark(system, meshes, fe, outs, harmonics=4, shaft_speeds=speeds,
-                       steps_per_period=60, richardson=True, transient_time_constants=12)
+    r0 = solve_harmonic_balance(system, meshes, fe, outs,
+                                SolverOptions(harmonics=4, reduction="direct"))
+    nm = solve_newmark(system, meshes, fe, outs,
+                       SolverOptions(harmonics=4, steps_per_period=60, richardson=True),
+                       shaft_speeds=speeds, transient_time_constants=12)
 
     def rel(a, b):
         a = a[0, :, 1:4].reshape(-1, 6, 3)
@@ -173,7 +180,7 @@ def test_bearing_between_nodes_output():
     dofs = np.concatenate([6 * na + np.arange(6), 6 * nb + np.arange(6)])
     mine = bearing_output("link", dofs, kl, model.n_dof, cl, transform=t)
     r = solve_harmonic_balance(system, meshes, [1500.0, 4000.0], [fem_rows, mine],
-                               harmonics=3)
+                               SolverOptions(harmonics=3))
     ref = r.outputs["fem"]
     assert np.abs(ref[..., 1]).max() > 0
     np.testing.assert_allclose(r.outputs["link"], ref, rtol=0, atol=1e-12 * np.abs(ref).max())

@@ -18,6 +18,7 @@ from pipeline.dynamics import (
     stability_screen,
 )
 from pipeline.dynamics.newmark import solve_newmark
+from pipeline.dynamics.options import SolverOptions
 from pipeline.dynamics.spectral import solve_spectral
 
 # docs/validation.md §1 table B2: Ω → (mean, |X1|, |X2|, |X3|), printed to 6 decimals
@@ -56,7 +57,7 @@ def test_forced_parametric_oscillator_harmonic_balance():
     system, meshes = forced_oscillator()
     omega = np.array(list(FORCED))
     r = solve_harmonic_balance(system, meshes, omega / (2 * np.pi),
-                               [displacement_output("x", [0], 1)], harmonics=20)
+                               [displacement_output("x", [0], 1)], SolverOptions(harmonics=20))
     x = r.outputs["x"][:, 0]
     assert r.stable.all()
     np.testing.assert_array_equal(r.mesh_orders[:4, 0], [0, 1, 2, 3])
@@ -66,8 +67,8 @@ def test_forced_parametric_oscillator_harmonic_balance():
     assert np.all(np.abs(x[:, 0].imag) < 1e-15)
     # the direct (no modes) path gives the same lines
     rd = solve_harmonic_balance(system, meshes, omega / (2 * np.pi),
-                                [displacement_output("x", [0], 1)], harmonics=20,
-                                method="direct")
+                                [displacement_output("x", [0], 1)],
+                                SolverOptions(harmonics=20, reduction="direct"))
     np.testing.assert_allclose(rd.outputs["x"], r.outputs["x"], rtol=1e-10, atol=1e-14)
 
 
@@ -78,8 +79,8 @@ def test_forced_parametric_oscillator_newmark():
     system, meshes = forced_oscillator()
     omega = np.array(list(FORCED))
     r = solve_newmark(system, meshes, omega / (2 * np.pi), [displacement_output("x", [0], 1)],
-                      harmonics=3, steps_per_period=150, transient_time_constants=20,
-                      richardson=True)
+                      SolverOptions(harmonics=3, steps_per_period=150, richardson=True),
+                      transient_time_constants=20)
     check_table(np.abs(r.outputs["x"][:, 0, :4]))
     # the reported error estimate of the 300-step run: |X_2n − X_n|/3, below 0.1 %
     assert r.diagnostics["error_estimate"]["x"].max() < 1e-3
@@ -90,12 +91,13 @@ def test_spectral_iteration_converges_or_falls_back():
     the Neumann series converges (radius < 1) to the direct result within 1e-9 relative
     (1e-11 absolute on lines ≪ 1); with ε = 0.5 at Ω = 1 the radius is ≈ 1.16 > 1: the speed
     falls back and still equals the direct solve, and Floquet confirms the system is stable
-    there (radius ≥ 1 is not an instability)."""
+    there (radius ≥ 1 is not an instability). Iteration tolerance 1e-12 (the schema's 1e-10
+    stops the series within ~1e-8 of the direct result)."""
     system, meshes = forced_oscillator(0.5)
     fe = np.array([0.25, 0.5, 1.0, 1.5]) / (2 * np.pi)
     out = [displacement_output("x", [0], 1)]
-    rs = solve_spectral(system, meshes, fe, out, harmonics=20)
-    rd = solve_harmonic_balance(system, meshes, fe, out, harmonics=20)
+    rs = solve_spectral(system, meshes, fe, out, SolverOptions(harmonics=20, tolerance=1e-12))
+    rd = solve_harmonic_balance(system, meshes, fe, out, SolverOptions(harmonics=20))
     d = rs.diagnostics
     np.testing.assert_array_equal(d["fell_back"], [False, False, True, False])
     assert d["converged"][[0, 1, 3]].all()
@@ -151,6 +153,6 @@ def test_stability_screen_and_marking_in_the_mathieu_tongue():
     with pytest.raises(ParametricInstability):
         solve_harmonic_balance(system, forced, fe, on_unstable="raise")
     with pytest.raises(ParametricInstability):
-        solve_newmark(system, forced, fe[1], steps_per_period=50)
+        solve_newmark(system, forced, fe[1], options=SolverOptions(steps_per_period=50))
     _, basis_w, weak = mathieu(0.02, 0.06)
     assert not stability_screen(basis_w, weak, fe)[0].any()

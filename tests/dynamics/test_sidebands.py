@@ -16,6 +16,7 @@ from pipeline.dynamics import (
 )
 from pipeline.dynamics.lattice import frequency_weights
 from pipeline.dynamics.newmark import solve_newmark
+from pipeline.dynamics.options import SolverOptions
 from pipeline.dynamics.placement import split_order, two_sided_shaft
 
 Z = 8          # pinion teeth: the excitation spans Z mesh periods (one pinion revolution)
@@ -44,9 +45,11 @@ def test_single_mesh_pitch_error_against_newmark():
     system, meshes = pitch_error_oscillator()
     fe = np.array([0.9 / (2 * np.pi)])
     out = [displacement_output("x", [0], 1)]
-    hb = solve_harmonic_balance(system, meshes, fe, out, harmonics=8, shaft_harmonics=3)
-    nm = solve_newmark(system, meshes, fe, out, harmonics=8, shaft_harmonics=3,
-                       richardson=True, transient_time_constants=15)
+    hb = solve_harmonic_balance(system, meshes, fe, out,
+                                SolverOptions(harmonics=8, shaft_harmonics=3))
+    nm = solve_newmark(system, meshes, fe, out,
+                       SolverOptions(harmonics=8, shaft_harmonics=3, richardson=True),
+                       transient_time_constants=15)
     assert hb.shafts == ("pinion",) and hb.shaft_orders.shape == (hb.n_line, 1)
     # fe ± f_pinion, 2·fe ± f_pinion and f_pinion are reported with their shaft orders
     for k, j in ((1, 1), (1, -1), (2, 1), (2, -1), (0, 1), (1, 2)):
@@ -78,8 +81,9 @@ def test_zero_shaft_harmonics_is_the_mesh_lattice():
                            mean_load=me.load())
     fe = np.array([0.12, 0.15, 0.2])
     out = [displacement_output("x", [0], 1)]
-    a = solve_harmonic_balance(system, meshes, fe, out, harmonics=6, shaft_harmonics=0)
-    b = solve_harmonic_balance(system, [whole], fe, out, harmonics=6)
+    a = solve_harmonic_balance(system, meshes, fe, out,
+                               SolverOptions(harmonics=6, shaft_harmonics=0))
+    b = solve_harmonic_balance(system, [whole], fe, out, SolverOptions(harmonics=6))
     assert a.shafts == () and a.diagnostics["lattice_points"] == 13
     np.testing.assert_array_equal(a.mesh_orders, b.mesh_orders)
     np.testing.assert_allclose(a.outputs["x"], b.outputs["x"], rtol=0, atol=1e-12)
@@ -87,7 +91,8 @@ def test_zero_shaft_harmonics_is_the_mesh_lattice():
     spread = MeshExcitation([1.0], np.kron(whole.stiffness_lines, np.eye(1, Z)[0])[:-Z + 1],
                             np.kron(whole.ste_lines, np.eye(1, Z)[0])[:-Z + 1],
                             mesh_periods=Z, shaft="pinion")
-    c = solve_harmonic_balance(system, [spread], fe, out, harmonics=6, shaft_harmonics=3)
+    c = solve_harmonic_balance(system, [spread], fe, out,
+                               SolverOptions(harmonics=6, shaft_harmonics=3))
     assert c.shafts == ()
     np.testing.assert_allclose(c.outputs["x"], b.outputs["x"], rtol=0, atol=1e-12)
 
@@ -190,8 +195,8 @@ def test_two_meshes_with_a_shaft_dimension_against_base_frequency_hbm():
     agrees within 1e-5 of the largest (truncation of both methods)."""
     system, meshes, fn = toy_with_runout()
     fe1 = 0.6 * fn[0]
-    r = solve_harmonic_balance(system, meshes, [fe1, 0.4 * fe1], harmonics=6,
-                               shaft_harmonics=3)
+    r = solve_harmonic_balance(system, meshes, [fe1, 0.4 * fe1],
+                               options=SolverOptions(harmonics=6, shaft_harmonics=3))
     assert r.shafts == ("middle",)
     f0 = fe1 / 25
     ref = base_hbm(system, meshes, f0, (25, 1), 300)
@@ -218,8 +223,10 @@ def test_convergence_check_refines_the_shaft_orders():
     system, meshes = pitch_error_oscillator()
     fe = np.array([0.9 / (2 * np.pi)])
     out = [displacement_output("x", [0], 1)]
-    coarse = check_convergence(system, meshes, fe, out, harmonics=6, reference_basis=None,
-                               shaft_harmonics=1, tolerance=1e-6)
-    fine = check_convergence(system, meshes, fe, out, harmonics=6, reference_basis=None,
-                             shaft_harmonics=3, tolerance=1e-6)
+    coarse = check_convergence(system, meshes, fe, out,
+                               SolverOptions(harmonics=6, shaft_harmonics=1),
+                               reference_basis=None, tolerance=1e-6)
+    fine = check_convergence(system, meshes, fe, out,
+                             SolverOptions(harmonics=6, shaft_harmonics=3),
+                             reference_basis=None, tolerance=1e-6)
     assert not coarse.converged and fine.converged, (coarse.harmonics, fine.harmonics)

@@ -20,6 +20,7 @@ from pipeline.dynamics import (
 )
 from pipeline.dynamics.monodromy import floquet_margin
 from pipeline.dynamics.newmark import solve_newmark
+from pipeline.dynamics.options import SolverOptions
 from pipeline.dynamics.stability import check_stability
 
 
@@ -124,7 +125,7 @@ def test_two_dof_pair_second_order_tongue():
         assert (_dop853_pair(x * fn, 0.4, c) > 1 + 1e-6) == unstable, x
     fe = np.array([0.80, 0.985]) * fn
     assert not stability_screen(basis, meshes, fe)[0].any()
-    r = solve_harmonic_balance(system, meshes, fe, harmonics=8)
+    r = solve_harmonic_balance(system, meshes, fe, options=SolverOptions(harmonics=8))
     np.testing.assert_array_equal(r.stable, [True, False])
     assert "Floquet" in r.stability_reason[1]
     assert np.isnan(r.dte[1]).all() and np.isfinite(r.dte[0]).all()
@@ -163,14 +164,15 @@ def test_newmark_flags_growth():
     assert 0.94 < basis.energy_ratio[j, 0] < 0.96
     fn = basis.frequencies[j]
     tau = 1.0 / (0.5 * np.diag(basis.damping_matrix)).min()     # slowest free decay [s]
-    bad = solve_newmark(system, meshes, 0.985 * fn, stability="none", steps_per_period=32,
-                        transient=2 * tau)
+    bad = solve_newmark(system, meshes, 0.985 * fn, options=SolverOptions(steps_per_period=32),
+                        stability="none", transient=2 * tau)
     assert not bad.stable[0] and "parametric growth" in bad.stability_reason[0]
     assert np.isnan(bad.dte).all()
-    good = solve_newmark(system, meshes, 0.80 * fn, harmonics=2, stability="none",
-                         steps_per_period=48, transient=5 * tau)
+    good = solve_newmark(system, meshes, 0.80 * fn,
+                         options=SolverOptions(harmonics=2, steps_per_period=48), stability="none",
+                         transient=5 * tau)
     assert good.stable[0] and good.diagnostics["period_change"][0] < 5e-2
-    ref = solve_harmonic_balance(system, meshes, 0.80 * fn, harmonics=8)
+    ref = solve_harmonic_balance(system, meshes, 0.80 * fn, options=SolverOptions(harmonics=8))
     assert ref.stable[0]
     np.testing.assert_allclose(np.abs(good.dte[0, 0, :2]), np.abs(ref.dte[0, 0, :2]), rtol=1e-2)
 

@@ -16,6 +16,7 @@ from pipeline.dynamics import (
     solve_harmonic_balance,
 )
 from pipeline.dynamics.newmark import solve_newmark
+from pipeline.dynamics.options import SolverOptions
 from pipeline.dynamics.reduced_problem import two_sided
 from pipeline.dynamics.spectral import solve_spectral
 
@@ -96,7 +97,8 @@ def test_lattice_against_base_frequency_hbm():
     the (2, 0)/(0, 5) collision holds both members."""
     system, meshes, fn = toy()
     fe1 = 0.6 * fn[0]
-    r = solve_harmonic_balance(system, meshes, [fe1, RATIO * fe1], harmonics=8)
+    r = solve_harmonic_balance(system, meshes, [fe1, RATIO * fe1],
+                               options=SolverOptions(harmonics=8))
     ref = base_frequency_hbm(system, meshes, fe1, 80)
     n_line = np.rint(r.frequencies[0] / (fe1 / 5)).astype(int)
     assert np.unique(n_line).size == n_line.size                 # summed exactly once
@@ -122,16 +124,16 @@ def test_two_mesh_newmark_and_spectral():
     fe1 = np.array([0.6 * fn[0], 0.45 * fn[1]])
     fe = np.stack([fe1, RATIO * fe1], axis=1)
     out = [displacement_output("theta", [0, 1, 2], 3)]
-    hb = solve_harmonic_balance(system, meshes, fe, out, harmonics=6)
-    nm = solve_newmark(system, meshes, fe, out, harmonics=6, steps_per_period=150,
-                       richardson=True)
+    hb = solve_harmonic_balance(system, meshes, fe, out, SolverOptions(harmonics=6))
+    nm = solve_newmark(system, meshes, fe, out,
+                       SolverOptions(harmonics=6, steps_per_period=150, richardson=True))
     for s in range(2):
         for m in range(2):
             big = np.abs(hb.dte[s, m]).max()
             top = np.argsort(-np.abs(hb.dte[s, m]))[:8]
             err = np.abs(nm.dte[s, m, top] - hb.dte[s, m, top]) / big
             assert err.max() < 5e-3, err
-    sp = solve_spectral(system, meshes, fe, out, harmonics=6)
+    sp = solve_spectral(system, meshes, fe, out, SolverOptions(harmonics=6))
     assert sp.diagnostics["converged"].all()
     scale = np.abs(hb.dte).max()
     np.testing.assert_allclose(sp.dte, hb.dte, rtol=0, atol=1e-9 * scale)
@@ -169,17 +171,18 @@ def test_three_mesh_lattice():
     three = linear_system(m, k, c, d, km)
     idle = [MeshExcitation(d[i], *lines[i]) for i in range(2)] + [
         MeshExcitation(d[2], [km[2]], [0.0])]
-    r3 = solve_harmonic_balance(three, idle, fe, harmonics=4)
+    r3 = solve_harmonic_balance(three, idle, fe, options=SolverOptions(harmonics=4))
     two = linear_system(m, k, c, d[:2], km[:2])
-    r2 = solve_harmonic_balance(two, idle[:2], fe[:, :2], harmonics=4)
+    r2 = solve_harmonic_balance(two, idle[:2], fe[:, :2], options=SolverOptions(harmonics=4))
     big = np.abs(r2.dte).max()
     for i, orders in enumerate(r2.mesh_orders):
         j = r3.line(list(orders) + [0])
         np.testing.assert_allclose(r3.dte[0, :2, j], r2.dte[0, :, i], rtol=0, atol=1e-10 * big)
     assert np.abs(r3.dte[0, 2]).max() > 0          # the idle mesh still deflects
     meshes = [MeshExcitation(d[i], *lines[i]) for i in range(3)]
-    hb = solve_harmonic_balance(three, meshes, fe, harmonics=4)
-    nm = solve_newmark(three, meshes, fe, harmonics=4, steps_per_period=100, richardson=True)
+    hb = solve_harmonic_balance(three, meshes, fe, options=SolverOptions(harmonics=4))
+    nm = solve_newmark(three, meshes, fe,
+                       options=SolverOptions(harmonics=4, steps_per_period=100, richardson=True))
     for mi in range(3):
         scale = np.abs(hb.dte[0, mi]).max()
         top = np.argsort(-np.abs(hb.dte[0, mi]))[:6]
