@@ -22,8 +22,9 @@ kinematic spin). That is what the modal expansion needs: the elastic modes are M
 to N, so the static residual K̄⁺Dᵀ − Σ φ_j b_jᵀ/ω_j² lies in their span only with this
 convention; the dynamic solvers' K̄⁺ (:func:`pipeline.dynamics.model.static_pinv`) is this
 function with the mass matrix. Without one (stiffness-only checks) the metric is the identity,
-Nᵀ q = 0. Two conventions differ by a multiple of the kinematic mode only, which strains
-nothing: mesh forces and bearing loads are the same.
+Nᵀ q = 0; the model stage's static displacement (``pipeline.stages.model.solve_static``) is
+this solve without the mass. Two such solutions differ by a multiple of the kinematic mode
+only, which strains nothing: mesh forces and bearing loads are the same.
 
 Loads: mesh force k̄ D q along the STE direction (:func:`mesh_forces`; a mesh distributed over
 the face width sums its slices, Σ_s k̄ w_s (D_s q − e_s), and the slice separations e_s enter
