@@ -272,16 +272,16 @@ def solve_harmonic_balance(
     """
     fe, prob, basis, static = prepare(system, meshes, mesh_frequencies, options, basis)
     shaft_speeds = options.spin(shaft_speeds)
-    method = options.reduction
+    reduction = options.reduction
     y, yo = [], []
-    for _sl, h, out_fn in receptance_chunks(system, prob, fe, outputs, method, basis,
+    for _sl, h, out_fn in receptance_chunks(system, prob, fe, outputs, reduction, basis,
                                             shaft_speeds, static):
         yc = solve_reduced(prob, h)
         y.append(yc)
         yo.append(out_fn(prob.forcing[None] - apply_coupling(prob, yc)))
     y = np.concatenate(y)
     g = np.concatenate(yo)
-    return finish_response(system, meshes, prob, y, g, fe, outputs, f"harmonic_balance/{method}",
+    return finish_response(system, meshes, prob, y, g, fe, outputs, f"harmonic_balance/{reduction}",
                            {"lattice_points": prob.lattice.size,
                             "collisions": len(prob.groups.collisions()),
                             "shaft_dimensions": prob.lattice.n_shaft},

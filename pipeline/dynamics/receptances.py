@@ -4,11 +4,11 @@ H(ω) = D Z(ω)⁻¹ Dᵀ [m/N] (n_row × n_row) and G(ω) = (A + iωB) Z(ω)⁻
 outputs y = A q + B q̇, with Z(ω) = K̄ − ω²M + iωC(Ω) and C(Ω) = C + Σ_s Ω_s G_s
 (docs/equations.md §1), from
 
-* the modal basis of the mean system (``method="modal"``, docs/solvers.md §3): modal sums with
+* the modal basis of the mean system (``reduction="modal"``, docs/solvers.md §3): modal sums with
   diagonal damping 2ζ_jω_j, or with the projected damping and gyroscopic matrices through the
   complex modes of the modal state matrix, plus the static residual
   K̄⁺Dᵀ − Σ_kept φ_j b_jᵀ/ω_j²;
-* sparse LU factors of Z(ω) per distinct |ω| (``method="direct"``), with the Woodbury identity
+* sparse LU factors of Z(ω) per distinct |ω| (``reduction="direct"``), with the Woodbury identity
   when relative-mass shaft damping makes C dense over a shaft (C = S + U W Uᵀ); at ω = 0 K̄⁺Dᵀ,
   M-orthogonal to the rigid kinematic mode (docs/equations.md §2).
 
@@ -112,15 +112,15 @@ def _damping_low_rank(system):
 
 
 def receptances(system, omega: np.ndarray, outputs: Sequence[OutputOperator],
-                method: str = "modal", basis: ModalReduction | None = None,
+                reduction: str = "modal", basis: ModalReduction | None = None,
                 shaft_speeds: Mapping[str, float] | None = None,
                 static: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Mesh and output receptances at angular frequencies ``omega`` (…,) [rad/s].
 
     Returns H = D Z(ω)⁻¹ Dᵀ (…, M, M) [m/N] and G = (A + iωB) Z(ω)⁻¹ Dᵀ (…, R, M) [output/N],
     R the stacked rows of ``outputs``. ``shaft_speeds``: Ω_s [rad/s] for the gyroscopic terms
-    (one speed point). ``static``: precomputed K̄⁺Dᵀ (direct method, ω = 0). The direct
-    method factorises the sparse part A of Z(ω) only when the damping comes as C = S + U W Uᵀ
+    (one speed point). ``static``: precomputed K̄⁺Dᵀ (direct reduction, ω = 0). The direct
+    reduction factorises the sparse part A of Z(ω) only when the damping comes as C = S + U W Uᵀ
     (``system.damping_low_rank``, relative-mass shaft damping, dense over a shaft) and applies
     the Woodbury identity Z⁻¹ = A⁻¹ − A⁻¹U ((iωW)⁻¹ + Uᵀ A⁻¹ U)⁻¹ Uᵀ A⁻¹.
     """
@@ -128,9 +128,9 @@ def receptances(system, omega: np.ndarray, outputs: Sequence[OutputOperator],
     d = sp.csr_matrix(system.mesh_vectors)
     nm, n = d.shape
     a, bv = output_stack(outputs, n)
-    if method == "modal":
+    if reduction == "modal":
         if basis is None:
-            raise ValueError("method='modal' needs a ModalReduction")
+            raise ValueError("reduction='modal' needs a ModalReduction")
         b = basis.mesh_modal
         lam = basis.omega**2
         cm = modal_damping(basis, shaft_speeds)
@@ -148,8 +148,8 @@ def receptances(system, omega: np.ndarray, outputs: Sequence[OutputOperator],
             bphi = bv @ basis.shapes
             g = g + 1j * omega[..., None, None] * (bphi @ q + bv @ basis.residual)
         return h, g
-    if method != "direct":
-        raise ValueError(f"method must be 'modal' or 'direct', got {method!r}")
+    if reduction != "direct":
+        raise ValueError(f"reduction must be 'modal' or 'direct', got {reduction!r}")
     k = sp.csc_matrix(system.stiffness)
     mm = sp.csc_matrix(system.mass)
     low_rank = _damping_low_rank(system)
@@ -232,13 +232,14 @@ def _modal_lattice(prob: ReducedProblem, om: np.ndarray, basis: ModalReduction, 
 
 
 def point_receptances(system, prob: ReducedProblem, mesh_frequencies: np.ndarray,
-                      outputs: Sequence[OutputOperator], method: str, basis: ModalReduction | None,
+                      outputs: Sequence[OutputOperator], reduction: str,
+                      basis: ModalReduction | None,
                       shaft_speeds: Mapping[str, np.ndarray] | None, static=None):
     """H (n_s, P, M, M) [m/N] on the lattice and a map w ↦ output coefficients (n_s, P, R)
     from the mesh-force coefficients w = f − T y (n_s, P·M) [N]."""
     om = lattice_omegas(prob, mesh_frequencies)
     om[np.abs(om) < 1e-9 * max(np.abs(om).max(), 1e-300)] = 0.0
-    per_speed = method == "direct" or bool(shaft_speeds) or (
+    per_speed = reduction == "direct" or bool(shaft_speeds) or (
         basis is not None and basis.damping_matrix is not None)
     if not per_speed:
         a, bv = output_stack(outputs, system.mass.shape[0])
@@ -246,7 +247,7 @@ def point_receptances(system, prob: ReducedProblem, mesh_frequencies: np.ndarray
     hs, gs = [], []
     for i in range(om.shape[0]):
         sp_i = {k: float(np.asarray(v).ravel()[i]) for k, v in (shaft_speeds or {}).items()}
-        h, g = receptances(system, om[i], outputs, method, basis, sp_i, static)
+        h, g = receptances(system, om[i], outputs, reduction, basis, sp_i, static)
         hs.append(h)
         gs.append(g)
     g = np.stack(gs)
@@ -265,7 +266,7 @@ def _speed_chunks(n_speed: int, size_per_speed: int, budget_bytes: float = 2e8):
 
 
 def receptance_chunks(system, prob: ReducedProblem, fe: np.ndarray,
-                      outputs: Sequence[OutputOperator], method: str,
+                      outputs: Sequence[OutputOperator], reduction: str,
                       basis: ModalReduction | None, shaft_speeds, static,
                       budget_bytes: float = 2e8):
     """Yield (speed slice, H, output map) over chunks of speeds (memory ≤ ~``budget_bytes``;
@@ -277,5 +278,5 @@ def receptance_chunks(system, prob: ReducedProblem, fe: np.ndarray,
         size += prob.lattice.size * basis.n_modes * nm
     for sl in _speed_chunks(fe.shape[0], size, budget_bytes):
         sub = {k: np.asarray(v).ravel()[sl] for k, v in (shaft_speeds or {}).items()}
-        h, g = point_receptances(system, prob, fe[sl], outputs, method, basis, sub, static)
+        h, g = point_receptances(system, prob, fe[sl], outputs, reduction, basis, sub, static)
         yield sl, h, g

@@ -86,9 +86,9 @@ def solve_spectral(
     """
     fe, prob, basis, static = prepare(system, meshes, mesh_frequencies, options, basis)
     shaft_speeds = options.spin(shaft_speeds)
-    method = options.reduction
+    reduction = options.reduction
     ys, gs, conv, its, rad, back = [], [], [], [], [], []
-    for _sl, h, out_fn in receptance_chunks(system, prob, fe, outputs, method, basis,
+    for _sl, h, out_fn in receptance_chunks(system, prob, fe, outputs, reduction, basis,
                                             shaft_speeds, static):
         y, c, it, r = neumann_iteration(h, prob.coupling, prob.forcing, options.tolerance,
                                         max_iter)
@@ -104,5 +104,5 @@ def solve_spectral(
     diag = {"converged": np.concatenate(conv), "fell_back": np.concatenate(back),
             "iterations": np.concatenate(its), "radius_estimate": np.concatenate(rad)}
     return finish_response(system, meshes, prob, np.concatenate(ys), np.concatenate(gs), fe,
-                           outputs, f"spectral/{method}", diag, basis, static_load, stability,
+                           outputs, f"spectral/{reduction}", diag, basis, static_load, stability,
                            on_unstable, shaft_speeds)

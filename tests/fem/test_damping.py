@@ -114,16 +114,16 @@ def test_low_rank_factors_and_woodbury_direct_receptances(train):
     bk, bc = static.bearing_load_operators(damped)
     out = [OutputOperator("bearings", bk, bc)]
     omega = np.array([2.0 * np.pi * 150.0, 2.0 * np.pi * 2300.0])
-    h1, g1 = receptances(mats, omega, out, method="direct")
+    h1, g1 = receptances(mats, omega, out, reduction="direct")
     plain = dataclasses.replace(mats, damping_low_rank=None)
-    h2, g2 = receptances(plain, omega, out, method="direct")
+    h2, g2 = receptances(plain, omega, out, reduction="direct")
     np.testing.assert_allclose(h1, h2, rtol=1e-10, atol=1e-10 * np.abs(h2).max())
     np.testing.assert_allclose(g1, g2, rtol=1e-10, atol=1e-10 * np.abs(g2).max())
     # a stale factor (damping replaced after assembly) is not used
     stale = dataclasses.replace(mats, damping=sp.csr_matrix(mats.damping * 2.0))
-    h3, _ = receptances(stale, omega, out, method="direct")
+    h3, _ = receptances(stale, omega, out, reduction="direct")
     h4, _ = receptances(dataclasses.replace(stale, damping_low_rank=None), omega, out,
-                        method="direct")
+                        reduction="direct")
     np.testing.assert_allclose(h3, h4, rtol=1e-10, atol=1e-10 * np.abs(h4).max())
 
 
