@@ -18,12 +18,6 @@ from pipeline.provenance import PACKAGE_DIR
 
 #: ``file::function: key`` of the ``.get(key, fallback)`` calls still restating a default.
 RESTATED: set[str] = {
-    "stages/response.py::compute_response: gyroscopic",
-    "stages/response.py::compute_response: reduction",
-    "stages/response.py::compute_response: shaft_harmonics",
-    "stages/response.py::solve: richardson",
-    "stages/response.py::solve: steps_per_period",
-    "stages/response.py::solve: tolerance",
     "stages/spectra.py::options_from_slice: spectra",
     "study/checks.py::_check_cylindrical_placement: helix_angle_deg",
     "study/checks.py::_check_cylindrical_placement: profile_shift",

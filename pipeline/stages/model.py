@@ -100,7 +100,8 @@ def solve_static(built: BuiltModel, matrices: assembly.SystemMatrices,
     load, output_torque = static.balanced_torque_load(model, basis, built.input_node,
                                                       built.input_torque(input_torque),
                                                       built.output_node)
-    q = static.solve_static(matrices.stiffness, load + static.gap_load(model), basis=basis)
+    q = static.solve_static(matrices.stiffness, load + static.gap_load(model), basis=basis,
+                            mass=matrices.mass)
     ratios = static.shaft_speed_ratios(model, basis, built.input_node)
     forces = static.mesh_forces(model, q)
     for mesh, force in zip(model.meshes, forces, strict=True):
