@@ -19,22 +19,6 @@ from pipeline.provenance import PACKAGE_DIR
 #: ``file::function: key`` of the ``.get(key, fallback)`` calls still restating a default.
 RESTATED: set[str] = {
     "stages/spectra.py::options_from_slice: spectra",
-    "study/checks.py::_check_cylindrical_placement: helix_angle_deg",
-    "study/checks.py::_check_cylindrical_placement: profile_shift",
-    "study/checks.py::_check_excitation: pitch_errors",
-    "study/checks.py::_check_gear: bore_diameter",
-    "study/checks.py::_check_gear: dedendum_coefficient",
-    "study/checks.py::_check_gear: hand",
-    "study/checks.py::_check_gear: helix_angle_deg",
-    "study/checks.py::_check_gear: spiral_angle_deg",
-    "study/checks.py::_check_mesh: slices",
-    "study/checks.py::_check_report: bearings",
-    "study/checks.py::_check_report: report",
-    "study/checks.py::check_case: couplings",
-    "study/checks.py::check_case: disks",
-    "study/checks.py::check_case: flank",
-    "study/checks.py::check_case: inertias",
-    "study/checks.py::check_case: inner_diameter",
 }
 
 

@@ -70,14 +70,13 @@ def check_case(cfg: Mapping, base_dir: str | Path = ".", case: str | None = None
         _check_ref(cfg, "materials", shaft["material"], f"shafts.{name}.material", case)
         unit_vector(shaft["axis"], f"shafts.{name}.axis", case)
         for i, section in enumerate(shaft["sections"]):
-            if section.get("inner_diameter", 0.0) >= section["outer_diameter"]:
+            if section["inner_diameter"] >= section["outer_diameter"]:
                 raise ConfigError(
                     f"shafts.{name}.sections[{i}].inner_diameter", section["inner_diameter"],
                     f"must be smaller than outer_diameter ({section['outer_diameter']} m)", case,
                 )
-    located = [("disks", cfg.get("disks", {})), ("gears", cfg["gears"]),
-               ("bearings", cfg["bearings"]), ("inertias", cfg.get("inertias", {})),
-               ("couplings", cfg.get("couplings", {}))]
+    located = [(kind, cfg[kind]) for kind in ("disks", "gears", "bearings", "inertias",
+                                              "couplings")]
     for kind, entries in located:
         for name, entry in entries.items():
             _check_ref(cfg, "shafts", entry["shaft"], f"{kind}.{name}.shaft", case)
@@ -92,7 +91,7 @@ def check_case(cfg: Mapping, base_dir: str | Path = ".", case: str | None = None
                                       "must be another shaft than the bearing's own", case)
             if "material" in entry:
                 _check_ref(cfg, "materials", entry["material"], f"{kind}.{name}.material", case)
-    for name, disk in cfg.get("disks", {}).items():
+    for name, disk in cfg["disks"].items():
         given = all(k in disk for k in ("mass", "polar_inertia", "diametral_inertia"))
         geometric = all(k in disk for k in ("width", "outer_diameter", "material"))
         if not (given or geometric):
@@ -110,7 +109,7 @@ def check_case(cfg: Mapping, base_dir: str | Path = ".", case: str | None = None
         _check_gear(name, gear, case)
     for name, mesh in cfg["meshes"].items():
         _check_mesh(cfg, name, mesh, Path(base_dir), case)
-    flanks = {name: mesh.get("flank", "drive") for name, mesh in cfg["meshes"].items()}
+    flanks = {name: mesh["flank"] for name, mesh in cfg["meshes"].items()}
     first = next(iter(flanks))
     for name, flank in flanks.items():
         if flank != flanks[first]:
@@ -159,23 +158,21 @@ def _check_six_by_six(terms: Mapping, path: str, case: str | None) -> None:
 def _check_gear(name: str, gear: Mapping, case: str | None) -> None:
     path = f"gears.{name}"
     kind = gear["kind"]
-    if kind == "spur" and gear.get("helix_angle_deg", 0.0) != 0.0:
+    if kind == "spur" and gear["helix_angle_deg"] != 0.0:
         raise ConfigError(f"{path}.helix_angle_deg", gear["helix_angle_deg"],
                           "a spur gear has no helix angle (use kind: helical)", case)
     if kind == "helical":
-        if gear.get("helix_angle_deg", 0.0) <= 0.0:
-            raise ConfigError(f"{path}.helix_angle_deg", gear.get("helix_angle_deg", 0.0),
+        if gear["helix_angle_deg"] <= 0.0:
+            raise ConfigError(f"{path}.helix_angle_deg", gear["helix_angle_deg"],
                               "a helical gear needs a helix angle > 0", case)
-        if gear.get("hand", "none") == "none":
+        if gear["hand"] == "none":
             raise ConfigError(f"{path}.hand", "none", "a helical gear needs hand: left or right",
                               case)
-    if kind == "spiral_bevel" and gear.get("spiral_angle_deg", 0.0) > 0.0 and gear.get(
-        "hand", "none"
-    ) == "none":
+    if kind == "spiral_bevel" and gear["spiral_angle_deg"] > 0.0 and gear["hand"] == "none":
         raise ConfigError(f"{path}.hand", "none",
                           "a spiral bevel gear needs hand: left or right", case)
-    root_diameter = gear["module"] * (gear["teeth"] - 2 * gear.get("dedendum_coefficient", 1.25))
-    if kind != "spiral_bevel" and gear.get("bore_diameter", 0.0) >= root_diameter:
+    root_diameter = gear["module"] * (gear["teeth"] - 2 * gear["dedendum_coefficient"])
+    if kind != "spiral_bevel" and gear["bore_diameter"] >= root_diameter:
         raise ConfigError(f"{path}.bore_diameter", gear["bore_diameter"],
                           f"must be smaller than the root diameter ({root_diameter:.5g} m)", case)
 
@@ -200,12 +197,12 @@ def _check_mesh(cfg, name: str, mesh: Mapping, base_dir: Path, case: str | None)
                               f"differs from its mate '{mesh['driver']}' ({g1[key]}) in mesh "
                               f"'{name}'", case)
     angle_key = "spiral_angle_deg" if g1["kind"] == "spiral_bevel" else "helix_angle_deg"
-    if not math.isclose(g1.get(angle_key, 0.0), g2.get(angle_key, 0.0), rel_tol=1e-9,
+    if not math.isclose(g1[angle_key], g2[angle_key], rel_tol=1e-9,
                         abs_tol=1e-12):
-        raise ConfigError(f"gears.{mesh['driven']}.{angle_key}", g2.get(angle_key),
+        raise ConfigError(f"gears.{mesh['driven']}.{angle_key}", g2[angle_key],
                           f"differs from its mate '{mesh['driver']}' in mesh '{name}'", case)
-    if g1.get(angle_key, 0.0) > 0 and g1.get("hand") == g2.get("hand"):
-        raise ConfigError(f"gears.{mesh['driven']}.hand", g2.get("hand"),
+    if g1[angle_key] > 0 and g1["hand"] == g2["hand"]:
+        raise ConfigError(f"gears.{mesh['driven']}.hand", g2["hand"],
                           f"external mates need opposite hands (mesh '{name}')", case)
     if g1["kind"] == "spiral_bevel":
         _check_bevel_placement(cfg, name, g1, g2, mesh, case)
@@ -218,7 +215,7 @@ def _check_mesh(cfg, name: str, mesh: Mapping, base_dir: Path, case: str | None)
                               "with the analytic excitation give the misalignment as "
                               f"{path}.excitation.misalignment (the tooth contact and the slices "
                               "both use it)", case)
-        if mesh.get("slices", 1) < 2:
+        if mesh["slices"] < 2:
             raise ConfigError(f"{path}.misalignment", mesh["misalignment"],
                               f"needs {path}.slices ≥ 2: a single-point mesh carries no load "
                               "distribution across the face", case)
@@ -235,10 +232,10 @@ def _check_cylindrical_placement(cfg, name, g1, g2, mesh, case) -> None:
     offset = c2 - c1
     axial = float(offset @ a1)
     distance = float(np.linalg.norm(offset - axial * a1))
-    beta = math.radians(g1.get("helix_angle_deg", 0.0))
+    beta = math.radians(g1["helix_angle_deg"])
     expected = geometry.operating_centre_distance(
-        g1["teeth"], g2["teeth"], g1["module"], g1.get("profile_shift", 0.0),
-        g2.get("profile_shift", 0.0), math.radians(g1["pressure_angle_deg"]), beta,
+        g1["teeth"], g2["teeth"], g1["module"], g1["profile_shift"],
+        g2["profile_shift"], math.radians(g1["pressure_angle_deg"]), beta,
     )
     tolerance = max(1e-5, 1e-4 * expected)
     if abs(distance - expected) > tolerance:
@@ -328,7 +325,8 @@ def _check_excitation(cfg, name: str, mesh: Mapping, base_dir: Path, case: str |
             raise ConfigError(f"{path}.file", None, "method table needs a file", case)
     else:
         for role in ("driver", "driven"):
-            errors = excitation.get("modifications", {}).get(role, {}).get("pitch_errors", [])
+            micro = excitation.get("modifications", {}).get(role)
+            errors = micro["pitch_errors"] if micro is not None else []
             teeth = cfg["gears"][mesh[role]]["teeth"]
             if errors and len(errors) != teeth:
                 raise ConfigError(f"{path}.modifications.{role}.pitch_errors", errors,
@@ -336,7 +334,7 @@ def _check_excitation(cfg, name: str, mesh: Mapping, base_dir: Path, case: str |
 
 
 def _check_report(cfg: Mapping, case: str | None) -> None:
-    bearings = cfg.get("report", {}).get("bearings", "all")
+    bearings = cfg["report"]["bearings"]
     if bearings != "all":
         for i, name in enumerate(bearings):
             _check_ref(cfg, "bearings", name, f"report.bearings[{i}]", case)
