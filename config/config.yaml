@@ -152,6 +152,9 @@ solver:
   method: harmonic_balance
   harmonics: 6
 
+export:                        # bearing loads for housing models at the report's reference speed
+  speeds_rpm: [6000.0]         # (a list of rpm, or all: one file per format and speed block)
+
 report:
   bearings: all
   components: [Fx, Fy, Fz]

@@ -467,6 +467,25 @@ properties:
       samples_per_cycle: {type: integer, minimum: 4, maximum: 256, default: 16, description: "Samples per cycle of the highest line in reconstructed time histories, 1."}
       max_samples: {type: integer, minimum: 64, maximum: 1000000, default: 4096, description: "Most samples of a reconstructed time history over the common period, 1."}
       merge_rtol: {type: number, exclusiveMinimum: 0, maximum: 1.0e-3, default: 1.0e-9, description: "Relative frequency tolerance for summing coincident lattice lines, 1."}
+      time_histories_rpm:
+        oneOf:
+          - {type: string, enum: [all]}
+          - {type: array, items: {type: number, minimum: 0}}
+        default: []
+        description: "Input speeds whose reconstructed time histories the spectra files store, rpm (a list, or all); a listed speed selects the computed speeds within 0.005 rpm of it. Any other history is synthesized exactly from the lines when read (the report does so at its reference speed)."
+
+  export:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: "Bearing-load export for housing models (CSV, NetCDF, Nastran; one file per format and speed block)."
+    properties:
+      speeds_rpm:
+        oneOf:
+          - {type: string, enum: [all]}
+          - {type: array, items: {type: number, minimum: 0}}
+        default: []
+        description: "Input speeds exported, rpm (a list, or all); a listed speed selects the computed speeds within 0.005 rpm of it; a block with none writes no export file."
 
   report:
     type: object

@@ -45,3 +45,17 @@ def number_label(value: float) -> str:
     paths and file names: ``955.0 → '955'``, ``512.5 → '512.5'``, ``1234567.0 → '1234567'``
     (distinct floats never share a label)."""
     return np.format_float_positional(float(value), trim="-")
+
+
+#: speed labels (file names, comments) are rounded to this step [rpm]
+SPEED_LABEL_STEP_RPM = 0.01
+
+
+def speed_label(rpm: float) -> str:
+    """Rounded, stable label of a speed [rpm] for file names and comments: the speed rounded
+    to :data:`SPEED_LABEL_STEP_RPM` (0.01 rpm), shortest positional form
+    (``2081.6326530612246 → '2081.63'``, ``6000.0 → '6000'``); a speed list that
+    ``spectra.time_histories_rpm`` or ``export.speeds_rpm`` takes from these labels selects
+    the same speeds (:data:`pipeline.signal.line_spectra.SPEED_MATCH_RPM`)."""
+    return np.format_float_positional(round(float(rpm) / SPEED_LABEL_STEP_RPM)
+                                      * SPEED_LABEL_STEP_RPM, precision=2, trim="-")

@@ -8,8 +8,11 @@ Every stage writes its result through :func:`write_dataset`, which
 - attaches provenance: the package version, the stage, the canonical JSON of the config slice
   the stage read and its SHA-256, and the fingerprint of the stage's code;
 - writes complex variables with ``auto_complex=True`` (a netCDF-4 compound type of two
-  doubles, ``r`` and ``i``, which netCDF4-python and xarray read back as complex);
-- compresses numeric variables (zlib level 4);
+  doubles, ``r`` and ``i``, which netCDF4-python and xarray read back as complex; the
+  attribute ``complex_encoding`` says so in a file that has one);
+- compresses numeric variables (HDF5 byte shuffle, then zlib level 4: 5 % smaller than zlib
+  alone on the response files, whose random doubles compress little; zero and NaN blocks
+  shrink to almost nothing);
 - writes to a temporary file in the target folder and renames it, so that a failure leaves
   no partial file.
 """
@@ -105,15 +108,17 @@ def write_dataset(
             "config_slice": canonical_json(config_slice),
             "config_hash": config_hash(config_slice),
             "code_fingerprint": code_fingerprint,
-            "complex_encoding": "complex variables are netCDF-4 compound types {r, i} "
-            "(xarray auto_complex=True); values are one-sided complex peak amplitudes "
-            "x(t) = Re sum_l X_l exp(i 2 pi f_l t)",
         }
     )
+    if any(np.iscomplexobj(var) for var in out.variables.values()):
+        out.attrs["complex_encoding"] = ("complex variables are netCDF-4 compound types {r, i} "
+                                         "(xarray auto_complex=True); values are one-sided "
+                                         "complex peak amplitudes x(t) = Re sum_l X_l "
+                                         "exp(i 2 pi f_l t)")
     encoding = {}
     for name, var in out.variables.items():
         if np.issubdtype(var.dtype, np.number) and var.ndim > 0:
-            encoding[name] = {"zlib": True, "complevel": 4}
+            encoding[name] = {"zlib": True, "complevel": 4, "shuffle": True}
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     handle, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)

@@ -324,6 +324,22 @@ RESULTS: dict[str, ResultName] = {
                          "window when period_is_exact = 0"),
     "period_is_exact": ResultName("1", "1 = window is one exact common period of all lines"),
     "time": ResultName("s", "time of the reconstructed histories (t = 0 at pinion angle 0)"),
+    "history_speed": ResultName("rpm", "input shaft speeds whose time histories are stored "
+                                "(spectra.time_histories_rpm)"),
+    # --- export NetCDF (pipeline.stages.export): plain floats, forces and moments apart ---
+    "force_component": ResultName("1", "bearing force component in the housing frame "
+                                  "(Fx Fy Fz)"),
+    "moment_component": ResultName("1", "bearing moment component in the housing frame "
+                                   "(Mx My Mz)"),
+    "bearing_force_real": ResultName("N", "bearing force of the shaft on the housing: real "
+                                     "part of the one-sided complex peak amplitude"),
+    "bearing_force_imag": ResultName("N", "bearing force of the shaft on the housing: "
+                                     "imaginary part of the one-sided complex peak amplitude"),
+    "bearing_moment_real": ResultName("N*m", "bearing moment of the shaft on the housing: real "
+                                      "part of the one-sided complex peak amplitude"),
+    "bearing_moment_imag": ResultName("N*m", "bearing moment of the shaft on the housing: "
+                                      "imaginary part of the one-sided complex peak "
+                                      "amplitude"),
     **{key: entry for name, signal in SIGNALS.items()
        for key, entry in _signal_entries(name, *signal).items()},
 }

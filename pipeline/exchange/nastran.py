@@ -1,30 +1,37 @@
-"""Nastran bulk data of the bearing load lines (housing frame) at one speed.
+"""Nastran bulk data of the bearing load lines (housing frame) of one speed block.
 
-Built from the merged spectra (:func:`pipeline.signal.line_spectra.compute_spectra`; a
-response dataset is turned into its spectra first); :func:`pipeline.stages.export.export_case`
-writes
-one deck per stable speed beside the CSV and NetCDF files.
+Built from :class:`pipeline.exchange.load_lines.LoadLines` (the exported speeds of a block,
+round-off lines left out, ASCII order labels); :func:`pipeline.stages.export.export_case`
+writes one deck per block beside the CSV and NetCDF files.
 
-**Deck** (``.bdf``, include file for SOL 108/111; ASCII; not written for an
-unstable speed). Each bearing is a ``GRID`` at its housing coordinates (basic system = housing
-frame, CP = CD blank; ids from :class:`NastranIds` or ``grid_ids``; connect them to the housing
-model, e.g. by RBE3, or pass the ids of existing grids and ``write_grids=False``). For each
-bearing j and component c (1–6 = Fx Fy Fz Mx My Mz) one ``DAREA`` (A = 1.0), two
-``TABLED1`` (real part C(f) and imaginary part D(f) of X at each line frequency) and one
-``RLOAD1`` (TC = real table, TD = imaginary table, DELAY = DPHASE blank, TYPE 0 = load), so
-that P(f) = A [C(f) + i D(f)] e^{i(θ − 2π f τ)} = X exactly at every line frequency (between
-lines the tables interpolate linearly, which has no meaning: solve only at the ``FREQ``
-frequencies). ``DLOAD`` sums every RLOAD1 with scale 1.0; ``FREQ`` lists the line
-frequencies. Case control: ``DLOAD = ids.dload``, ``FREQUENCY = ids.freq``. The 0 Hz mean
-load is static and is left out by default (``include_mean``). A table with a single line gets
-a second point at f + max(1 Hz, 1 % f) with the same value (TABLED1 needs two points).
+**Deck** (``.bdf``, include file for SOL 108/111; ASCII). Each bearing is a ``GRID`` at its
+housing coordinates (basic system = housing frame, CP = CD blank; ids from
+:class:`NastranIds` or ``grid_ids``; connect them to the housing model, e.g. by RBE3, or pass
+the ids of existing grids and ``write_grids=False``). **One load set per speed and line**:
+set k (k = 0, 1, ... over the stable speeds, increasing, and their exported lines by
+increasing frequency) is
+
+- ``DLOAD`` ``dload + k`` (S = 1.0) summing two ``RLOAD1``: ``rload + 2k`` (EXCITEID =
+  ``darea + 2k``, TC = the unit table, TD blank) and ``rload + 2k + 1`` (EXCITEID =
+  ``darea + 2k + 1``, TC blank, TD = the unit table), DELAY = DPHASE blank, TYPE 0 = load;
+- ``DAREA`` ``darea + 2k``: (grid, component 1–6 = Fx Fy Fz Mx My Mz, A = Re X) of each
+  exported entry with Re X ≠ 0; ``DAREA`` ``darea + 2k + 1``: A = Im X likewise (a part
+  that is zero for every entry has neither DAREA nor RLOAD1);
+- ``FREQ`` ``freq + k``: the line frequency.
+
+One ``TABLED1`` ``table`` (the unit table) is 1.0 from 0 Hz to twice the highest line
+frequency, so P(f) = A [C(f) + i D(f)] = Re X + i Im X = X exactly at the line (and the
+constant table gives no interpolation to mind). Case control: one ``SUBCASE`` per set with
+``DLOAD = dload + k`` and ``FREQUENCY = freq + k`` (listed in the comment before each set,
+with its speed, order label and frequency). The 0 Hz mean load is static and left out by
+default (``include_mean``); unstable speeds have no set (listed in the header).
 
 Format: strict fixed field, 80 columns, no tabs, automatic continuations (field 10 blank,
 continuation lines start with ``+`` in small field and ``*`` in large field). Cards with only
-integers and the exact reals 1.0 (``DAREA``, ``RLOAD1``, ``DLOAD``) are small field (8
-characters); cards carrying measured reals (``GRID*``, ``TABLED1*``, ``FREQ*``) are large field
-(16 characters: one blank and ``d.dddddddddE±XX`` right-justified, 9–10 significant digits:
-relative rounding ≤ 5e-9; small fields of 8 characters would give only 5–6 digits).
+integers and the exact reals 1.0 (``RLOAD1``, ``DLOAD``) are small field (8 characters);
+cards carrying measured reals (``GRID*``, ``DAREA*``, ``TABLED1*``, ``FREQ*``) are large
+field (16 characters: one blank and ``d.dddddddddE±XX`` right-justified, 9–10 significant
+digits: relative rounding ≤ 5e-9; small fields of 8 characters would give only 5–6 digits).
 """
 
 from __future__ import annotations
@@ -37,8 +44,8 @@ import numpy as np
 import xarray as xr
 
 from pipeline import __version__, registry
-from pipeline.signal.line_spectra import as_spectra, bearing_positions, speed_index
-from pipeline.signal.lines import ascii_label
+from pipeline.canonical import speed_label
+from pipeline.exchange.load_lines import LoadLines, load_lines
 
 __all__ = [
     "NastranIds",
@@ -54,23 +61,23 @@ __all__ = [
 
 
 class UnstableSpeedError(ValueError):
-    """A load deck was requested at a parametrically unstable speed (no steady state)."""
+    """A load deck was requested with no stable speed (no steady state to write)."""
 
 
 @dataclass(frozen=True)
 class NastranIds:
-    """Identification numbers of the Nastran cards (bearing j, component c = 0..5, k = 6j+c).
+    """Identification numbers of the Nastran cards (load set k = 0, 1, ...; bearing j).
 
-    dload : DLOAD set id; freq : FREQ set id; rload : RLOAD1 sid = rload + k;
-    darea : DAREA sid = darea + k; table : TABLED1 ids table + 2k (real), table + 2k + 1
-    (imaginary); grid : GRID id = grid + j.
+    dload : DLOAD sid = dload + k; freq : FREQ sid = freq + k; rload : RLOAD1 sids
+    rload + 2k (real part), rload + 2k + 1 (imaginary part); darea : DAREA sids darea + 2k,
+    darea + 2k + 1; table : the unit TABLED1; grid : GRID id = grid + j.
     """
 
-    dload: int = 100
-    freq: int = 101
-    rload: int = 1001
-    darea: int = 2001
-    table: int = 3001
+    dload: int = 1000001
+    freq: int = 1000001
+    rload: int = 2000001
+    darea: int = 3000001
+    table: int = 4000001
     grid: int = 900001
 
 
@@ -141,26 +148,39 @@ def large_field_card(name: str, fields: Sequence) -> list[str]:
     return out
 
 
-def check_ids(ids: NastranIds, n_bearing: int) -> None:
+def check_ids(ids: NastranIds, n_bearing: int, n_sets: int) -> None:
     """ValueError if the id ranges of :class:`NastranIds` overlap for ``n_bearing`` bearings
-    (the RLOAD1, DAREA, TABLED1 and GRID ranges are kept disjoint, which is stricter than
-    Nastran's distinct ids within a card family, and the DLOAD id must not be an RLOAD1 id)."""
-    n = 6 * n_bearing
-    ranges = {"rload": (ids.rload, ids.rload + n), "darea": (ids.darea, ids.darea + n),
-              "table": (ids.table, ids.table + 2 * n), "grid": (ids.grid, ids.grid + n_bearing)}
-    if ids.rload <= ids.dload < ids.rload + n:
-        raise ValueError("the DLOAD id falls inside the RLOAD1 id range")
+    and ``n_sets`` load sets (the DLOAD, RLOAD1, DAREA, TABLED1 and GRID ranges are kept
+    disjoint, which is stricter than Nastran's distinct ids within a card family; FREQ ids
+    are their own family) or exceed 8 digits."""
+    ranges = {"dload": (ids.dload, ids.dload + n_sets), "rload": (ids.rload, ids.rload + 2 * n_sets),
+              "darea": (ids.darea, ids.darea + 2 * n_sets), "table": (ids.table, ids.table + 1),
+              "grid": (ids.grid, ids.grid + n_bearing)}
     spans = sorted(ranges.values())
     for (_, a1), (b0, _) in zip(spans, spans[1:], strict=False):
         if b0 < a1:
             raise ValueError(f"Nastran id ranges overlap: {ranges}")
-    if min(v[0] for v in ranges.values()) < 1 or min(ids.dload, ids.freq) < 1:
+    if min(v[0] for v in ranges.values()) < 1 or ids.freq < 1:
         raise ValueError("Nastran ids must be positive")
+    if max(max(v[1] for v in ranges.values()), ids.freq + n_sets) > 10 ** 8:
+        raise ValueError("Nastran ids must have at most 8 digits")
+
+
+def _pairs(card: str, sid: int, entries: list[tuple[int, int, float]]) -> list[str]:
+    """Large-field cards ``card`` of set ``sid`` with two (grid, component, value) triples
+    each (DAREA: SID P1 C1 A1 P2 C2 A2)."""
+    out = []
+    for i in range(0, len(entries), 2):
+        fields: list = [sid]
+        for grid, comp, value in entries[i:i + 2]:
+            fields += [grid, comp, float(value)]
+        out += large_field_card(card, fields)
+    return out
 
 
 def nastran_bulk(
-    spectra: xr.Dataset,
-    speed: float,
+    lines: LoadLines | xr.Dataset,
+    speeds="all",
     *,
     case: str = "",
     torque: float | None = None,
@@ -169,76 +189,74 @@ def nastran_bulk(
     grid_ids: Mapping[str, int] | None = None,
     write_grids: bool = True,
 ) -> str:
-    """Nastran bulk data of the bearing loads at ``speed`` [rpm] (format: module docstring).
+    """Nastran bulk data of the bearing loads (format: module docstring) of
+    :class:`~pipeline.exchange.load_lines.LoadLines`, or of the speeds ``speeds`` (list of
+    rpm or ``"all"``) of a spectra or response dataset.
 
     Raises
     ------
     UnstableSpeedError
-        The speed is parametrically unstable: there is no steady-state load to write.
+        No stable speed among the exported ones: there is no steady-state load to write.
     """
-    spectra = as_spectra(spectra)
-    s = speed_index(spectra, speed)
-    if not bool(spectra["stable"].values[s]):
-        raise UnstableSpeedError(f"speed {speed:g} rpm is parametrically unstable: no "
-                                 "steady-state load spectrum exists")
-    bearings = [str(v) for v in spectra["bearing"].values]
-    comps = [str(v) for v in spectra["component"].values]
-    check_ids(ids, len(bearings))
-    pos = bearing_positions(spectra)
-    f_all = spectra["frequency"].values[s]
-    labels = [str(v) for v in spectra["order_label"].values]
-    X = spectra["bearing_load"].transpose("speed", "bearing", "component", "line").values[s]
-    lines = [li for li in np.argsort(f_all, kind="stable")
-             if include_mean or labels[li] != "mean"]
-    if not lines:
+    if not isinstance(lines, LoadLines):
+        lines = load_lines(lines, speeds)
+    if not lines.stable.any():
+        raise UnstableSpeedError("no stable speed to export: parametrically unstable speeds "
+                                 f"{', '.join(speed_label(v) for v in lines.speeds)} rpm "
+                                 "have no steady-state load spectrum")
+    use = lines.exported & ~(lines.line_is_mean()[None, None, None, :] & (not include_mean))
+    sets = [(s, li) for s in range(lines.speeds.size) for li in range(len(lines.labels))
+            if use[s, ..., li].any()]
+    if not sets:
         raise ValueError("no load line to write")
-    freqs = [float(f_all[li]) for li in lines]
-    torque_text = "" if torque is None else f"{torque:.17g}"
-    speed_text = f"{float(spectra['speed'].values[s]):.17g}"
-    source_hash = str(spectra.attrs.get("source_config_hash", ""))
-    meshes = str(spectra.attrs.get("order_label_meshes", ""))
+    check_ids(ids, len(lines.bearings), len(sets))
+    torque_text = "" if torque is None else f"{torque:.12g}"
+    unstable = [speed_label(v) for v, ok in zip(lines.speeds, lines.stable, strict=True)
+                if not ok]
     out = ["$ gearbox-noise bearing load lines, frequency response load input",
            "$ load of the shaft on the housing, housing frame = basic system",
            "$ blocked forces: rigid housing (bearing outer rings fixed), K_B q + C_B dq/dt",
-           f"$ case {case}  torque {torque_text} N*m  speed {speed_text} rpm",
+           f"$ case {case}  torque {torque_text} N*m",
+           f"$ speeds {', '.join(speed_label(v) for v in lines.speeds)} rpm"[:80],
+           f"$ unstable speeds (no load set) {', '.join(unstable) or 'none'} rpm"[:80],
            f"$ pipeline {__version__}, source config hash:",
-           f"$ {source_hash}"[:80],
-           "$ P(f) = C(f) + i D(f) = X (one-sided complex peak, x(t) = Re X exp(i w t))",
+           f"$ {lines.source_config_hash}"[:80],
+           "$ one load set per speed and line: P = A (C + i D) = Re X + i Im X = X",
+           "$ X one-sided complex peak amplitude, x(t) = Re X exp(i w t)",
            "$ units: N (components 1-3), N*m (4-6), m (GRID), Hz (FREQ)",
-           f"$ case control: DLOAD = {ids.dload}  FREQUENCY = {ids.freq}",
-           "$ " + ascii_label(meshes)[:76]]
-    for li in lines:
-        out.append(f"$ line {float(f_all[li]):.10E} Hz  {ascii_label(labels[li])}"[:80])
+           f"$ case control: SUBCASE k: DLOAD = {ids.dload}+k-1  FREQUENCY = {ids.freq}+k-1",
+           "$ " + lines.label_meshes[:76]]
     gid = {}
-    for j, b in enumerate(bearings):
+    for j, b in enumerate(lines.bearings):
         gid[b] = int(grid_ids[b]) if grid_ids is not None else ids.grid + j
         out.append(f"$ bearing {b} -> GRID {gid[b]}"[:80])
         if write_grids:
-            out += large_field_card("GRID", [gid[b], None, *map(float, pos[j])])
-    dload = [1.0]
-    for j, b in enumerate(bearings):
-        for c, comp in enumerate(comps):
-            k = 6 * j + registry.COMPONENTS.index(comp)
-            re_tab, im_tab = ids.table + 2 * k, ids.table + 2 * k + 1
-            vals = [complex(X[j, c, li]) for li in lines]
-            xs = list(freqs)
-            if len(xs) == 1:
-                xs.append(xs[0] + max(1.0, 0.01 * xs[0]))
-                vals.append(vals[0])
-            out.append(f"$ bearing {b} {comp}")
-            out += small_field_card("DAREA", [ids.darea + k, gid[b],
-                                              registry.COMPONENTS.index(comp) + 1, 1.0])
-            for tid, part in ((re_tab, [v.real for v in vals]), (im_tab, [v.imag for v in vals])):
-                pts: list = []
-                for x, y in zip(xs, part, strict=True):
-                    pts += [x, float(y)]
-                out += large_field_card("TABLED1", [tid, "LINEAR", "LINEAR", None,
-                                                    None, None, None, None, *pts, "ENDT"])
-            out += small_field_card("RLOAD1", [ids.rload + k, ids.darea + k, None, None,
-                                               re_tab, im_tab, 0])
-            dload += [1.0, ids.rload + k]
-    out += small_field_card("DLOAD", [ids.dload, *dload])
-    out += large_field_card("FREQ", [ids.freq, *freqs])
+            out += large_field_card("GRID", [gid[b], None, *map(float, lines.positions[j])])
+    f_top = 2.0 * max(float(np.nanmax(lines.frequency[lines.stable])), 0.5)
+    out.append("$ unit table: C(f) = D(f) = 1.0 from 0 Hz to twice the highest line")
+    out += large_field_card("TABLED1", [ids.table, "LINEAR", "LINEAR", None, None, None, None,
+                                        None, 0.0, 1.0, f_top, 1.0, "ENDT"])
+    comp_no = {c: registry.COMPONENTS.index(c) + 1 for c in lines.components}
+    for k, (s, li) in enumerate(sets):
+        f = float(lines.frequency[s, li])
+        out.append(f"$ load set {k + 1}: speed {speed_label(lines.speeds[s])} rpm, line "
+                   f"{lines.labels[li]}, {f:.10g} Hz"[:80])
+        out.append(f"$   SUBCASE {k + 1}: DLOAD = {ids.dload + k}  FREQUENCY = {ids.freq + k}")
+        parts = []
+        for p, part in enumerate((np.real, np.imag)):
+            entries = [(gid[b], comp_no[c], float(part(lines.loads[s, j, ci, li])))
+                       for j, b in enumerate(lines.bearings)
+                       for ci, c in enumerate(lines.components) if use[s, j, ci, li]]
+            entries = [e for e in entries if e[2] != 0.0]
+            if not entries:
+                continue
+            rid, did = ids.rload + 2 * k + p, ids.darea + 2 * k + p
+            tables = [ids.table, None] if p == 0 else [None, ids.table]
+            out += small_field_card("RLOAD1", [rid, did, None, None, *tables, 0])
+            out += _pairs("DAREA", did, entries)
+            parts += [1.0, rid]
+        out += small_field_card("DLOAD", [ids.dload + k, 1.0, *parts])
+        out += large_field_card("FREQ", [ids.freq + k, f])
     out = [line.encode("ascii", "replace").decode()[:80] if line.startswith("$") else line
            for line in out]
     for line in out:
@@ -247,9 +265,10 @@ def nastran_bulk(
     return "\n".join(out) + "\n"
 
 
-def write_nastran(spectra: xr.Dataset, path: str | Path, speed: float, **kwargs) -> Path:
+def write_nastran(lines: LoadLines | xr.Dataset, path: str | Path, speeds="all",
+                  **kwargs) -> Path:
     """Write :func:`nastran_bulk` to ``path`` (ASCII)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(nastran_bulk(spectra, speed, **kwargs), encoding="ascii")
+    path.write_text(nastran_bulk(lines, speeds, **kwargs), encoding="ascii")
     return path

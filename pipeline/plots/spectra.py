@@ -22,6 +22,8 @@ import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
+from pipeline.signal.line_spectra import time_history  # noqa: E402
+
 __all__ = [
     "campbell_map_figure",
     "order_track_figure",
@@ -117,22 +119,24 @@ def time_history_figure(
     spectra: xr.Dataset, speed: float, *, bearings: Sequence[str] | None = None,
     components: Sequence[str] = ("Fx", "Fy", "Fz"),
 ) -> Figure:
-    """Reconstructed load histories over the common period at ``speed`` [rpm], one panel per
-    bearing, with RMS and peak-to-peak in the legend (the paper's figures 12–13)."""
+    """Reconstructed load histories over the common period at ``speed`` [rpm] (stored, or
+    synthesized from the lines: :func:`pipeline.signal.line_spectra.time_history`), one
+    panel per bearing, with RMS and peak-to-peak in the legend (the paper's figures 12–13)."""
     with plt.rc_context(STYLE):
         s = _speed_index(spectra, speed)
         sp = spectra.isel(speed=s)
         names = list(bearings or [str(b) for b in sp["bearing"].values])
         fig, axes = plt.subplots(len(names), 1, figsize=(WIDTH, 1.9 * len(names) + 0.6),
                                  sharex=True, squeeze=False)
-        t_ms = sp["time"].values * 1e3
+        t, hist = time_history(spectra, speed)
+        t_ms = t * 1e3
         for ax, b in zip(axes[:, 0], names, strict=True):
             ax.set_ylabel(f"{b} load [{_unit(components[0])}]")
             if not bool(sp["stable"]):
                 _unstable_note(ax, float(sp["speed"]))
                 continue
             for comp in components:
-                y = sp["bearing_load_time"].sel(bearing=b, component=comp).values
+                y = hist.sel(bearing=b, component=comp).values
                 rms = float(sp["bearing_load_rms"].sel(bearing=b, component=comp))
                 p2p = float(sp["bearing_load_peak_to_peak"].sel(bearing=b, component=comp))
                 ax.plot(t_ms, y, lw=1.0, label=f"{comp}: RMS {rms:.4g}, p-p {p2p:.4g} "
@@ -163,10 +167,11 @@ def time_history_overlay_figure(
                 ax.plot([], [], " ", label=f"{name}: UNSTABLE at {float(sp['speed']):g} rpm "
                         "(no valid history)")
                 continue
-            y = sp["bearing_load_time"].sel(bearing=bearing, component=component).values
+            t, hist = time_history(ds, speed)
+            y = hist.sel(bearing=bearing, component=component).values
             p2p = float(sp["bearing_load_peak_to_peak"].sel(bearing=bearing,
                                                             component=component))
-            ax.plot(sp["time"].values * 1e3, y, lw=1.1, color=f"C{i}",
+            ax.plot(t * 1e3, y, lw=1.1, color=f"C{i}",
                     label=f"{name} (p-p {p2p:.4g} {_unit(component)})")
         ax.set(xlabel="time [ms]", ylabel=f"{component} on {bearing} [{_unit(component)}]",
                title=f"Dynamic load {component} on bearing {bearing} at {speed:g} rpm")

@@ -45,13 +45,19 @@ from pipeline.signal.lines import (
 __all__ = [
     "CARRIED",
     "SIGNALS",
+    "SPEED_MATCH_RPM",
     "as_spectra",
     "bearing_positions",
     "compute_spectra",
+    "derived_names",
     "dominant_lines_table",
     "format_dominant_table",
     "order_tracks",
+    "select_speeds",
     "speed_index",
+    "stored_spectra",
+    "time_history",
+    "with_derived",
 ]
 
 #: complex line variables of the response stage: (units, level reference or None, what)
@@ -60,6 +66,28 @@ SIGNALS = registry.SIGNALS
 #: per-speed checks of the response stage carried unchanged into the spectra file (the
 #: report reads them there): contact-loss margin and flags, parametric stability margin
 CARRIED = ("minimum_mesh_force", "contact_margin", "contact_loss", "stability_margin")
+
+#: a listed speed [rpm] (``spectra.time_histories_rpm``, ``export.speeds_rpm``) selects the
+#: computed speeds within this distance of it: half the 0.01 rpm of the speed labels
+#: (:func:`pipeline.canonical.speed_label`), so the label of a speed selects it
+SPEED_MATCH_RPM = 0.005
+
+
+def select_speeds(speeds: Sequence[float] | np.ndarray, selection) -> np.ndarray:
+    """Indices (increasing) of the ``speeds`` [rpm] a selection picks: ``"all"`` every
+    speed; a list of rpm (or one rpm) the speeds within :data:`SPEED_MATCH_RPM` of a listed value (listed
+    speeds outside ``speeds`` pick nothing: they may belong to another speed block)."""
+    sp = np.asarray(speeds, float).reshape(-1)
+    if isinstance(selection, str):
+        if selection != "all":
+            raise ValueError(f"speed selection {selection!r}: a list of rpm or 'all'")
+        return np.arange(sp.size)
+    wanted = np.atleast_1d(np.asarray(selection, float)).reshape(-1)
+    if wanted.size == 0:
+        return np.zeros(0, int)
+    hit = np.any(np.abs(sp[:, None] - wanted[None, :]) <= SPEED_MATCH_RPM + 1e-12 * sp[:, None],
+                 axis=1)
+    return np.flatnonzero(hit)
 
 
 def _masked(values: np.ndarray, stable: np.ndarray, fill=np.nan) -> np.ndarray:
@@ -82,6 +110,7 @@ def compute_spectra(
     samples_per_cycle: int = 16,
     max_samples: int = 4096,
     include_mean_in_dominant: bool = False,
+    time_histories_rpm: Sequence[float] | str = "all",
 ) -> xr.Dataset:
     """Spectra of one response block (see the module docstring for every convention).
 
@@ -92,17 +121,25 @@ def compute_spectra(
     n_dominant : number of dominant lines per bearing/component (and per mesh)
     samples_per_cycle, max_samples : sampling of the reconstructed time histories
     include_mean_in_dominant : rank the 0 Hz line among the dominant lines (default no)
+    time_histories_rpm : speeds [rpm] whose time histories are stored (:func:`select_speeds`:
+        a list or ``"all"``); every other history is :func:`time_history` of the lines
+        (the same synthesis, so the same numbers), and the peak-to-peak values are those
+        of every speed's history either way
 
     Returns
     -------
     xarray.Dataset with coordinates ``speed``, ``line`` (merged), ``order_label`` (line),
-    ``mesh``, ``bearing``, ``component``, ``cycle_fraction``, ``rank``; variables
-    ``frequency``, ``mesh_order``, ``mesh_frequency``, ``line_multiplicity``,
-    ``order_aliases``, ``stable``, ``base_frequency``, ``period``, ``period_is_exact``,
-    ``time``, ``bearing_position`` and, for each signal S of :data:`SIGNALS` present, ``S``
-    (merged complex), ``S_magnitude``, ``S_phase``, ``S_level`` (loads only), ``S_time``,
-    ``S_rms``, ``S_peak_to_peak``, ``S_dominant_line``, ``S_dominant_magnitude``,
-    ``S_dominant_frequency``.
+    ``mesh``, ``bearing``, ``component``, ``rank`` and, when histories are stored,
+    ``history_speed`` and ``cycle_fraction``; variables ``frequency``, ``mesh_order``,
+    ``mesh_frequency``, ``line_multiplicity``, ``order_aliases``, ``stable``,
+    ``base_frequency``, ``period``, ``period_is_exact``, ``time`` (history_speed,
+    cycle_fraction), ``bearing_position`` and, for each signal S of :data:`SIGNALS`
+    present, ``S`` (merged complex), ``S_magnitude``, ``S_phase``, ``S_level`` (loads only;
+    these three :func:`with_derived` of ``S``, left out of the file by
+    :func:`stored_spectra`), ``S_time`` (history_speed, ..., cycle_fraction), ``S_rms``,
+    ``S_peak_to_peak``, ``S_dominant_line``, ``S_dominant_magnitude``,
+    ``S_dominant_frequency``. The attribute ``history_samples`` is the number of samples of
+    every history.
     """
     freq = np.asarray(response["frequency"].transpose("speed", "line").values, float)
     stable = np.asarray(response["stable"].values).astype(bool).reshape(-1)
@@ -152,6 +189,7 @@ def compute_spectra(
     exact = np.array([w[2] for w in windows], dtype=np.int8)
     f0 = np.where(exact.astype(bool), 1.0 / period, np.nan)
     time = period[:, None] * frac[None, :]
+    kept = select_speeds(response["speed"].values, time_histories_rpm)
 
     coords = {
         "speed": ("speed", response["speed"].values, _a("speed")),
@@ -159,10 +197,12 @@ def compute_spectra(
         "order_label": ("line", np.array(labels, dtype=object),
                         _a("order_label")),
         "mesh": ("mesh", np.array(meshes, dtype=object), _a("mesh")),
-        "cycle_fraction": ("cycle_fraction", frac,
-                           _a("cycle_fraction")),
         "rank": ("rank", np.arange(n_dominant), _a("rank")),
     }
+    if kept.size:
+        coords["history_speed"] = ("history_speed", response["speed"].values[kept],
+                                   _a("history_speed"))
+        coords["cycle_fraction"] = ("cycle_fraction", frac, _a("cycle_fraction"))
     if shafts:      # sidebands: shaft orders of the representative lattice point
         coords["sideband_shaft"] = ("sideband_shaft", np.array(shafts, dtype=object),
                                     _a("sideband_shaft"))
@@ -191,9 +231,9 @@ def compute_spectra(
                    _a("period")),
         "period_is_exact": (("speed",), exact,
                             _a("period_is_exact")),
-        "time": (("speed", "cycle_fraction"), time,
-                 _a("time")),
     }
+    if kept.size:
+        data["time"] = (("history_speed", "cycle_fraction"), time[kept], _a("time"))
     if "bearing_position" in response:
         bp = response["bearing_position"]
         xyz_dim = [d for d in bp.dims if d != "bearing"][0]
@@ -221,24 +261,20 @@ def compute_spectra(
         fb = mf.reshape((n_speed,) + (1,) * (len(dims) - 1) + (n_line,))
         mag = magnitude(Xm)
         d_line = tuple(dims) + ("line",)
-        extra = ({"component_units": "Fx Fy Fz: N; Mx My Mz: N*m"}
-                 if name == "bearing_load" else {})
-        data[name] = (d_line, Xm, _a(name, **extra))
-        data[f"{name}_magnitude"] = (d_line, mag, _a(f"{name}_magnitude", **extra))
-        data[f"{name}_phase"] = (d_line, phase_deg(Xm), _a(f"{name}_phase"))
-        if ref is not None:
-            data[f"{name}_level"] = (d_line, level_db(Xm, fb),
-                                     _a(f"{name}_level", reference=ref, amplitude="rms"))
-        hist = np.full(Xm.shape[:-1] + (n_samp,), np.nan)
+        data[name] = (d_line, Xm, _a(name, **_component_units(name)))
+        hist = np.full((kept.size,) + Xm.shape[1:-1] + (n_samp,), np.nan)
+        p2p = np.full(Xm.shape[:-1], np.nan)
         for s in range(n_speed):
             if stable[s] and valid[s]:
-                hist[s] = synthesize(Xm[s], mf[s], time[s])
-        d_t = tuple(dims) + ("cycle_fraction",)
-        data[f"{name}_time"] = (d_t, hist, _a(f"{name}_time"))
+                h = synthesize(Xm[s], mf[s], time[s])
+                p2p[s] = h.max(axis=-1) - h.min(axis=-1)
+                hist[kept == s] = h
+        if kept.size:
+            d_t = ("history_speed",) + tuple(dims[1:]) + ("cycle_fraction",)
+            data[f"{name}_time"] = (d_t, hist, _a(f"{name}_time"))
         rms = np.sqrt(np.sum(line_rms(Xm, fb) ** 2, axis=-1))
         data[f"{name}_rms"] = (tuple(dims), rms, _a(f"{name}_rms"))
-        data[f"{name}_peak_to_peak"] = (tuple(dims), hist.max(axis=-1) - hist.min(axis=-1),
-                                        _a(f"{name}_peak_to_peak"))
+        data[f"{name}_peak_to_peak"] = (tuple(dims), p2p, _a(f"{name}_peak_to_peak"))
         idx, dmag = dominant_lines(mag, n_dominant, None if include_mean_in_dominant
                                    else is_mean)
         d_r = tuple(dims) + ("rank",)
@@ -251,6 +287,7 @@ def compute_spectra(
     out = xr.Dataset({k: (v[0], v[1], v[2]) for k, v in data.items()},
                      coords={k: (v[0], v[1], v[2]) for k, v in coords.items()})
     out.attrs.update({
+        "history_samples": int(n_samp),
         "order_label_meshes": "; ".join([f"fe{i + 1} = {m}" for i, m in enumerate(meshes)]
                                         + [f"f_{s} = speed of shaft {s}" for s in shafts]),
         "merge_rtol": rtol,
@@ -264,7 +301,78 @@ def compute_spectra(
     for key in ("config_hash", "pipeline_version", "case", "input_torque", "torque"):
         if key in response.attrs:
             out.attrs[f"source_{key}"] = response.attrs[key]
+    return with_derived(out)
+
+
+def _component_units(name: str) -> dict[str, str]:
+    """The split of the bearing-load units by component (an attribute of the load variables)."""
+    return {"component_units": "Fx Fy Fz: N; Mx My Mz: N*m"} if name == "bearing_load" else {}
+
+
+def derived_names(spectra: xr.Dataset) -> list[str]:
+    """Names of the variables :func:`with_derived` computes from the complex lines
+    (``S_magnitude``, ``S_phase``, ``S_level``) that ``spectra`` holds."""
+    return [f"{name}_{kind}" for name in SIGNALS for kind in ("magnitude", "phase", "level")
+            if f"{name}_{kind}" in spectra]
+
+
+def with_derived(spectra: xr.Dataset) -> xr.Dataset:
+    """``spectra`` with the magnitude |X|, phase arg X [deg] and level [dB] (loads and mesh
+    force) of every complex signal S: ``S_magnitude``, ``S_phase``, ``S_level``
+    (:func:`pipeline.signal.lines.magnitude`, :func:`~pipeline.signal.lines.phase_deg`,
+    :func:`~pipeline.signal.lines.level_db` of the merged lines; NaN where S is NaN)."""
+    out = spectra.copy()
+    for name, (_, ref, _) in SIGNALS.items():
+        if name not in spectra:
+            continue
+        var = spectra[name]
+        X = var.values
+        f = spectra["frequency"].transpose("speed", "line").values
+        fb = f.reshape((f.shape[0],) + (1,) * (var.ndim - 2) + (f.shape[1],))
+        if var.dims[0] != "speed" or var.dims[-1] != "line":
+            raise ValueError(f"{name} must have dims (speed, ..., line), not {var.dims}")
+        extra = _component_units(name)
+        out[f"{name}_magnitude"] = (var.dims, magnitude(X), _a(f"{name}_magnitude", **extra))
+        out[f"{name}_phase"] = (var.dims, phase_deg(X), _a(f"{name}_phase"))
+        if ref is not None:
+            out[f"{name}_level"] = (var.dims, level_db(X, fb),
+                                    _a(f"{name}_level", reference=ref, amplitude="rms"))
     return out
+
+
+def stored_spectra(spectra: xr.Dataset) -> xr.Dataset:
+    """What the spectra stage writes: ``spectra`` less the variables :func:`with_derived`
+    restores exactly from the complex lines (no redundant copies in the file)."""
+    return spectra.drop_vars(derived_names(spectra))
+
+
+def time_history(
+    spectra: xr.Dataset, speed: float, signal: str = "bearing_load"
+) -> tuple[np.ndarray, xr.DataArray]:
+    """Time [s] and history of ``signal`` over the window at the computed speed nearest
+    ``speed`` [rpm]: the stored history when the file holds that speed, else
+    :func:`pipeline.signal.lines.synthesize` of the merged lines over the same
+    ``history_samples`` samples of the stored ``period`` (the synthesis the stage runs, so
+    the same numbers: exact for line spectra); NaN at an unstable speed."""
+    sp = np.asarray(spectra["speed"].values, float)
+    s = int(np.argmin(np.abs(sp - speed)))
+    n = int(spectra.attrs["history_samples"])
+    t = float(spectra["period"].values[s]) * (np.arange(n) / n)
+    var = spectra[signal].isel(speed=s)
+    dims = tuple(d for d in var.dims if d != "line") + ("cycle_fraction",)
+    coords = {d: spectra[d].values for d in dims[:-1] if d in spectra.coords}
+    if "history_speed" in spectra.coords:
+        hit = np.flatnonzero(spectra["history_speed"].values == sp[s])
+        if hit.size:
+            stored = spectra[f"{signal}_time"].isel(history_speed=int(hit[0]))
+            return t, stored.drop_vars([c for c in stored.coords if c not in coords])
+    if bool(spectra["stable"].values[s]) and np.all(np.isfinite(
+            spectra["frequency"].values[s])):
+        values = synthesize(var.transpose(*dims[:-1], "line").values,
+                            spectra["frequency"].values[s], t)
+    else:
+        values = np.full(var.shape[:-1] + (n,), np.nan)
+    return t, xr.DataArray(values, dims=dims, coords=coords)
 
 
 def dominant_lines_table(
@@ -334,9 +442,12 @@ def order_tracks(
 
 
 def as_spectra(ds: xr.Dataset) -> xr.Dataset:
-    """``ds`` itself when it is a spectra dataset (it has the ``order_label`` coordinate), else
+    """``ds`` itself when it is a spectra dataset (it has the ``order_label`` coordinate; its
+    derived variables restored by :func:`with_derived` if it was read from a file), else
     :func:`compute_spectra` of the response dataset ``ds`` with the default options."""
-    return ds if "order_label" in ds.coords else compute_spectra(ds)
+    if "order_label" not in ds.coords:
+        return compute_spectra(ds)
+    return ds if "bearing_load_magnitude" in ds or "bearing_load" not in ds else with_derived(ds)
 
 
 def speed_index(spectra: xr.Dataset, speed: float) -> int:

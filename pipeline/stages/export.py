@@ -1,26 +1,38 @@
-"""Export of the bearing load lines (housing frame) per case, torque and speed.
+"""Export of the bearing load lines (housing frame) of one case, torque and speed block.
 
-Three files per speed, built from the merged spectra
-(:func:`pipeline.signal.line_spectra.compute_spectra`; coincident lattice lines summed once):
+One file per format holds every exported speed of the block (``export.speeds_rpm``: a list
+of rpm or ``all``; :func:`pipeline.signal.line_spectra.select_speeds`), all written from
+:class:`pipeline.exchange.load_lines.LoadLines` (merged spectra, coincident lattice lines
+summed once; ASCII order labels such as ``2*fe1``, ``fe2-fe1``; exact zeros and round-off
+lines, |X| ≤ 1e-9 of the largest line of the same signal, left out). Files
+``{case}_T{torque}_{block}.{csv,nc,bdf}`` (torque label
+:func:`pipeline.canonical.number_label`); none when the block has no exported speed.
 
 **CSV** (UTF-8, ``,``-separated). Header comment lines ``# key: value`` (title, case, torque,
-speed, status, conventions, units of each column, provenance), then one column-name row and
-one row per (line, bearing, component), lines by increasing frequency::
+speeds, unstable speeds, conventions, units of each column, provenance), then one column-name
+row and one row per (speed, line, bearing, component), speeds increasing, lines by
+increasing frequency::
 
-    frequency_Hz,bearing,component,real,imag,magnitude,phase_deg,order_label,x_m,y_m,z_m
+    speed_rpm,frequency_Hz,bearing,component,real,imag,magnitude,phase_deg,order_label,x_m,y_m,z_m
 
 ``real``/``imag``/``magnitude`` are the one-sided complex peak amplitude X [N for Fx Fy Fz,
 N*m for Mx My Mz] of x(t) = Re Σ X exp(i 2π f t); ``phase_deg`` = arg X [deg] at t = 0;
-``x_m y_m z_m`` the bearing centre in the housing frame [m]. Numbers are written with 17
-significant digits (exact binary64 round trip). The 0 Hz line (``mean``) is included. At an
-unstable speed the file has the header with ``status: UNSTABLE ...`` and no data rows.
+``x_m y_m z_m`` the bearing centre in the housing frame [m]. Numbers have
+:data:`SIGNIFICANT_DIGITS` (12) significant digits, so binary64 round-off does not show
+(``3100.0000000000668`` is written ``3100``; relative rounding ≤ 5e-12). The 0 Hz line
+(``mean``) is included. An unstable speed has no rows (listed in ``unstable_speeds_rpm``).
 
-**NetCDF** (:func:`pipeline.io.write_dataset`, stage ``export``): the speed slice (``speed``
-kept as a length-1 dimension) of the bearing-load variables of the spectra, with units,
-long names and the ``stable`` flag; written for unstable speeds too (values NaN, stable = 0).
+**NetCDF** (:func:`pipeline.io.write_dataset`, stage ``export``; for other tools: MATLAB
+``ncread``, CF readers): global ``Conventions = CF-1.8``; no complex or compound type: the
+loads are the plain float variables ``bearing_force_real``/``_imag`` [N] (speed, bearing,
+force_component, line) and ``bearing_moment_real``/``_imag`` [N*m] (speed, bearing,
+moment_component, line), with ``frequency`` [Hz] (speed, line), ``order_label`` (line),
+``mesh_frequency`` [Hz], ``mesh_order`` [1], ``stable`` (speed) and ``bearing_position`` [m];
+every unit UDUNITS-parseable. Entries that are not exported (round-off) are 0.0, lines no
+signal exports are left out, an unstable speed is NaN with stable = 0.
 
-**Nastran bulk data** (``.bdf``, include file for SOL 108/111; not written for an unstable
-speed): :mod:`pipeline.exchange.nastran` (cards, ids and field format there).
+**Nastran bulk data** (``.bdf``, include file for SOL 108/111; stable speeds only): one load
+set per speed and line, :mod:`pipeline.exchange.nastran` (cards, ids and field format there).
 """
 
 from __future__ import annotations
@@ -28,7 +40,6 @@ from __future__ import annotations
 import argparse
 import csv
 import io
-import json
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -37,97 +48,102 @@ import numpy as np
 import xarray as xr
 
 from pipeline import __version__, registry
-from pipeline.canonical import number_label
+from pipeline.canonical import number_label, speed_label
+from pipeline.exchange.load_lines import ROUNDOFF_RTOL, LoadLines, load_lines
 from pipeline.exchange.nastran import NastranIds, write_nastran
 from pipeline.io import read_dataset, write_dataset
-from pipeline.signal.line_spectra import as_spectra, bearing_positions, speed_index
 
 __all__ = [
     "CSV_COLUMNS",
+    "SIGNIFICANT_DIGITS",
     "csv_text",
     "export_case",
+    "export_dataset",
+    "number_text",
     "read_csv",
     "write_csv",
     "write_netcdf",
 ]
 
-CSV_COLUMNS = ("frequency_Hz", "bearing", "component", "real", "imag", "magnitude",
-               "phase_deg", "order_label", "x_m", "y_m", "z_m")
+CSV_COLUMNS = ("speed_rpm", "frequency_Hz", "bearing", "component", "real", "imag",
+               "magnitude", "phase_deg", "order_label", "x_m", "y_m", "z_m")
+
+#: significant digits of the numbers in the CSV files (binary64 round-off stays hidden)
+SIGNIFICANT_DIGITS = 12
 
 
-# --- helpers ----------------------------------------------------------------------------
-
-def _rows(spectra: xr.Dataset, s: int, include_mean: bool = True):
-    """(frequency, bearing index, component index, X) of the speed index ``s``."""
-    f = spectra["frequency"].values[s]
-    X = spectra["bearing_load"].transpose("speed", "bearing", "component", "line").values[s]
-    labels = [str(v) for v in spectra["order_label"].values]
-    order = np.argsort(f, kind="stable")
-    out = []
-    for li in order:
-        if not include_mean and labels[li] == "mean":
-            continue
-        for b in range(X.shape[0]):
-            for c in range(X.shape[1]):
-                out.append((float(f[li]), b, c, complex(X[b, c, li]), labels[li]))
-    return out
+def number_text(value: float) -> str:
+    """A number with :data:`SIGNIFICANT_DIGITS` significant digits, shortest form (``%.12g``;
+    ``-0`` written ``0``)."""
+    return f"{float(value) + 0.0:.{SIGNIFICANT_DIGITS}g}"
 
 
-def _meta(spectra: xr.Dataset, s: int, case: str, torque: float | None) -> dict[str, str]:
-    stable = bool(spectra["stable"].values[s])
+def _meta(lines: LoadLines, case: str, torque: float | None) -> dict[str, str]:
+    unstable = [speed_label(v) for v, ok in zip(lines.speeds, lines.stable, strict=True)
+                if not ok]
     return {
         "case": case,
-        "torque_N*m": "" if torque is None else f"{torque:.17g}",
-        "speed_rpm": f"{float(spectra['speed'].values[s]):.17g}",
-        "status": "stable" if stable else
-        "UNSTABLE (parametric instability: no steady-state spectrum; no data rows)",
+        "torque_N*m": "" if torque is None else number_text(torque),
+        "speeds_rpm": " ".join(number_text(v) for v in lines.speeds),
+        "unstable_speeds_rpm": " ".join(unstable) or "none",
+        "status": "UNSTABLE speeds (parametric instability: no steady-state spectrum) have "
+                  "no data rows" if unstable else "stable",
         "pipeline_version": __version__,
-        "source_config_hash": str(spectra.attrs.get("source_config_hash", "")),
-        "source_pipeline_version": str(spectra.attrs.get("source_pipeline_version", "")),
-        "order_label_meshes": str(spectra.attrs.get("order_label_meshes", "")),
+        "source_config_hash": lines.source_config_hash,
+        "source_pipeline_version": lines.source_pipeline_version,
+        "order_label_meshes": lines.label_meshes,
+        "roundoff_rtol": f"{ROUNDOFF_RTOL:g} (lines at or below this fraction of the largest "
+                         "line of the same speed, bearing and component are not rows)",
         "load_kind": registry.BLOCKED_FORCES,
     }
 
 
+def _lines(spectra, speeds) -> LoadLines:
+    return spectra if isinstance(spectra, LoadLines) else load_lines(spectra, speeds)
+
+
 # --- CSV --------------------------------------------------------------------------------
 
-def csv_text(
-    spectra: xr.Dataset, speed: float, *, case: str = "", torque: float | None = None
-) -> str:
-    """CSV text of the bearing load lines at ``speed`` [rpm] (format: module docstring)."""
-    spectra = as_spectra(spectra)
-    s = speed_index(spectra, speed)
-    meta = _meta(spectra, s, case, torque)
+def csv_text(spectra: xr.Dataset | LoadLines, speeds="all", *, case: str = "",
+             torque: float | None = None) -> str:
+    """CSV text of the bearing load lines at ``speeds`` (list of rpm or ``"all"``; format:
+    module docstring)."""
+    lines = _lines(spectra, speeds)
     buf = io.StringIO()
     buf.write("# title: bearing load lines (load of the shaft on the housing), housing frame\n")
-    for key, value in meta.items():
+    for key, value in _meta(lines, case, torque).items():
         buf.write(f"# {key}: {value}\n")
     buf.write("# convention: x(t) = Re sum_l X_l exp(i 2 pi f_l t); X one-sided complex peak "
               "amplitude, phase at t = 0 (pinion angle 0); coincident lattice lines summed "
               "once; 0 Hz line = mean\n")
-    buf.write("# units: frequency_Hz [Hz]; real, imag, magnitude [N for Fx Fy Fz, N*m for "
-              "Mx My Mz]; phase_deg [deg]; x_m, y_m, z_m [m] bearing centre, housing frame; "
-              "order_label [1] (fe1 = first mesh, see order_label_meshes)\n")
+    buf.write("# units: speed_rpm [rpm]; frequency_Hz [Hz]; real, imag, magnitude [N for Fx Fy "
+              "Fz, N*m for Mx My Mz]; phase_deg [deg]; x_m, y_m, z_m [m] bearing centre, "
+              "housing frame; order_label [1] (fe1 = first mesh, see order_label_meshes)\n")
     writer = csv.writer(buf, lineterminator="\n")
     writer.writerow(CSV_COLUMNS)
-    if bool(spectra["stable"].values[s]):
-        pos = bearing_positions(spectra)
-        bearings = [str(v) for v in spectra["bearing"].values]
-        comps = [str(v) for v in spectra["component"].values]
-        for f, b, c, X, label in _rows(spectra, s):
-            writer.writerow([f"{f:.17g}", bearings[b], comps[c], f"{X.real:.17g}",
-                             f"{X.imag:.17g}", f"{abs(X):.17g}",
-                             f"{np.degrees(np.angle(X)):.17g}", label,
-                             *(f"{v:.17g}" for v in pos[b])])
+    for s in range(lines.speeds.size):
+        order = np.argsort(lines.frequency[s], kind="stable")
+        for li in order:
+            for b, bearing in enumerate(lines.bearings):
+                for c, comp in enumerate(lines.components):
+                    if not lines.exported[s, b, c, li]:
+                        continue
+                    X = complex(lines.loads[s, b, c, li])
+                    writer.writerow([number_text(lines.speeds[s]),
+                                     number_text(lines.frequency[s, li]), bearing, comp,
+                                     number_text(X.real), number_text(X.imag),
+                                     number_text(abs(X)), number_text(np.degrees(np.angle(X))),
+                                     lines.labels[li],
+                                     *(number_text(v) for v in lines.positions[b])])
     return buf.getvalue()
 
 
-def write_csv(spectra: xr.Dataset, path: str | Path, speed: float, *, case: str = "",
-              torque: float | None = None) -> Path:
+def write_csv(spectra: xr.Dataset | LoadLines, path: str | Path, speeds="all", *,
+              case: str = "", torque: float | None = None) -> Path:
     """Write :func:`csv_text` to ``path`` (UTF-8)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(csv_text(spectra, speed, case=case, torque=torque), encoding="utf-8")
+    path.write_text(csv_text(spectra, speeds, case=case, torque=torque), encoding="utf-8")
     return path
 
 
@@ -159,28 +175,62 @@ def read_csv(path: str | Path) -> tuple[dict[str, str], dict[str, np.ndarray]]:
 
 # --- NetCDF -----------------------------------------------------------------------------
 
-_NC_VARS = ("frequency", "mesh_order", "shaft_order", "mesh_frequency", "line_multiplicity",
-            "order_aliases",
-            "stable", "bearing_position", "bearing_load", "bearing_load_magnitude",
-            "bearing_load_phase", "bearing_load_level", "bearing_load_rms",
-            "bearing_load_peak_to_peak")
+def export_dataset(spectra: xr.Dataset | LoadLines, speeds="all", *, case: str = "",
+                   torque: float | None = None) -> xr.Dataset:
+    """The export NetCDF content (module docstring): plain float real and imaginary parts,
+    forces [N] and moments [N*m] apart, CF-1.8 global attributes."""
+    lines = _lines(spectra, speeds)
+    used = lines.lines_used() | lines.line_is_mean()
+    X = np.where(lines.exported, lines.loads, 0.0)[..., used]
+    X[~lines.stable] = np.nan
+    comps = list(lines.components)
+    forces = [c for c in comps if c.startswith("F")]
+    moments = [c for c in comps if c.startswith("M")]
+    fi = [comps.index(c) for c in forces]
+    mi = [comps.index(c) for c in moments]
+    a = registry.attrs
+    dims_f = ("speed", "bearing", "force_component", "line")
+    dims_m = ("speed", "bearing", "moment_component", "line")
+    data = {
+        "frequency": (("speed", "line"), lines.frequency[:, used], a("frequency")),
+        "stable": (("speed",), lines.stable.astype(np.int8), a("stable")),
+        "bearing_position": (("bearing", "xyz"), lines.positions, a("bearing_position")),
+        "bearing_force_real": (dims_f, X[:, :, fi].real, a("bearing_force_real")),
+        "bearing_force_imag": (dims_f, X[:, :, fi].imag, a("bearing_force_imag")),
+        "bearing_moment_real": (dims_m, X[:, :, mi].real, a("bearing_moment_real")),
+        "bearing_moment_imag": (dims_m, X[:, :, mi].imag, a("bearing_moment_imag")),
+    }
+    coords = {
+        "speed": ("speed", lines.speeds, a("speed")),
+        "line": ("line", np.flatnonzero(used), a("line")),
+        "order_label": ("line", np.array(lines.labels, dtype=object)[used], a("order_label")),
+        "bearing": ("bearing", np.array(lines.bearings, dtype=object), a("bearing")),
+        "force_component": ("force_component", np.array(forces, dtype=object),
+                            a("force_component")),
+        "moment_component": ("moment_component", np.array(moments, dtype=object),
+                             a("moment_component")),
+        "xyz": ("xyz", np.array(["x", "y", "z"], dtype=object), a("xyz")),
+    }
+    ds = xr.Dataset(data, coords=coords)
+    ds.attrs.update({"Conventions": "CF-1.8",
+                     **{k: v for k, v in _meta(lines, case, torque).items()},
+                     "amplitude_convention": "x(t) = Re sum_l (real + i imag) exp(i 2 pi f_l t), "
+                     "one-sided complex peak amplitudes, phase at t = 0; 0 Hz line = mean"})
+    return ds
 
 
-def write_netcdf(spectra: xr.Dataset, path: str | Path, speed: float, *, case: str = "",
-                 torque: float | None = None, config_slice=None, code: str = "") -> Path:
-    """Write the bearing-load slice at ``speed`` through :func:`pipeline.io.write_dataset`.
+def write_netcdf(spectra: xr.Dataset | LoadLines, path: str | Path, speeds="all", *,
+                 case: str = "", torque: float | None = None, config_slice=None,
+                 code: str = "") -> Path:
+    """Write :func:`export_dataset` through :func:`pipeline.io.write_dataset`.
 
-    ``config_slice`` defaults to {case, torque, speed, source config hash}.
+    ``config_slice`` defaults to {case, torque, speeds, source config hash}.
     """
-    spectra = as_spectra(spectra)
-    s = speed_index(spectra, speed)
-    names = [n for n in _NC_VARS if n in spectra]
-    ds = spectra[names].isel(speed=[s])
-    ds = ds.drop_dims([d for d in ("cycle_fraction", "rank") if d in ds.dims])
-    ds.attrs.update(_meta(spectra, s, case, torque))
+    lines = _lines(spectra, speeds)
+    ds = export_dataset(lines, case=case, torque=torque)
     if config_slice is None:
-        config_slice = {"case": case, "torque": torque, "speed": float(spectra["speed"][s]),
-                        "source_config_hash": str(spectra.attrs.get("source_config_hash", ""))}
+        config_slice = {"case": case, "torque": torque, "speeds": lines.speeds.tolist(),
+                        "source_config_hash": lines.source_config_hash}
     return write_dataset(ds, path, stage="export", config_slice=config_slice,
                          code_fingerprint=code)
 
@@ -191,65 +241,54 @@ def export_case(
     *,
     case: str,
     torque: float,
+    block: str = "block",
+    speeds="all",
     formats: Sequence[str] = ("csv", "nc", "bdf"),
     ids: NastranIds = NastranIds(),  # noqa: B008
     config_slice=None,
     code: str = "",
-) -> list[dict[str, str]]:
-    """Write every speed of one case and torque; returns (and writes) the manifest.
-
-    Files ``{folder}/{case}_T{torque}_n{speed}rpm.{csv,nc,bdf}`` and
-    ``{folder}/{case}_T{torque}_manifest.csv`` (torque and speed labels as in the result paths,
-    :func:`pipeline.canonical.number_label`; columns speed_rpm, status, csv, nc, bdf; the bdf
-    entry of an unstable speed reads ``not written: UNSTABLE``).
-    """
-    spectra = as_spectra(response)
+) -> dict[str, str]:
+    """Write the exported ``speeds`` (list of rpm or ``"all"``) of one case, torque and speed
+    block: ``{folder}/{case}_T{torque}_{block}.{csv,nc,bdf}``, one file per format (no file
+    when no speed of the block is exported; no deck when none of them is stable). Returns
+    {format: file name or why not written}."""
+    lines = load_lines(response, speeds)
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    manifest = []
-    for s, speed in enumerate(np.asarray(spectra["speed"].values, float)):
-        stem = f"{case}_T{number_label(torque)}_n{number_label(speed)}rpm"
-        stable = bool(spectra["stable"].values[s])
-        row = {"speed_rpm": f"{speed:.17g}", "status": "stable" if stable else "UNSTABLE",
-               "csv": "", "nc": "", "bdf": ""}
-        if "csv" in formats:
-            row["csv"] = write_csv(spectra, folder / f"{stem}.csv", speed, case=case,
-                                   torque=torque).name
-        if "nc" in formats:
-            row["nc"] = write_netcdf(spectra, folder / f"{stem}.nc", speed, case=case,
-                                     torque=torque, config_slice=config_slice, code=code).name
-        if "bdf" in formats:
-            row["bdf"] = (write_nastran(spectra, folder / f"{stem}.bdf", speed, case=case,
-                                        torque=torque, ids=ids).name if stable
-                          else "not written: UNSTABLE")
-        manifest.append(row)
-    with open(folder / f"{case}_T{number_label(torque)}_manifest.csv", "w", newline="",
-              encoding="utf-8") as fh:
-        fh.write(f"# case: {case}\n# torque_N*m: {torque:.17g}\n# pipeline_version: "
-                 f"{__version__}\n# config: {json.dumps(config_slice, sort_keys=True)}\n")
-        writer = csv.DictWriter(fh, fieldnames=list(manifest[0]) if manifest else ["speed_rpm"],
-                                lineterminator="\n")
-        writer.writeheader()
-        writer.writerows(manifest)
-    return manifest
+    if lines.speeds.size == 0:
+        return {fmt: "not written: no exported speed in this block" for fmt in formats}
+    stem = f"{case}_T{number_label(torque)}_{block}"
+    out = {}
+    if "csv" in formats:
+        out["csv"] = write_csv(lines, folder / f"{stem}.csv", case=case, torque=torque).name
+    if "nc" in formats:
+        out["nc"] = write_netcdf(lines, folder / f"{stem}.nc", case=case, torque=torque,
+                                 config_slice=config_slice, code=code).name
+    if "bdf" in formats:
+        out["bdf"] = (write_nastran(lines, folder / f"{stem}.bdf", case=case, torque=torque,
+                                    ids=ids).name if lines.stable.any()
+                      else "not written: every exported speed is UNSTABLE")
+    return out
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Export every speed of one response (or spectra) file: CSV, NetCDF and Nastran."""
+    """Export the speeds of one response (or spectra) file: CSV, NetCDF and Nastran."""
     p = argparse.ArgumentParser(description=main.__doc__)
     p.add_argument("dataset")
     p.add_argument("--case", required=True)
     p.add_argument("--torque", type=float, required=True, help="input torque [N*m]")
     p.add_argument("--output", required=True, help="folder")
+    p.add_argument("--block", default="block", help="speed block name (file names)")
+    p.add_argument("--speeds", default="all", help="'all' or comma-separated rpm")
     p.add_argument("--formats", default="csv,nc,bdf")
     p.add_argument("--code", default="", help="fingerprint of the stage's code")
     a = p.parse_args(argv)
-    manifest = export_case(read_dataset(a.dataset), a.output, case=a.case, torque=a.torque,
-                           formats=tuple(a.formats.split(",")), code=a.code)
-    bad = [m["speed_rpm"] for m in manifest if m["status"] != "stable"]
-    if bad:
-        print(f"unstable speeds (no valid spectrum, no Nastran deck): {', '.join(bad)} rpm",
-              file=sys.stderr)
+    speeds = "all" if a.speeds == "all" else [float(v) for v in a.speeds.split(",") if v]
+    files = export_case(read_dataset(a.dataset), a.output, case=a.case, torque=a.torque,
+                        block=a.block, speeds=speeds, formats=tuple(a.formats.split(",")),
+                        code=a.code)
+    for fmt, name in files.items():
+        print(f"{fmt}: {name}", file=sys.stderr)
     return 0
 
 

@@ -1,9 +1,13 @@
 """The ``spectra`` stage: line spectra of one response file, and the bearing-load exports.
 
 Reads a response-stage file (one case, torque and speed block, docs/conventions.md §5) and
-writes :func:`pipeline.signal.line_spectra.compute_spectra` of it (merged lines, levels, order
-labels, time histories, dominant lines; conventions in :mod:`pipeline.signal.lines`); with
-``--export`` the same job writes the CSV, NetCDF and Nastran files of every speed
+writes :func:`pipeline.signal.line_spectra.compute_spectra` of it (merged lines, order
+labels, RMS, peak-to-peak, dominant lines; conventions in :mod:`pipeline.signal.lines`) less
+what the complex lines give back exactly (magnitudes, phases, levels:
+:func:`~pipeline.signal.line_spectra.stored_spectra`), with the time histories of the speeds
+``spectra.time_histories_rpm`` only (any other is
+:func:`~pipeline.signal.line_spectra.time_history` of the lines); with ``--export`` the same
+job writes the CSV, NetCDF and Nastran files of the block's speeds ``export.speeds_rpm``
 (:func:`pipeline.stages.export.export_case`).
 
 **Command line** (the stage rule)::
@@ -11,9 +15,10 @@ labels, time histories, dominant lines; conventions in :mod:`pipeline.signal.lin
     python -m pipeline.stages.spectra --input response.nc --slice JSON --code FP --output s.nc
 
 Options are read from the slice (top level or under ``spectra``): ``merge_rtol``,
-``n_dominant``, ``samples_per_cycle``, ``max_samples`` (defaults as
-:func:`~pipeline.signal.line_spectra.compute_spectra`); unknown keys are ignored. Unstable
-speeds (``stable`` = 0) are flagged in the file and logged as a warning.
+``n_dominant``, ``samples_per_cycle``, ``max_samples``, ``time_histories_rpm`` (defaults as
+:func:`~pipeline.signal.line_spectra.compute_spectra`), and ``export.speeds_rpm`` (default:
+every speed); unknown keys are ignored. Unstable speeds (``stable`` = 0) are flagged in the
+file and logged as a warning.
 """
 
 from __future__ import annotations
@@ -25,24 +30,36 @@ from collections.abc import Mapping, Sequence
 
 from pipeline.cli import run_stage, stage_parser
 from pipeline.io import read_dataset
-from pipeline.signal.line_spectra import compute_spectra
+from pipeline.signal.line_spectra import compute_spectra, stored_spectra
 from pipeline.stages.export import export_case
 
-__all__ = ["main", "options_from_slice"]
+__all__ = ["export_speeds", "main", "options_from_slice"]
 
 
-def options_from_slice(piece: Mapping) -> dict[str, float | int]:
+def options_from_slice(piece: Mapping) -> dict[str, float | int | str | list[float]]:
     """Keyword arguments of :func:`compute_spectra` found in a config slice (top level or
-    under ``spectra``): merge_rtol → rtol, n_dominant, samples_per_cycle, max_samples."""
+    under ``spectra``): merge_rtol → rtol, n_dominant, samples_per_cycle, max_samples,
+    time_histories_rpm (a list of rpm or ``"all"``)."""
     src = dict(piece.get("spectra", {})) if isinstance(piece.get("spectra"), Mapping) else {}
     src = {**{k: v for k, v in piece.items() if k != "spectra"}, **src}
-    out: dict[str, float | int] = {}
+    out: dict[str, float | int | str | list[float]] = {}
     if "merge_rtol" in src:
         out["rtol"] = float(src["merge_rtol"])
     for key in ("n_dominant", "samples_per_cycle", "max_samples"):
         if key in src:
             out[key] = int(src[key])
+    if "time_histories_rpm" in src:
+        value = src["time_histories_rpm"]
+        out["time_histories_rpm"] = value if isinstance(value, str) else [float(v)
+                                                                          for v in value]
     return out
+
+
+def export_speeds(piece: Mapping) -> str | list[float]:
+    """``export.speeds_rpm`` of a config slice (a list of rpm or ``"all"``; every speed when
+    the slice has none)."""
+    value = piece.get("export", {}).get("speeds_rpm", "all")
+    return value if isinstance(value, str) else [float(v) for v in value]
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -55,12 +72,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--torque", type=float, default=None, help="input torque [N*m] (export)")
     args = parser.parse_args(argv)
     log = logging.getLogger("pipeline.stages.spectra")
-    ds = run_stage("spectra", args, lambda piece: compute_spectra(
-        read_dataset(args.input), **options_from_slice(piece)), log)
+    ds = run_stage("spectra", args, lambda piece: stored_spectra(compute_spectra(
+        read_dataset(args.input), **options_from_slice(piece))), log)
     if args.export:
-        manifest = export_case(ds, args.export, case=args.case, torque=args.torque,
-                               config_slice=json.loads(args.slice), code=args.code)
-        log.info("exported %d speeds to %s", len(manifest), args.export)
+        piece = json.loads(args.slice)
+        files = export_case(ds, args.export, case=args.case, torque=args.torque,
+                            block=str(piece.get("block", "block")),
+                            speeds=export_speeds(piece), config_slice=piece, code=args.code)
+        log.info("export to %s: %s", args.export, files)
     if ds.attrs["unstable_speeds_rpm"] != "none":
         log.warning("unstable speeds (flagged, no valid spectrum): %s rpm",
                     ds.attrs["unstable_speeds_rpm"])

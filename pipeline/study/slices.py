@@ -154,10 +154,11 @@ def response_slice(case: Case, torque_label: str, block: str) -> dict:
 
 
 def spectra_slice(case: Case, torque_label: str, block: str) -> dict:
-    """Config slice of the ``spectra`` stage: its settings (the response file carries the
-    rest)."""
+    """Config slice of the ``spectra`` stage: its settings and those of the export the same
+    job writes (``export.speeds_rpm``); the response file carries the rest."""
     return {"case": case.name, "torque": torque_label, "block": block,
-            "spectra": copy.deepcopy(case.config["spectra"])}
+            "spectra": copy.deepcopy(case.config["spectra"]),
+            "export": copy.deepcopy(case.config["export"])}
 
 
 def table_file(case: Case, mesh: str) -> list[str]:
