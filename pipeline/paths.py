@@ -16,7 +16,7 @@ input torque label, :func:`pipeline.study.cases.format_torque`) and ``{block}`` 
     results/{case}/modes/T{torque}_critical_modes.png  shapes of the most critical modes
     results/{case}/response/T{torque}/{block}.nc
     results/{case}/spectra/T{torque}/{block}.nc
-    results/{case}/export/T{torque}/{block}/         CSV, NetCDF and Nastran bearing loads
+    results/{case}/export/T{torque}/{block}/         CSV, NetCDF, Nastran loads (export.speeds_rpm)
     results/report/index.html                        the report of the whole study
     results/{case}/stiffness/{mesh}/ste_stiffness.png  STE, stiffness, load sharing, Harris map
     results/{case}/logs/{stage}/...                  one log per job

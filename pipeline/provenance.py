@@ -44,6 +44,7 @@ STAGE_MODULES: dict[str, tuple[str, ...]] = {
     "response": ("stages/response.py", "stages/basis.py", "study/speeds.py", "dynamics",
                  *_TRAIN, *_WRITE),
     "spectra": ("stages/spectra.py", "stages/export.py", "exchange/nastran.py",
+                "exchange/load_lines.py",
                 "signal/lines.py", "signal/line_spectra.py", *_WRITE),
     "report": ("stages/report.py", "plots", "signal/lines.py", "signal/line_spectra.py",
                "paths.py", "study/speeds.py", *_WRITE),

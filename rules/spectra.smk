@@ -1,7 +1,8 @@
 # Stage spectra: magnitude/phase/level spectra, time histories, dominant lines and order
 # tracks of one response file (pipeline/stages/spectra.py, built on pipeline/signal/), and in the
 # same job the export of the bearing loads for housing FE/BEM models as CSV, NetCDF and
-# Nastran bulk data, one set of files per speed (pipeline/stages/export.py).
+# Nastran bulk data, one file per format holding the speeds export.speeds_rpm
+# (pipeline/stages/export.py).
 rule spectra:
     input:
         response=wf.PATTERNS["response"],

@@ -153,7 +153,8 @@ def check_ids(ids: NastranIds, n_bearing: int, n_sets: int) -> None:
     and ``n_sets`` load sets (the DLOAD, RLOAD1, DAREA, TABLED1 and GRID ranges are kept
     disjoint, which is stricter than Nastran's distinct ids within a card family; FREQ ids
     are their own family) or exceed 8 digits."""
-    ranges = {"dload": (ids.dload, ids.dload + n_sets), "rload": (ids.rload, ids.rload + 2 * n_sets),
+    ranges = {"dload": (ids.dload, ids.dload + n_sets),
+              "rload": (ids.rload, ids.rload + 2 * n_sets),
               "darea": (ids.darea, ids.darea + 2 * n_sets), "table": (ids.table, ids.table + 1),
               "grid": (ids.grid, ids.grid + n_bearing)}
     spans = sorted(ranges.values())

@@ -75,8 +75,9 @@ SPEED_MATCH_RPM = 0.005
 
 def select_speeds(speeds: Sequence[float] | np.ndarray, selection) -> np.ndarray:
     """Indices (increasing) of the ``speeds`` [rpm] a selection picks: ``"all"`` every
-    speed; a list of rpm (or one rpm) the speeds within :data:`SPEED_MATCH_RPM` of a listed value (listed
-    speeds outside ``speeds`` pick nothing: they may belong to another speed block)."""
+    speed; a list of rpm (or one rpm) the speeds within :data:`SPEED_MATCH_RPM` of a listed
+    value (listed speeds outside ``speeds`` pick nothing: they may belong to another speed
+    block)."""
     sp = np.asarray(speeds, float).reshape(-1)
     if isinstance(selection, str):
         if selection != "all":
@@ -247,7 +248,7 @@ def compute_spectra(
             var = response[name]
             data[name] = (var.dims, var.values, dict(var.attrs))
 
-    for name, (_, ref, _) in SIGNALS.items():
+    for name in SIGNALS:
         if name not in response:
             continue
         var = response[name]

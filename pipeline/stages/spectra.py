@@ -58,7 +58,7 @@ def options_from_slice(piece: Mapping) -> dict[str, float | int | str | list[flo
 def export_speeds(piece: Mapping) -> str | list[float]:
     """``export.speeds_rpm`` of a config slice (a list of rpm or ``"all"``; every speed when
     the slice has none)."""
-    value = piece.get("export", {}).get("speeds_rpm", "all")
+    value = piece["export"]["speeds_rpm"] if "export" in piece else "all"
     return value if isinstance(value, str) else [float(v) for v in value]
 
 

@@ -9,6 +9,7 @@ import re
 import numpy as np
 import pytest
 
+from pipeline.exchange.load_lines import load_lines
 from pipeline.exchange.nastran import (
     NastranIds,
     UnstableSpeedError,
@@ -16,7 +17,6 @@ from pipeline.exchange.nastran import (
     format_large_real,
     nastran_bulk,
 )
-from pipeline.exchange.load_lines import load_lines
 from pipeline.io import check_metadata, read_dataset
 from pipeline.signal.line_spectra import compute_spectra
 from pipeline.signal.lines import ascii_label
@@ -395,3 +395,22 @@ def test_speed_labels_are_rounded_and_stable():
     for value in (1234567.0, 955.0, 512.5, 0.1):
         assert float(number_label(value)) == value
     assert number_label(1234567.0) == "1234567" and number_label(955.0) == "955"
+
+
+def test_export_netcdf_units_parse_with_udunits(tmp_path):
+    """Second method: the UDUNITS-2 command-line tool (Debian udunits-bin) parses the units
+    of every variable of the export NetCDF ('N or N*m' of the internal files does not)."""
+    import shutil
+    import subprocess
+
+    if shutil.which("udunits2") is None:
+        pytest.skip("udunits2 not installed (apt-get install -y udunits-bin)")
+    _, path = _export_nc(tmp_path)
+    nc = read_dataset(path)
+    units = {str(v.attrs["units"]) for v in list(nc.data_vars.values()) + list(nc.coords.values())}
+    assert {"N", "N*m", "Hz", "rpm", "m", "1"} <= units
+    for unit in sorted(units):
+        done = subprocess.run(["udunits2", "-H", unit, "-W", ""], capture_output=True)
+        assert done.returncode == 0, unit
+    bad = subprocess.run(["udunits2", "-H", "N or N*m", "-W", ""], capture_output=True)
+    assert bad.returncode != 0

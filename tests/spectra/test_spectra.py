@@ -259,3 +259,59 @@ def test_stage_command_line(tmp_path):
     ref = compute_spectra(r, n_dominant=2, max_samples=2048)
     np.testing.assert_array_equal(back["bearing_load"].values, ref["bearing_load"].values)
     assert back.sizes["rank"] == 2 and back.attrs["stage"] == "spectra"
+
+
+def test_histories_stored_only_at_the_listed_speeds_and_rebuilt_exactly(tmp_path):
+    """Second method: time_history of a file that stores no history (synthesis of the
+    stored lines over the stored window) equals the history compute_spectra stores with
+    time_histories_rpm = 'all', bit for bit (the same computation); a listed speed stores
+    only that speed; peak-to-peak values do not depend on the selection (exact)."""
+    from pipeline.io import read_dataset, write_dataset
+    from pipeline.signal.line_spectra import stored_spectra, time_history, with_derived
+
+    r = make_response()
+    full = compute_spectra(r)
+    none = compute_spectra(r, time_histories_rpm=[])
+    one = compute_spectra(r, time_histories_rpm=[2000.004])
+    assert "cycle_fraction" not in none.dims and "bearing_load_time" not in none
+    assert one["history_speed"].values.tolist() == [2000.0]
+    assert np.array_equal(none["bearing_load_peak_to_peak"], full["bearing_load_peak_to_peak"])
+    path = write_dataset(stored_spectra(none), tmp_path / "s.nc", stage="spectra",
+                         config_slice={})
+    back = with_derived(read_dataset(path))
+    for i, speed in enumerate(full["speed"].values):
+        t, hist = time_history(back, float(speed))
+        assert np.array_equal(t, full["time"].values[i])
+        assert np.array_equal(hist.transpose("bearing", "component", "cycle_fraction").values,
+                              full["bearing_load_time"].values[i])
+        _, mesh = time_history(back, float(speed), "mesh_force")
+        assert np.array_equal(mesh.values, full["mesh_force_time"].values[i])
+
+
+def test_file_leaves_out_what_the_lines_give_back(tmp_path):
+    """Invariant: the spectra file holds no magnitude, phase or level (derived copies), and
+    with_derived restores them equal to compute_spectra's (exact)."""
+    from pipeline.io import read_dataset, write_dataset
+    from pipeline.signal.line_spectra import derived_names, stored_spectra, with_derived
+
+    s = compute_spectra(make_response(stable=[1, 0, 1]), time_histories_rpm=[])
+    path = write_dataset(stored_spectra(s), tmp_path / "s.nc", stage="spectra", config_slice={})
+    raw = read_dataset(path)
+    assert derived_names(raw) == [] and len(derived_names(s)) == 8
+    back = with_derived(raw)
+    for name in derived_names(s):
+        assert np.array_equal(back[name].values, s[name].values, equal_nan=True), name
+
+
+def test_speed_selection():
+    """Closed form: 'all', a list within 0.005 rpm (a 0.01 rpm label selects its speed),
+    speeds of other blocks select nothing, any other string is refused."""
+    from pipeline.signal.line_spectra import select_speeds
+
+    sp = [5700.0, 2081.6326530612246, 6300.0]
+    assert select_speeds(sp, "all").tolist() == [0, 1, 2]
+    assert select_speeds(sp, [2081.63, 6300.0, 9000.0]).tolist() == [1, 2]
+    assert select_speeds(sp, [2081.62]).tolist() == []
+    assert select_speeds(sp, []).tolist() == []
+    with pytest.raises(ValueError):
+        select_speeds(sp, "some")
