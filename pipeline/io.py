@@ -119,6 +119,8 @@ def write_dataset(
     for name, var in out.variables.items():
         if np.issubdtype(var.dtype, np.number) and var.ndim > 0:
             encoding[name] = {"zlib": True, "complevel": 4, "shuffle": True}
+        if name in out.dims and np.issubdtype(var.dtype, np.floating):
+            encoding.setdefault(name, {})["_FillValue"] = None  # CF: no fill in coordinates
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     handle, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)

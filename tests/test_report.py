@@ -64,3 +64,19 @@ def test_report_opens_in_headless_chromium(small_run, tmp_path):
                or "Failed to load resource" in line or "net::ERR" in line]
     assert console == []
     assert shot.is_file() and shot.stat().st_size > 50_000
+
+
+def test_histories_drawn_from_the_lines_when_none_is_stored(small_run, page):
+    """End to end: by default (spectra.time_histories_rpm = []) no spectra file stores a
+    time history, and the report still draws the histories at its reference speed (rebuilt
+    from the lines, pipeline.signal.line_spectra.time_history) and the case comparison."""
+    from pipeline.io import read_dataset
+
+    files = sorted((small_run / "results").glob("*/spectra/T*/*.nc"))
+    assert files
+    for path in files:
+        ds = read_dataset(path)
+        assert "bearing_load_time" not in ds and "cycle_fraction" not in ds.dims
+        assert "bearing_load_magnitude" not in ds
+    assert 'alt="Reconstructed load histories over one common period at 6000 rpm"' in page
+    assert page.count("load histories of the cases over one common period") == 3
