@@ -79,4 +79,4 @@ def test_histories_drawn_from_the_lines_when_none_is_stored(small_run, page):
         assert "bearing_load_time" not in ds and "cycle_fraction" not in ds.dims
         assert "bearing_load_magnitude" not in ds
     assert 'alt="Reconstructed load histories over one common period at 6000 rpm"' in page
-    assert page.count("load histories of the cases over one common period") == 3
+    assert len(re.findall(r'alt="Bearing \w+ F\w: load histories of the cases', page)) == 3
