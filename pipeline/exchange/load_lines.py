@@ -7,10 +7,13 @@ writes the same :class:`LoadLines`:
 
 - **Order labels** in ASCII (:func:`pipeline.signal.lines.ascii_label`: ``2*fe1``,
   ``fe2-fe1``, ``fe1-2*f_input``), the same text in every file.
-- **Round-off lines left out.** A line of one signal (speed, bearing, component) is exported
-  only when |X| > :data:`ROUNDOFF_RTOL` · max_l |X_l| of the same signal (mean line included
-  in the maximum) and |X| > 0: exact zeros (a component a bearing does not carry) and
-  round-off (1e-11 N beside kN lines) are not rows. The NetCDF, a dense array, writes such
+- **Round-off lines left out.** An entry (speed, bearing, component, line) is exported only
+  when |X| > :data:`ROUNDOFF_RTOL` · the largest line of the same signal, the bearing's force
+  (Fx Fy Fz) or moment (Mx My Mz) at that speed (every line, the mean included, and the
+  three components: round-off scales with the vector, so an axial force of 1e-13 N on a
+  bearing carrying kN radially is round-off even where it is the component's only line),
+  and |X| > 0: exact zeros (a component a bearing does not carry) and round-off
+  (1e-11 N beside kN lines) are not rows. The NetCDF, a dense array, writes such
   entries as 0.0 and leaves out the lines that no signal exports at any stable speed.
 - **Unstable speeds** (``stable`` = 0, parametric instability) have no line at all.
 """
@@ -27,8 +30,8 @@ from pipeline.signal.lines import ascii_label
 
 __all__ = ["ROUNDOFF_RTOL", "LoadLines", "load_lines"]
 
-#: a line below this fraction of the largest line of the same signal (speed, bearing,
-#: component) is round-off and is not exported (relative, 1)
+#: an entry at or below this fraction of the largest line of the same signal (the bearing's
+#: force or moment at that speed) is round-off and is not exported (relative, 1)
 ROUNDOFF_RTOL = 1e-9
 
 
@@ -87,7 +90,12 @@ def load_lines(spectra: xr.Dataset, speeds="all", *, rtol: float = ROUNDOFF_RTOL
     X = X[picked][..., order]
     stable = np.asarray(spectra["stable"].values).astype(bool)[picked]
     mag = np.abs(np.nan_to_num(X))
-    largest = mag.max(axis=-1, keepdims=True)
+    comps = [str(v) for v in spectra["component"].values]
+    largest = np.zeros(mag.shape[:-1] + (1,))
+    for kind in ("F", "M"):            # forces and moments: one signal each per bearing
+        of = [i for i, c in enumerate(comps) if c.startswith(kind)]
+        if of:
+            largest[:, :, of] = mag[:, :, of].max(axis=(2, 3), keepdims=True)
     exported = (mag > rtol * largest) & (mag > 0) & stable[:, None, None, None]
     return LoadLines(
         speeds=np.asarray(spectra["speed"].values, float)[picked],

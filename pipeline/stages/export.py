@@ -4,7 +4,7 @@ One file per format holds every exported speed of the block (``export.speeds_rpm
 of rpm or ``all``; :func:`pipeline.signal.line_spectra.select_speeds`), all written from
 :class:`pipeline.exchange.load_lines.LoadLines` (merged spectra, coincident lattice lines
 summed once; ASCII order labels such as ``2*fe1``, ``fe2-fe1``; exact zeros and round-off
-lines, |X| ≤ 1e-9 of the largest line of the same signal, left out). Files
+lines, |X| ≤ 1e-9 of the largest line of the bearing's force or moment, left out). Files
 ``{case}_T{torque}_{block}.{csv,nc,bdf}`` (torque label
 :func:`pipeline.canonical.number_label`); none when the block has no exported speed.
 
@@ -92,8 +92,9 @@ def _meta(lines: LoadLines, case: str, torque: float | None) -> dict[str, str]:
         "source_config_hash": lines.source_config_hash,
         "source_pipeline_version": lines.source_pipeline_version,
         "order_label_meshes": lines.label_meshes,
-        "roundoff_rtol": f"{ROUNDOFF_RTOL:g} (lines at or below this fraction of the largest "
-                         "line of the same speed, bearing and component are not rows)",
+        "roundoff_rtol": f"{ROUNDOFF_RTOL:g} (entries at or below this fraction of the "
+                         "largest line of the bearing's force, or moment, at that speed are "
+                         "not rows)",
         "load_kind": registry.BLOCKED_FORCES,
     }
 

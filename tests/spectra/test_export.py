@@ -156,25 +156,28 @@ def test_nastran_cards_read_back_give_the_complex_loads():
 
 
 def test_roundoff_lines_are_not_exported(tmp_path):
-    """Closed form: a line set to 1e-12 × the largest line of its signal, and a component
-    set to exact zeros, are not rows of the CSV nor entries of any Nastran load set
+    """Closed form: a line set to 1e-12 × the largest force line of its bearing, a force
+    component that is round-off on every line (1e-13 × the bearing's force) and a component
+    of exact zeros are not rows of the CSV nor entries of any Nastran load set
     (ROUNDOFF_RTOL = 1e-9); a line at 1e-6 × the largest stays."""
     r = make_response()
     s = compute_spectra(r)
     X = s["bearing_load"].values
     X[:, 0, 2, :] = 0.0                                   # B1 Fz: exact zeros
-    big = np.abs(X[:, 1, 0, :]).max(axis=-1)
+    big = np.abs(X[:, 1, :3, :]).max(axis=(-2, -1))
     X[:, 1, 0, 3] = 1e-12 * big                           # B2 Fx line 3: round-off
     X[:, 1, 0, 4] = 1e-6 * big                            # B2 Fx line 4: small, real
+    X[:, 2, 1, :] *= 1e-13 * np.abs(X[:, 2, :3]).max() / np.abs(X[:, 2, 1]).max()  # B3 Fy
     s["bearing_load"] = (s["bearing_load"].dims, X, s["bearing_load"].attrs)
     meta, cols = read_csv(write_csv(s, tmp_path / "a.csv", "all"))
     label = lambda li: ascii_label(str(s["order_label"].values[li]))  # noqa: E731
     rows = set(zip(cols["bearing"], cols["component"], cols["order_label"], strict=True))
     assert not any(b == "B1" and c == "Fz" for b, c, _ in rows)
     assert ("B2", "Fx", label(3)) not in rows and ("B2", "Fx", label(4)) in rows
-    assert cols["real"].size == 3 * (3 * 6 * s.sizes["line"] - s.sizes["line"] - 1)
+    assert not any(b == "B3" and c == "Fy" for b, c, _ in rows)
+    assert cols["real"].size == 3 * (3 * 6 * s.sizes["line"] - 2 * s.sizes["line"] - 1)
     sets, _ = loads_from_bulk(nastran_bulk(s, "all"))
-    assert not any((900001, 3) in vals for _, vals in sets.values())
+    assert not any((900001, 3) in vals or (900003, 2) in vals for _, vals in sets.values())
 
 
 def test_strict_reader_rejects_malformed_bulk():
