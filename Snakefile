@@ -7,6 +7,7 @@
 # The rules hold no logic: every value comes from one function of pipeline.workflow.
 import os
 
+from snakemake_interface_executor_plugins.settings import DeploymentMethod
 from snakemake.utils import min_version
 
 from pipeline import workflow as wf
@@ -15,11 +16,21 @@ from pipeline import workflow as wf
 # dense problems then oversubscribes the cores (10-25x slower Campbell loops under load).
 for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_name, "1")
+# No HDF5 file locks: every result file has one writer (its job) and is read only once
+# complete, and on shared file systems (NFS, Lustre: cluster runs) HDF5's locks fail
+# ("unable to lock file"). The jobs inherit the variable, on a cluster node as well (each job
+# runs this Snakefile again).
+os.environ.setdefault("HDF5_USE_FILE_LOCKING", "FALSE")
 
 min_version("8.0")
 
 wf.use_default_study(config, workflow.overwrite_configfiles)
 STUDY = wf.load_study(config, wf.study_dir(workflow.overwrite_configfiles, workflow.basedir))
+
+# Start of every rule's command: the conda environment's `python` under
+# --software-deployment-method conda, else the interpreter running Snakemake.
+PYTHON = wf.interpreter(DeploymentMethod.CONDA in workflow.deployment_settings.deployment_method,
+                        workflow.basedir)
 
 wildcard_constraints:
     **wf.WILDCARDS

@@ -1,4 +1,7 @@
 # Conda environment of the pipeline; mirrors pyproject.toml (tests/test_packaging.py checks it).
+# Every rule names it (`conda:`): `snakemake --software-deployment-method conda` builds it once
+# and runs each job's bare `python` in it, with the workflow folder on PYTHONPATH for the
+# pipeline's own code (pipeline/workflow.py: interpreter). By hand, as a development setup:
 #   conda env create -f envs/pipeline.yaml && conda activate gearbox-noise && pip install -e .
 name: gearbox-noise
 channels:

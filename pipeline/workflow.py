@@ -31,8 +31,29 @@ from pipeline.study.slices import (
     table_file,
 )
 
-#: Interpreter that runs the stages: the one running Snakemake (same environment).
-PYTHON = shlex.quote(sys.executable)
+
+def interpreter(conda: bool, workflow_dir: str | Path) -> str:
+    """Start of every rule's shell command: the Python that runs ``python -m pipeline.stages.*``.
+
+    * Installed environment (no ``--software-deployment-method conda``): the interpreter that
+      runs Snakemake, by its full path, so that ``/path/to/venv/bin/python -m snakemake`` from a
+      venv that is not activated still runs the jobs in that venv (a bare ``python`` would be
+      whatever comes first on ``PATH``).
+    * Under ``--software-deployment-method conda``: a bare ``python``, the one of the rule's
+      activated environment (``envs/pipeline.yaml``). That environment holds the dependencies,
+      not the pipeline package, so ``PYTHONPATH`` is set to the workflow's folder (the folder of
+      the Snakefile, which holds ``pipeline/``): the jobs import the same ``pipeline`` code that
+      the Snakefile imported and fingerprinted (Snakemake puts that folder first on
+      ``sys.path``), and nothing of the calling environment's ``PYTHONPATH``.
+
+    The text is a Snakemake shell template: braces in the paths are doubled.
+    """
+    if conda:
+        command = f"PYTHONPATH={shlex.quote(str(workflow_dir))} python"
+    else:
+        command = shlex.quote(sys.executable)
+    return command.replace("{", "{{").replace("}", "}}")
+
 
 #: Wildcard constraints shared by every rule.
 WILDCARDS = {

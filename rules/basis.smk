@@ -8,9 +8,12 @@ rule basis:
         wf.PATTERNS["basis"],
     log:
         wf.log_pattern("basis"),
+    conda:
+        "../envs/pipeline.yaml"
     params:
         slice=lambda w: wf.slice_json("basis", STUDY, w),
         code=wf.code("basis"),
     shell:
-        wf.PYTHON + " -m pipeline.stages.basis --slice {params.slice:q} --code {params.code}"
+        f"{PYTHON} -m pipeline.stages.basis"
+        " --slice {params.slice:q} --code {params.code}"
         " --model {input.model:q} --output {output:q} 2> {log:q}"

@@ -7,12 +7,15 @@ rule model:
         wf.PATTERNS["model"],
     log:
         wf.log_pattern("model"),
+    conda:
+        "../envs/pipeline.yaml"
     params:
         slice=lambda w: wf.slice_json("model", STUDY, w),
         code=wf.code("model"),
         stiffness=lambda w, input: wf.stiffness_arguments(input),
     shell:
-        wf.PYTHON + " -m pipeline.stages.model --slice {params.slice:q} --code {params.code}"
+        f"{PYTHON} -m pipeline.stages.model"
+        " --slice {params.slice:q} --code {params.code}"
         " --stiffness {params.stiffness} --output {output:q} 2> {log:q}"
 
 
@@ -23,8 +26,11 @@ rule model_figure:
         report(wf.PATTERNS["model_figure"], caption="captions/drivetrain.rst", category="Model"),
     log:
         wf.log_pattern("model_figure"),
+    conda:
+        "../envs/pipeline.yaml"
     params:
         code=wf.code("model_figure"),
     shell:
-        wf.PYTHON + " -m pipeline.stages.model_figure --model {input:q} --output {output:q}"
+        f"{PYTHON} -m pipeline.stages.model_figure"
+        " --model {input:q} --output {output:q}"
         " 2> {log:q}"

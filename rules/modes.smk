@@ -10,11 +10,14 @@ rule modes:
                       category="Modes", subcategory="{case}"),
     log:
         wf.log_pattern("modes"),
+    conda:
+        "../envs/pipeline.yaml"
     params:
         slice=lambda w: wf.slice_json("modes", STUDY, w),
         code=wf.code("modes"),
     shell:
-        wf.PYTHON + " -m pipeline.stages.modes --slice {params.slice:q} --code {params.code}"
+        f"{PYTHON} -m pipeline.stages.modes"
+        " --slice {params.slice:q} --code {params.code}"
         " --model {input.model:q} --basis {input.basis:q} --output {output.modes:q}"
         " --figure {output.figure:q}"
         " 2> {log:q}"

@@ -6,9 +6,12 @@ rule report:
         report(wf.PATTERNS["report"], caption="captions/report.rst", category="Report"),
     log:
         "results/logs/report.log",
+    conda:
+        "../envs/pipeline.yaml"
     params:
         study=wf.report_study(STUDY),
         code=wf.code("report"),
     shell:
-        wf.PYTHON + " -m pipeline.stages.report --study {params.study:q} --results ."
+        f"{PYTHON} -m pipeline.stages.report"
+        " --study {params.study:q} --results ."
         " --code {params.code} --output {output:q} 2> {log:q}"

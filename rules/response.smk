@@ -8,9 +8,12 @@ rule response:
         wf.PATTERNS["response"],
     log:
         wf.log_pattern("response"),
+    conda:
+        "../envs/pipeline.yaml"
     params:
         slice=lambda w: wf.slice_json("response", STUDY, w),
         code=wf.code("response"),
     shell:
-        wf.PYTHON + " -m pipeline.stages.response --slice {params.slice:q} --code {params.code}"
+        f"{PYTHON} -m pipeline.stages.response"
+        " --slice {params.slice:q} --code {params.code}"
         " --model {input.model:q} --basis {input.basis:q} --output {output:q} 2> {log:q}"

@@ -10,11 +10,14 @@ rule spectra:
         export=directory(wf.PATTERNS["export"]),
     log:
         wf.log_pattern("spectra"),
+    conda:
+        "../envs/pipeline.yaml"
     params:
         slice=lambda w: wf.slice_json("spectra", STUDY, w),
         code=wf.code("spectra"),
         torque=lambda w: wf.torque_value(STUDY, w),
     shell:
-        wf.PYTHON + " -m pipeline.stages.spectra --input {input.response:q} --slice {params.slice:q}"
+        f"{PYTHON} -m pipeline.stages.spectra"
+        " --input {input.response:q} --slice {params.slice:q}"
         " --code {params.code} --output {output.spectra:q} --export {output.export:q}"
         " --case {wildcards.case} --torque {params.torque} 2> {log:q}"

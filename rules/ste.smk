@@ -6,10 +6,13 @@ rule ste:
         wf.PATTERNS["ste"],
     log:
         wf.log_pattern("ste"),
+    conda:
+        "../envs/pipeline.yaml"
     params:
         slice=lambda w: wf.slice_json("ste", STUDY, w),
         code=lambda w: wf.code("ste", STUDY, w),
         table=lambda w, input: wf.table_argument(input.table),
     shell:
-        wf.PYTHON + " -m pipeline.stages.ste --slice {params.slice:q} --code {params.code}"
+        f"{PYTHON} -m pipeline.stages.ste"
+        " --slice {params.slice:q} --code {params.code}"
         " --output {output:q} {params.table} 2> {log:q}"

@@ -7,11 +7,14 @@ rule stiffness:
         wf.PATTERNS["stiffness"],
     log:
         wf.log_pattern("stiffness"),
+    conda:
+        "../envs/pipeline.yaml"
     params:
         slice=lambda w: wf.slice_json("stiffness", STUDY, w),
         code=wf.code("stiffness"),
     shell:
-        wf.PYTHON + " -m pipeline.stages.stiffness --ste {input.ste:q} --slice {params.slice:q}"
+        f"{PYTHON} -m pipeline.stages.stiffness"
+        " --ste {input.ste:q} --slice {params.slice:q}"
         " --code {params.code} --output {output:q} 2> {log:q}"
 
 
@@ -23,8 +26,11 @@ rule ste_figure:
                category="STE and mesh stiffness", subcategory="{case}"),
     log:
         wf.log_pattern("ste_figure"),
+    conda:
+        "../envs/pipeline.yaml"
     params:
         code=wf.code("ste_figure"),
     shell:
-        wf.PYTHON + " -m pipeline.stages.ste_figure --stiffness {input.stiffness:q} --ste {input.ste:q}"
+        f"{PYTHON} -m pipeline.stages.ste_figure"
+        " --stiffness {input.stiffness:q} --ste {input.ste:q}"
         " --title 'Mesh {wildcards.mesh}, case {wildcards.case}' --output {output:q} 2> {log:q}"

@@ -32,10 +32,12 @@ def write_yaml(data: dict, path: Path) -> Path:
     return path
 
 
-def run_snakemake(args: list[str], cwd: Path, check: bool = True) -> subprocess.CompletedProcess:
-    """Run the workflow's Snakemake from ``cwd`` with ``-s`` pointing into the repository."""
+def run_snakemake(args: list[str], cwd: Path, check: bool = True,
+                  env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
+    """Run the workflow's Snakemake from ``cwd`` with ``-s`` pointing into the repository
+    (``env``: variables set on top of this process's environment)."""
     command = [sys.executable, "-m", "snakemake", "-s", str(SNAKEFILE), "--cores", "2", *args]
-    env = dict(os.environ)
+    env = {**os.environ, **(env or {})}
     result = subprocess.run(command, cwd=cwd, capture_output=True, text=True, env=env)
     if check and result.returncode != 0:
         raise AssertionError(f"snakemake failed ({result.returncode}):\n{result.stdout}\n"

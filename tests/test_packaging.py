@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 import tomllib
 
+import pytest
 import yaml
 
 from support import REPO
@@ -14,14 +15,32 @@ def _name(requirement: str) -> str:
     return re.split(r"[<>=!~ \[]", requirement.strip(), maxsplit=1)[0].lower()
 
 
-def test_conda_environment_lists_the_runtime_dependencies():
+def _specifier(requirement: str) -> str:
+    """The version bounds of a requirement, without spaces (``numpy >= 1.26`` -> ``>=1.26``)."""
+    return requirement.strip()[len(_name(requirement)):].replace(" ", "")
+
+
+ENV_FILES = sorted((REPO / "envs").glob("*.y*ml"))
+
+
+def test_there_is_an_environment_file():
+    assert REPO / "envs" / "pipeline.yaml" in ENV_FILES
+
+
+@pytest.mark.parametrize("path", ENV_FILES, ids=lambda p: p.name)
+def test_conda_environment_lists_the_runtime_dependencies(path):
+    """Every env file under envs/ (the rules' ``conda:`` environments): the runtime
+    dependencies of pyproject.toml, each with the same version bounds, the same Python, and
+    nothing else but pip."""
     project = tomllib.loads((REPO / "pyproject.toml").read_text())["project"]
-    runtime = {_name(r) for r in project["dependencies"]}
-    env = yaml.safe_load((REPO / "envs" / "pipeline.yaml").read_text())
-    conda = {_name(d) for d in env["dependencies"] if isinstance(d, str)} - {"python", "pip"}
+    runtime = {_name(r): _specifier(r) for r in project["dependencies"]}
+    env = yaml.safe_load(path.read_text())
+    specs = [d for d in env["dependencies"] if isinstance(d, str)]
+    conda = {_name(d): _specifier(d) for d in specs}
+    assert conda.pop("python") == project["requires-python"]
+    assert conda.pop("pip", "") == ""
     assert conda == runtime
-    python = [d for d in env["dependencies"] if isinstance(d, str) and d.startswith("python")]
-    assert python == [f"python{project['requires-python']}"]
+    assert [d for d in env["dependencies"] if not isinstance(d, str)] == []
 
 
 def test_quick_start_has_two_commands_and_ci_runs_the_second():
