@@ -22,6 +22,7 @@ violation, and also when a listed one is gone.
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 from pipeline.provenance import PACKAGE_DIR
@@ -167,8 +168,8 @@ def test_command_lines_only_in_stages():
                      and _rel(f) not in TOOLS)
     assert not outside, f"command lines outside pipeline/stages/: {outside}"
     rules = Path(PACKAGE_DIR.parent, "rules")
-    commands = {part.split()[0] for smk in rules.glob("*.smk")
-                for part in smk.read_text().split(" -m ")[1:]}
+    commands = {m for smk in rules.glob("*.smk")
+                for m in re.findall(r" -m ([A-Za-z_][\w.]*)", smk.read_text())}
     assert commands, "no stage command found in rules/"
     for command in commands:
         assert command.startswith("pipeline.stages."), command
