@@ -17,8 +17,20 @@ import numpy as np
 
 from pipeline.fem.assembly import SystemMatrices
 from pipeline.fem.model import DriveTrain
+from pipeline.fem.static import mesh_frequency_per_rpm
 
-from .campbell import Campbell, CriticalSpeed, campbell, critical_speeds, speed_ratios
+from .campbell import (
+    Campbell,
+    CriticalSpeed,
+    campbell,
+    critical_speeds,
+    driver_teeth_in_order,
+    frequency_bands,
+    project,
+    shaft_speeds,
+    speed_ratios,
+    tracked_modes,
+)
 from .eigen import ModalBasis, mean_modes
 from .indicators import ModeIndicators, mesh_ratio_sum, mode_indicators
 
@@ -61,6 +73,9 @@ def modal_analysis(
     rho_min: float = 0.0,
     input_sense: int = 1,
     basis: ModalBasis | None = None,
+    track_energy_ratio: float | None = None,
+    track_modes: int | None = None,
+    sweep_rpm: tuple[float, float] | None = None,
 ) -> ModalResult:
     """Modes, indicators and (with speeds) the Campbell diagram and critical-speed table.
 
@@ -82,6 +97,14 @@ def modal_analysis(
     basis : the mean-system modes when already solved on these matrices (the basis stage's,
         :func:`pipeline.stages.basis.stored_modes`); None solves them here
         (:func:`pipeline.modal.eigen.mean_modes` with ``frequency_limit`` and ``count``)
+    track_energy_ratio : track only the modes a mesh line h·fe_m (h in ``harmonics``, input
+        speeds in ``sweep_rpm``) can cross and whose ρ_j,m in that mesh is at least this
+        [1] (:func:`pipeline.modal.campbell.tracked_modes`, on the basis modes up to
+        :data:`pipeline.modal.campbell.BASIS_FACTOR` × their highest frequency); needs
+        ``driver_teeth``. None: every mode up to ``campbell_limit``
+    track_modes : track the lowest this many modes instead (same basis rule)
+    sweep_rpm : (lowest, highest) input speed of the sweep [rpm] (default: the range of
+        ``speeds_rpm``)
     """
     if basis is None:
         basis = mean_modes(matrices, frequency_limit=frequency_limit, count=count, model=model)
@@ -102,10 +125,36 @@ def modal_analysis(
         limit = campbell_limit
         if limit is None:
             limit = 0.5 * float(basis.frequencies[-1])
-        diagram = campbell(matrices, model, basis, speeds_rpm, ratios, method=method,
-                           frequency_limit=limit)
+        if track_energy_ratio is None and track_modes is None:
+            diagram = campbell(matrices, model, basis, speeds_rpm, ratios, method=method,
+                               frequency_limit=limit)
+        else:
+            diagram = _tracked_campbell(matrices, model, basis, ind, speeds_rpm, ratios,
+                                        method, driver_teeth, harmonics, track_energy_ratio,
+                                        track_modes, sweep_rpm)
         if driver_teeth is not None:
             crit = critical_speeds(diagram, model, driver_teeth, harmonics, rho_min=rho_min,
                                    indicators=ind)
     return ModalResult(basis=basis, indicators=ind, ratios=ratios, mesh_ratio_total=total,
                        mesh_coverage=coverage, campbell=diagram, criticals=crit)
+
+
+def _tracked_campbell(matrices, model, basis, ind, speeds_rpm, ratios, method, driver_teeth,
+                      harmonics, threshold, count, sweep_rpm) -> Campbell:
+    """The Campbell diagram of the modes that matter (:func:`modal_analysis`'s
+    ``track_energy_ratio`` / ``track_modes``)."""
+    speeds = np.asarray(speeds_rpm, float)
+    reduced = project(basis, matrices)
+    bands = frequency_bands(basis, reduced, shaft_speeds(ratios, float(np.abs(speeds).max())))
+    if count is not None:
+        chosen = np.arange(min(int(count), basis.n_modes))
+    else:
+        if driver_teeth is None:
+            raise ValueError("track_energy_ratio needs driver_teeth (the mesh lines)")
+        per_rpm = mesh_frequency_per_rpm(model, ratios, driver_teeth_in_order(model,
+                                                                            driver_teeth))
+        sweep = (float(speeds.min()), float(speeds.max())) if sweep_rpm is None else sweep_rpm
+        chosen = tracked_modes(bands, ind.mesh_ratio, per_rpm, sweep, harmonics, threshold)
+    return campbell(matrices, model, basis, speeds, ratios, method=method, modes=chosen,
+                    tracked_top=float(bands[1][chosen].max()),
+                    reduced=reduced if method == "projected" else None)

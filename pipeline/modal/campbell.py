@@ -188,6 +188,87 @@ def project(basis: ModalBasis, matrices: SystemMatrices) -> ReducedModel:
                         mesh_stiffness=np.asarray(matrices.mesh_stiffness, float))
 
 
+def truncate(reduced: ReducedModel, count: int) -> ReducedModel:
+    """The projection on the ``count`` lowest modes of ``reduced``'s basis (its leading
+    blocks: the projection is linear, so this equals :func:`project` on the truncated basis)."""
+    k = slice(0, int(count))
+    return ReducedModel(omega2=reduced.omega2[k], stiffness=reduced.stiffness[k, k],
+                        damping=reduced.damping[k, k],
+                        gyroscopic={n: g[k, k] for n, g in reduced.gyroscopic.items()},
+                        mesh_shapes=reduced.mesh_shapes[:, k], shapes=reduced.shapes[:, k],
+                        mesh_stiffness=reduced.mesh_stiffness)
+
+
+def gyroscopic_shift(reduced: ReducedModel, omegas: Mapping[str, float]) -> np.ndarray:
+    """Estimate of how far each mean-system mode's frequency moves at shaft speeds ``omegas``
+    [rad/s]: (m,) [Hz].
+
+    For every pair (j, k) of undamped modes coupled by g = |Σ_s Ω_s (ΦᵀG_sΦ)_jk|, the 2 × 2
+    gyroscopic system λ² + ω_j² ± iλg … has ω⁴ − (ω_j² + ω_k² + g²) ω² + ω_j² ω_k² = 0 (exact
+    for an isolated pair: ω_j ± g/2 for a degenerate one, g²ω_j/(2(ω_k² − ω_j²)) far apart);
+    the estimate sums the moves of ω_j over every partner k. On the bull-gear benchmark rotor
+    (benchmarks/bench_campbell.py, pinion at 36,000 rpm) it lies within 1.0–1.3 × the shift of
+    every mode below 30 kHz solved with the complete basis.
+    """
+    w = np.sqrt(np.maximum(reduced.omega2, 0.0))
+    g = np.zeros((w.size, w.size))
+    for name, speed in omegas.items():
+        if speed:
+            g = g + speed * reduced.gyroscopic[name]
+    total = w[:, None] ** 2 + w[None, :] ** 2 + np.abs(g) ** 2
+    disc = np.sqrt(np.maximum(total**2 - 4.0 * (w[:, None] * w[None, :]) ** 2, 0.0))
+    root = np.sqrt(np.where(w[:, None] >= w[None, :], total + disc, total - disc) / 2.0)
+    move = np.abs(root - w[:, None])
+    np.fill_diagonal(move, 0.0)
+    return move.sum(axis=1) / TWO_PI
+
+
+def frequency_bands(basis: ModalBasis, reduced: ReducedModel, omegas: Mapping[str, float],
+                    safety: float = 2.0, margin: float = 0.01) -> tuple[np.ndarray, np.ndarray]:
+    """(lowest, highest) Campbell frequency [Hz] each mean-system mode can reach up to the
+    shaft speeds ``omegas`` [rad/s]: f_j √(1 − ζ_j²) − w_j and f_j + w_j, with
+    w_j = ``safety`` × :func:`gyroscopic_shift` + ``margin`` × f_j and ζ_j = (ΦᵀCΦ)_jj / 2ω_j
+    (the damped frequency of the diagonal term)."""
+    f = basis.frequencies
+    width = safety * gyroscopic_shift(reduced, omegas) + margin * f
+    zeta = np.diag(reduced.damping) / np.maximum(2.0 * basis.angular, 1e-300)
+    return f * np.sqrt(np.clip(1.0 - zeta**2, 0.0, 1.0)) - width, f + width
+
+
+def tracked_modes(bands: tuple[np.ndarray, np.ndarray], mesh_ratio: np.ndarray,
+                  mesh_frequency_per_rpm: np.ndarray, sweep_rpm: tuple[float, float],
+                  harmonics: Sequence[int], threshold: float) -> np.ndarray:
+    """Mean-system modes worth tracking: those whose frequency band (:func:`frequency_bands`)
+    meets a mesh line h fe_m(N), N in ``sweep_rpm`` [rpm], h in ``harmonics``, of a mesh m in
+    which they store a strain-energy ratio ρ_j,m ≥ ``threshold`` (docs/modes.md §2: below it a
+    crossing hardly responds). Indices, increasing; when no mode qualifies, the crossable mode
+    with the largest ρ (or, without any, the mode with the largest ρ), so that the diagram
+    keeps one track.
+
+    Parameters
+    ----------
+    bands : (lowest, highest) Campbell frequency of each mode [Hz]
+    mesh_ratio : (n_modes, n_mesh) ρ_j,m [1]
+    mesh_frequency_per_rpm : (n_mesh,) fe_m / |N| [Hz/rpm]
+    sweep_rpm : lowest and highest input speed of the sweep [rpm]
+    harmonics : mesh harmonics h of the critical-speed table
+    threshold : ρ threshold [1]
+    """
+    low, high = bands
+    n_lo, n_hi = sorted(abs(float(v)) for v in sweep_rpm)
+    per_rpm = np.asarray(mesh_frequency_per_rpm, float)
+    crossable = np.zeros(mesh_ratio.shape, bool)
+    for h in harmonics:
+        crossable |= ((high[:, None] >= h * per_rpm[None, :] * n_lo)
+                      & (low[:, None] <= h * per_rpm[None, :] * n_hi))
+    chosen = np.flatnonzero(np.any(crossable & (mesh_ratio >= threshold), axis=1))
+    if chosen.size == 0:
+        score = np.where(crossable, mesh_ratio, -1.0).max(axis=1)
+        chosen = np.array([int(np.argmax(score if score.max() >= 0 else
+                                         mesh_ratio.max(axis=1)))])
+    return chosen
+
+
 def _oscillatory(lam: np.ndarray) -> np.ndarray:
     """Mask of eigenvalues with Im λ > 0 that are neither zero nor overdamped."""
     scale = max(np.abs(lam).max(), 1e-300) if lam.size else 1.0
@@ -292,6 +373,12 @@ def _complex_rho(dpsi: np.ndarray, strain: np.ndarray, kbar: np.ndarray) -> np.n
     return (kbar[:, None] * np.abs(dpsi) ** 2 / np.maximum(strain, 1e-300)).T
 
 
+#: the projected Campbell basis reaches this multiple of the highest tracked frequency (the
+#: truncation error of the tracks, measured in benchmarks/bench_campbell.py against the
+#: complete basis: 2× ≈ 1e-4, 3× ≈ 3e-5, 4× ≈ 1e-5 relative in frequency)
+BASIS_FACTOR = 3.0
+
+
 def campbell(
     matrices: SystemMatrices,
     model: DriveTrain,
@@ -301,6 +388,9 @@ def campbell(
     method: str = "projected",
     n_tracks: int | None = None,
     frequency_limit: float | None = None,
+    modes: Sequence[int] | None = None,
+    tracked_top: float | None = None,
+    reduced: ReducedModel | None = None,
 ) -> Campbell:
     """Campbell diagram over input speeds (see the module docstring).
 
@@ -313,34 +403,62 @@ def campbell(
     ratios : shaft speed per unit input speed [1] (:func:`speed_ratios`)
     method : "projected" or "full"
     n_tracks : number of tracked modes (default: the modes at the first speed with
-        f ≤ ``frequency_limit``, or all of them)
+        f ≤ ``frequency_limit``, or all of them); ignored with ``modes``
     frequency_limit : [Hz] limit for the default ``n_tracks`` (None: the basis limit)
+    modes : indices of the mean-system modes to track (:func:`tracked_modes`), each followed
+        from the complex mode it dominates at the first speed; the projected solver then
+        uses only the basis modes up to :data:`BASIS_FACTOR` × ``tracked_top``
+    tracked_top : highest frequency the tracked modes reach [Hz] (default: the highest of
+        their mean-system frequencies)
+    reduced : :func:`project` of ``basis`` when already computed
     """
     speeds = np.asarray(speeds_rpm, dtype=float)
     if speeds.ndim != 1 or speeds.size == 0 or np.any(np.diff(speeds) <= 0):
         raise ValueError("speeds_rpm must be a non-empty increasing 1-D sequence")
     if method not in ("projected", "full"):
         raise ValueError(f"unknown method {method!r}")
+    chosen = None if modes is None else np.asarray(modes, dtype=int)
+    if chosen is not None and (chosen.size == 0 or chosen.min() < 0
+                               or chosen.max() >= basis.n_modes):
+        raise ValueError("modes must be non-empty indices of the basis modes")
     kbar = np.asarray(matrices.mesh_stiffness, float)
     d = sp.csr_matrix(matrices.mesh_vectors)
-    reduced = project(basis, matrices) if method == "projected" else None
+    if method == "projected":
+        reduced = project(basis, matrices) if reduced is None else reduced
+        if chosen is not None:
+            top = (float(basis.frequencies[chosen].max()) if tracked_top is None
+                   else float(tracked_top))
+            kept = max(int(np.sum(basis.frequencies <= BASIS_FACTOR * top)),
+                       int(chosen.max()) + 1)
+            reduced = truncate(reduced, kept)
+    else:
+        reduced = None
     sense = 1.0 if speeds[np.argmax(np.abs(speeds))] >= 0 else -1.0
     limit = frequency_limit if frequency_limit is not None else basis.frequency_limit
     # below 1e-3 × the lowest elastic mode: the kinematic mode (full state space only)
     floor = 1e-3 * float(basis.frequencies[0]) if basis.n_modes else 0.0
+    basis_top = (float(reduced.omega2[-1] ** 0.5 / TWO_PI) if reduced is not None
+                 else float(basis.frequencies[-1]))
+    complete = basis.complete and (reduced is None or reduced.omega2.size == basis.n_modes)
 
-    def solve(rpm):
+    def eigen(rpm):
+        """(λ, tracking coordinates, M-weight of the MAC, n_dropped) at one speed."""
         omegas = shaft_speeds(ratios, rpm)
         if reduced is not None:
             lam, eta, dropped = projected_modes(reduced, omegas)
-            psi = reduced.shapes @ eta
-            weight_coords = eta
-            strain = np.real(np.einsum("jk,j,jk->k", eta.conj(), reduced.omega2, eta))
-            dpsi = reduced.mesh_shapes @ eta
-            share = np.abs(eta) ** 2
+            return lam, eta, None, dropped
+        lam, psi, dropped = full_modes(matrices, omegas, min_frequency=floor)
+        return lam, psi, matrices.mass, dropped
+
+    def details(vec):
+        """Shapes ψ and per-mode quantities of the chosen eigenvectors ``vec``."""
+        if reduced is not None:
+            psi = reduced.shapes @ vec
+            strain = np.real(np.einsum("jk,j,jk->k", vec.conj(), reduced.omega2, vec))
+            dpsi = reduced.mesh_shapes @ vec
+            share = np.abs(vec) ** 2
         else:
-            lam, psi, dropped = full_modes(matrices, omegas, min_frequency=floor)
-            weight_coords = None
+            psi = vec
             strain = np.real(np.einsum("ik,ik->k", psi.conj(), matrices.stiffness @ psi))
             dpsi = d @ psi
             share = np.abs(basis.shapes.T @ (matrices.mass @ psi)) ** 2
@@ -348,21 +466,36 @@ def campbell(
         # the slices of a distributed mesh add up their strain energies
         rho = sum_rows_by_mesh(_complex_rho(dpsi, strain, kbar),
                                getattr(matrices, "row_mesh", None), axis=1)
-        return dict(lam=lam, psi=psi, coords=weight_coords, rho=rho,
-                    whirl=idx, lateral=lat, forward=fw, backward=bw,
-                    mean=np.argmax(share, axis=0), dropped=dropped)
+        return dict(rho=rho, whirl=idx, lateral=lat, forward=fw, backward=bw,
+                    mean=np.argmax(share, axis=0))
 
-    first = solve(speeds[0])
-    f0 = first["lam"].imag / TWO_PI
-    if n_tracks is None:
-        n_tracks = int(np.sum(f0 <= limit)) if limit is not None else f0.size
-    n_tracks = int(min(n_tracks, f0.size))
+    lam0, vec0, weight, dropped0 = eigen(speeds[0])
+    f0 = lam0.imag / TWO_PI
+    if chosen is not None:
+        # the complex mode each chosen mean mode dominates at the first speed (largest share
+        # of the mass-normalised modal coordinates, one complex mode per mean mode)
+        if reduced is not None:
+            share = np.abs(vec0[chosen]) ** 2 / np.sum(np.abs(vec0) ** 2, axis=0)
+        else:
+            mpsi = matrices.mass @ vec0
+            share = (np.abs(basis.shapes[:, chosen].T @ mpsi) ** 2
+                     / np.real(np.einsum("ik,ik->k", vec0.conj(), mpsi)))
+        rows, first_cols = linear_sum_assignment(-share)
+        n_tracks = int(chosen.size)
+        first = np.full(n_tracks, -1)
+        first[rows] = first_cols
+        top = float(np.nanmax(f0[first[first >= 0]])) if np.any(first >= 0) else 0.0
+    else:
+        if n_tracks is None:
+            n_tracks = int(np.sum(f0 <= limit)) if limit is not None else f0.size
+        n_tracks = int(min(n_tracks, f0.size))
+        first = np.arange(n_tracks)
+        top = f0[n_tracks - 1] if n_tracks else 0.0
     if n_tracks == 0:
         raise ModalError("no oscillatory mode at the first speed")
-    top = f0[n_tracks - 1]
-    if method == "projected" and not basis.complete and top > 0.5 * basis.frequencies[-1]:
+    if method == "projected" and not complete and top > 0.5 * basis_top:
         warnings.warn(f"projected Campbell: tracked modes reach {top:.0f} Hz but the basis "
-                      f"stops at {basis.frequencies[-1]:.0f} Hz; keep basis modes up to ≥ 2× "
+                      f"stops at {basis_top:.0f} Hz; keep basis modes up to ≥ 2× "
                       "the tracked range (truncation error)", RuntimeWarning, stacklevel=2)
     shape = (speeds.size, n_tracks)
     freq, zeta, widx, lat, fwd, bwd, mac = (np.full(shape, np.nan) for _ in range(7))
@@ -371,33 +504,30 @@ def campbell(
     dropped = np.zeros(speeds.size, dtype=int)
     prev = None
     for i, rpm in enumerate(speeds):
-        sol = first if i == 0 else solve(rpm)
-        lam = sol["lam"]
+        lam, cur, weight, dropped[i] = (lam0, vec0, weight, dropped0) if i == 0 else eigen(rpm)
         if i == 0:
-            cols = np.arange(n_tracks)
-            mac[0] = 1.0
+            cols = first
+            mac[0, cols >= 0] = 1.0
         else:
-            cur = sol["coords"] if sol["coords"] is not None else sol["psi"]
-            w = None if sol["coords"] is not None else matrices.mass
-            cand = np.arange(min(lam.size, 2 * n_tracks + 4))
-            mm = mac_matrix(prev, cur[:, cand], w)
+            width = lam.size if chosen is not None else min(lam.size, 2 * n_tracks + 4)
+            cand = np.arange(width)
+            mm = mac_matrix(prev, cur[:, cand], weight)
             rows, c = linear_sum_assignment(-mm)
             cols = np.full(n_tracks, -1)
             cols[rows] = cand[c]
             mac[i, rows] = mm[rows, c]
         ok = cols >= 0
         sel = cols[ok]
+        sol = details(cur[:, sel])
         freq[i, ok] = lam[sel].imag / TWO_PI
         zeta[i, ok] = -lam[sel].real / np.abs(lam[sel])
-        widx[i, ok] = sol["whirl"][sel]
-        lat[i, ok] = sol["lateral"][sel]
-        fwd[i, ok] = sol["forward"][sel]
-        bwd[i, ok] = sol["backward"][sel]
-        mean[i, ok] = sol["mean"][sel]
-        rho[i, ok] = sol["rho"][sel]
-        dropped[i] = sol["dropped"]
-        src = sol["coords"] if sol["coords"] is not None else sol["psi"]
-        new_prev = src[:, np.where(ok, cols, 0)]
+        widx[i, ok] = sol["whirl"]
+        lat[i, ok] = sol["lateral"]
+        fwd[i, ok] = sol["forward"]
+        bwd[i, ok] = sol["backward"]
+        mean[i, ok] = sol["mean"]
+        rho[i, ok] = sol["rho"]
+        new_prev = cur[:, np.where(ok, cols, 0)]
         if prev is not None:
             new_prev[:, ~ok] = prev[:, ~ok]
         prev = new_prev

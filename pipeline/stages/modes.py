@@ -13,7 +13,11 @@ the modal core (:mod:`pipeline.modal`) gives
 - per mode: the mesh strain-energy ratio ρ_j,m (docs/modes.md §2), strain-energy fractions of
   each shaft, bearing and mesh, kinetic-energy fractions, a label and the modal bearing loads;
 - the Campbell diagram over ``modal.campbell_speeds_rpm`` (complex modes with gyroscopic
-  terms at each shaft's own speed and the damping of the model), tracked by MAC, with whirl;
+  terms at each shaft's own speed and the damping of the model), tracked by MAC, with whirl,
+  of the modes that matter: those a mesh line h·fe_m of the table can cross within the sweep
+  and whose ρ_j,m reaches ``modal.track_energy_ratio`` (or the lowest ``modal.track_modes``),
+  projected on the basis modes up to :data:`pipeline.modal.campbell.BASIS_FACTOR` × their
+  highest frequency;
 - the critical-speed table: every crossing h·fe_m = f_j within the sweep's speed range for
   h = 1 … ``modal.harmonics``, ranked by ρ_j,m.
 
@@ -81,9 +85,8 @@ def compute_modes(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset,
     count = modal.get("num_modes")
     if limit is None and count is None:
         limit = band_top(piece["harmonics"], per_rpm, sweep.max())
-    # tracked modes: up to the top harmonic line of the table within the sweep (the projected
-    # Campbell diagram is accurate while the basis reaches ≥ 2× that; pipeline.modal.campbell
-    # warns in the job's log when it does not)
+    # tracked modes: those a line of the table can cross with ρ ≥ modal.track_energy_ratio
+    # (or the lowest modal.track_modes), on the basis modes up to BASIS_FACTOR × their top
     needed = 1.05 * modal["harmonics"] * float(per_rpm.max()) * float(sweep.max())
     result = modal_analysis(matrices, built.model, built.input_node, frequency_limit=limit,
                             count=count, speeds_rpm=campbell_speeds(piece), driver_teeth=teeth,
@@ -91,12 +94,18 @@ def compute_modes(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset,
                             campbell_limit=needed,
                             input_sense=built.drive_sense[
                                 built.model.nodes[built.input_node].shaft],
-                            basis=stored_modes(basis_ds, limit, count))
+                            basis=stored_modes(basis_ds, limit, count),
+                            track_energy_ratio=modal["track_energy_ratio"],
+                            track_modes=modal.get("track_modes"),
+                            sweep_rpm=(float(sweep.min()), float(sweep.max())))
     basis, indicators, diagram = result.basis, result.indicators, result.campbell
     LOG.info("%d modes up to %.6g Hz (%s), rigid: %s", basis.n_modes, basis.frequencies.max(),
              basis.method, basis.rigid_report)
-    LOG.info("Campbell: %d speeds, %d tracked modes up to %.6g Hz", diagram.speeds_rpm.size,
-             diagram.frequencies.shape[1], needed)
+    LOG.info("Campbell: %d speeds, %d tracked modes (mean modes %s; ρ ≥ %g or %s lowest) up to "
+             "%.6g Hz; lines up to %.6g Hz", diagram.speeds_rpm.size,
+             diagram.frequencies.shape[1], sorted(set(diagram.mean_mode[0].tolist())),
+             modal["track_energy_ratio"], modal.get("track_modes"),
+             float(np.nanmax(diagram.frequencies)), needed)
     criticals = [c for c in result.criticals
                  if sweep.min() <= c.input_speed_rpm <= sweep.max()]
     LOG.info("%d critical crossings within the sweep %.6g–%.6g rpm", len(criticals),
