@@ -303,6 +303,70 @@ def projected_modes(reduced: ReducedModel, omegas: Mapping[str, float]
     return _state_modes(reduced.stiffness, c)
 
 
+def near_modes(reduced: ReducedModel, omegas: Mapping[str, float], shifts: Sequence[complex],
+               starts: np.ndarray, powers: int = 3, max_powers: int = 12,
+               tol: float = 1e-10) -> tuple[np.ndarray, np.ndarray, float]:
+    """The complex modes of the projected model near each shift, without the whole spectrum:
+    (λ (k,) [1/s], η (m × k), largest relative residual of the tracked pairs [1]), Im λ > 0,
+    increasing Im λ.
+
+    In the scaled first-order form z = [Ω̃η; η̇] (Ω̃ = diag ω, nearly normal for light
+    damping), A = [[0, Ω̃], [−Ω̃, −C̃]] with C̃ = ΦᵀCΦ + Σ_s Ω_s ΦᵀG_sΦ (K̃ = Ω̃² when K̄ is
+    symmetric). For each shift σ_j and start z_j = [Ω̃η_j; σ_j η_j], the Krylov vectors
+    z_j, S_j z_j, …, S_j^p z_j of the shift-inverted S_j = (A − σ_jI)⁻¹ (inverse iteration,
+    Bathe 1996 §11.2) span, together, the subspace on which A is solved by Rayleigh–Ritz
+    (Saad 2011 §4.3); (A − σI)⁻¹ comes from one LU of the m × m matrix
+    P = Ω̃ + σ(C̃ + σI)Ω̃⁻¹: x₁ = −P⁻¹(b₂ + (C̃ + σI)Ω̃⁻¹b₁), x₂ = Ω̃⁻¹(b₁ + σx₁). The powers
+    grow (up to ``max_powers``) until the Ritz pair nearest each shift has the relative
+    residual ‖Az − λz‖ / (|λ|‖z‖) ≤ ``tol``; the residual reached is returned (the caller
+    solves the whole spectrum when it stays above ``tol``)."""
+    if not np.allclose(reduced.stiffness, np.diag(reduced.omega2), rtol=0.0,
+                       atol=1e-12 * float(reduced.omega2.max())):
+        raise ValueError("near_modes needs K̃ = diag(ω²) (a symmetric K̄)")
+    c = reduced.damping.copy()
+    for name, w in omegas.items():
+        if w:
+            c = c + w * reduced.gyroscopic[name]
+    w = np.sqrt(reduced.omega2)
+    m = w.size
+    a = np.block([[np.zeros((m, m)), np.diag(w)], [-np.diag(w), -c]])
+    factors = []
+    for sigma in shifts:
+        cs = c + sigma * np.eye(m)
+        factors.append((sigma, cs, sla.lu_factor(np.diag(w) + sigma * cs / w[None, :],
+                                                 check_finite=False)))
+
+    def apply(j, x):
+        sigma, cs, lu = factors[j]
+        x1 = -sla.lu_solve(lu, x[m:] + cs @ (x[:m] / w[:, None]), check_finite=False)
+        return np.vstack([x1, (x[:m] + sigma * x1) / w[:, None]])
+
+    blocks = []
+    for j, sigma in enumerate(shifts):
+        z = np.concatenate([w * starts[:, j], sigma * starts[:, j]]).astype(complex)[:, None]
+        blocks.append([z / np.linalg.norm(z)])
+    residual = np.inf
+    for depth in range(1, max_powers + 1):
+        for j in range(len(shifts)):
+            x = apply(j, blocks[j][-1])
+            blocks[j].append(x / np.linalg.norm(x))
+        if depth < powers:
+            continue
+        q, _ = np.linalg.qr(np.hstack([v for blk in blocks for v in blk]))
+        theta, y = sla.eig(q.conj().T @ (a @ q), check_finite=False)
+        z = q @ y
+        res = (np.linalg.norm(a @ z - z * theta, axis=0)
+               / np.maximum(np.abs(theta) * np.linalg.norm(z, axis=0), 1e-300))
+        nearest = [int(np.argmin(np.abs(theta - sigma))) for sigma in shifts]
+        residual = float(res[nearest].max())
+        if residual <= tol:
+            break
+    keep = _oscillatory(theta) & (res <= max(1e3 * tol, residual))
+    theta, z = theta[keep], z[:, keep]
+    order = np.argsort(theta.imag)
+    return theta[order], z[:m, order] / w[:, None], residual
+
+
 def full_modes(matrices: SystemMatrices, omegas: Mapping[str, float], max_dof: int = 2000,
                min_frequency: float = 0.0) -> tuple[np.ndarray, np.ndarray, int]:
     """Complex modes of the whole model (dense first-order form) at shaft speeds ``omegas``
@@ -441,9 +505,17 @@ def campbell(
                  else float(basis.frequencies[-1]))
     complete = basis.complete and (reduced is None or reduced.omega2.size == basis.n_modes)
 
-    def eigen(rpm):
-        """(λ, tracking coordinates, M-weight of the MAC, n_dropped) at one speed."""
+    partial = (chosen is not None and reduced is not None and not reduced.damping.size == 0
+               and 8 * chosen.size < reduced.omega2.size
+               and np.array_equal(reduced.stiffness, np.diag(reduced.omega2)))
+
+    def eigen(rpm, shifts=None, starts=None):
+        """(λ, tracking coordinates, M-weight of the MAC, n_dropped) at one speed; with
+        ``shifts``, only the modes near them (:func:`near_modes`, n_dropped −1)."""
         omegas = shaft_speeds(ratios, rpm)
+        if reduced is not None and shifts is not None:
+            lam, eta, residual = near_modes(reduced, omegas, shifts, starts)
+            return lam, eta, None, (-1 if residual <= 1e-10 else -2)
         if reduced is not None:
             lam, eta, dropped = projected_modes(reduced, omegas)
             return lam, eta, None, dropped
@@ -469,7 +541,11 @@ def campbell(
         return dict(rho=rho, whirl=idx, lateral=lat, forward=fw, backward=bw,
                     mean=np.argmax(share, axis=0))
 
-    lam0, vec0, weight, dropped0 = eigen(speeds[0])
+    if partial:  # near the chosen mean modes, from their undamped frequencies
+        lam0, vec0, weight, dropped0 = eigen(speeds[0], 1j * basis.angular[chosen],
+                                             np.eye(reduced.omega2.size)[:, chosen])
+    else:
+        lam0, vec0, weight, dropped0 = eigen(speeds[0])
     f0 = lam0.imag / TWO_PI
     if chosen is not None:
         # the complex mode each chosen mean mode dominates at the first speed (largest share
@@ -502,19 +578,27 @@ def campbell(
     mean = np.full(shape, -1, dtype=int)
     rho = np.full(shape + (len(model.meshes),), np.nan)
     dropped = np.zeros(speeds.size, dtype=int)
-    prev = None
+    prev = last = None
     for i, rpm in enumerate(speeds):
-        lam, cur, weight, dropped[i] = (lam0, vec0, weight, dropped0) if i == 0 else eigen(rpm)
         if i == 0:
+            lam, cur, dropped[i] = lam0, vec0, dropped0
             cols = first
             mac[0, cols >= 0] = 1.0
         else:
-            width = lam.size if chosen is not None else min(lam.size, 2 * n_tracks + 4)
-            cand = np.arange(width)
-            mm = mac_matrix(prev, cur[:, cand], weight)
-            rows, c = linear_sum_assignment(-mm)
-            cols = np.full(n_tracks, -1)
-            cols[rows] = cand[c]
+            for attempt in ("near", "all") if partial else ("all",):
+                if attempt == "near":  # each track's last eigenvalue as a shift
+                    lam, cur, weight, dropped[i] = eigen(rpm, last, prev)
+                else:
+                    lam, cur, weight, dropped[i] = eigen(rpm)
+                width = lam.size if chosen is not None else min(lam.size, 2 * n_tracks + 4)
+                cand = np.arange(width)
+                mm = mac_matrix(prev, cur[:, cand], weight)
+                rows, c = linear_sum_assignment(-mm)
+                cols = np.full(n_tracks, -1)
+                cols[rows] = cand[c]
+                if attempt == "all" or (dropped[i] == -1 and rows.size == n_tracks
+                                        and mm[rows, c].min() >= 0.5):
+                    break  # else: not converged or a track lost: solve every mode
             mac[i, rows] = mm[rows, c]
         ok = cols >= 0
         sel = cols[ok]
@@ -528,9 +612,11 @@ def campbell(
         mean[i, ok] = sol["mean"]
         rho[i, ok] = sol["rho"]
         new_prev = cur[:, np.where(ok, cols, 0)]
+        new_last = lam[np.where(ok, cols, 0)]
         if prev is not None:
             new_prev[:, ~ok] = prev[:, ~ok]
-        prev = new_prev
+            new_last[~ok] = last[~ok]
+        prev, last = new_prev, new_last
     return Campbell(speeds_rpm=speeds, ratios=dict(ratios), frequencies=freq,
                     damping_ratios=zeta, whirl_index=widx, lateral_share=lat,
                     forward_share=fwd, backward_share=bwd, mesh_ratio=rho,

@@ -84,3 +84,26 @@ def test_tracked_campbell_matches_the_tracks_of_every_mode():
         np.testing.assert_array_equal(few.mean_mode[:, t], everything.mean_mode[:, track])
         np.testing.assert_allclose(few.frequencies[:, t], everything.frequencies[:, track],
                                    rtol=1e-4)
+
+
+def test_near_modes_equal_the_dense_state_space_solution():
+    """Second method: the shift-invert Rayleigh–Ritz modes near three shifts equal the dense
+    eigen-solution of the same projected model (eigenvalues to 1e-9 relative, shapes MAC
+    > 1 − 1e-9), with the residual below the 1e-10 tolerance."""
+    from pipeline.modal.campbell import mac_matrix, near_modes, projected_modes
+
+    model, info = gear_chain(2, 24)
+    sysm = assemble(model, rayleigh_mass=5.0, rayleigh_stiffness=1e-6)
+    basis = mean_modes(sysm, model=model, frequency_limit=20e3)
+    reduced = project(basis, sysm)
+    omegas = shaft_speeds(speed_ratios(model, basis, info["input"]), 15000.0)
+    lam, eta, _ = projected_modes(reduced, omegas)
+    picks = np.array([3, 10, 17])
+    got, shapes, residual = near_modes(reduced, omegas, 1j * basis.angular[picks],
+                                       np.eye(basis.n_modes)[:, picks])
+    assert residual <= 1e-10
+    for sigma in 1j * basis.angular[picks]:
+        j = int(np.argmin(np.abs(lam - sigma)))  # the dense mode nearest to the shift
+        k = int(np.argmin(np.abs(got - lam[j])))
+        assert abs(got[k] / lam[j] - 1) < 1e-9
+        assert mac_matrix(eta[:, [j]], shapes[:, [k]])[0, 0] > 1 - 1e-9
