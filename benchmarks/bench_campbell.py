@@ -10,8 +10,8 @@ Prints
 1. the modes stage (``pipeline.stages.modes.compute_modes``, exactly as the workflow runs it,
    on the model and basis stages' results) with the default selection of tracked modes
    (``modal.track_energy_ratio``), with ``modal.track_modes: 16`` and the old rule (every mode
-   up to the top line, ``track_energy_ratio`` switched off by tracking all of them): time,
-   tracks, projected basis size;
+   up to 1.05 × the top line of the table, as ``modal.track_modes``): time, tracks,
+   projected basis size;
 2. accuracy, second method: the tracked frequencies and damping ratios at three speeds
    against the complete-basis projection (every elastic mode of the model, equal to the full
    state-space solution up to round-off);
@@ -194,7 +194,7 @@ def main(argv=None) -> int:
           f"0–{speeds[-1]:.0f} rpm")
     runs = [("default (track_energy_ratio 0.01)", {}), ("track_modes: 16", {"track_modes": 16})]
     if not args.skip_all:
-        runs.append(("old rule: every mode up to the top line", {"track_modes": 10**6}))
+        runs.append(("rule before #13 (modes ≤ 1.05 × top line)", {"track_modes": 10**6}))
     ours = {}
     for label, extra in runs:
         sub = dict(piece, modal={**piece["modal"], **extra})
@@ -210,7 +210,8 @@ def main(argv=None) -> int:
         f = ds["natural_frequency"].values
         ours[label] = seconds
         print(f"ours, {label:42s} {seconds:8.2f} s  {ds.sizes['track']:4d} tracks up to "
-              f"{np.nanmax(f):7.0f} Hz, {ds.sizes['critical']} crossings"
+              f"{np.nanmax(f):7.0f} Hz on {ds.attrs['campbell_basis_modes']} basis modes, "
+              f"{ds.sizes['critical']} crossings"
               + (f"  WARNING {caught[0].message}" if caught else ""))
         if label.startswith(("default", "track_modes")):
             diagram = {"f": f, "z": ds["damping_ratio"].values, "speeds": speeds,

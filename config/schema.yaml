@@ -430,7 +430,7 @@ properties:
       max_frequency: {type: number, exclusiveMinimum: 0, description: "Highest natural frequency kept, Hz (default: 2 × the highest mesh harmonic of the sweep)."}
       num_modes: {type: integer, minimum: 1, description: "Number of modes kept (instead of max_frequency), 1."}
       harmonics: {type: integer, minimum: 1, maximum: 20, default: 3, description: "Mesh harmonics h = 1 … harmonics of the critical-speed table, 1."}
-      track_energy_ratio: {type: number, minimum: 0, maximum: 1, default: 0.01, description: "The Campbell diagram tracks the modes that a mesh line h·fe_m (h = 1 … harmonics, input speeds of the sweep, each mode's frequency widened by its estimated gyroscopic shift and damping) can cross and whose mesh strain-energy ratio ρ_j,m in that mesh is at least this (docs/modes.md §2), on the basis modes up to 3 × the highest frequency they reach; the critical-speed table lists their crossings. 0: every crossable mode, 1."}
+      track_energy_ratio: {type: number, minimum: 0, maximum: 1, default: 0.01, description: "The Campbell diagram tracks the modes that a mesh line h·fe_m (h = 1 … harmonics, input speeds of the sweep, each mode's frequency widened by its estimated gyroscopic shift and damping) can cross and whose mesh strain-energy ratio ρ_j,m in that mesh is at least this (docs/modes.md §2), projected on the basis modes up to at least 2 × the highest frequency they reach and further until their estimated truncation error is ≤ 1e-5; the critical-speed table lists their crossings. 0: every crossable mode, 1."}
       track_modes: {type: integer, minimum: 1, description: "Track the lowest this many modes instead of the track_energy_ratio selection (same basis rule), 1."}
       campbell_speeds_rpm:
         type: array

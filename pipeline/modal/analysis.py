@@ -99,8 +99,8 @@ def modal_analysis(
         (:func:`pipeline.modal.eigen.mean_modes` with ``frequency_limit`` and ``count``)
     track_energy_ratio : track only the modes a mesh line h·fe_m (h in ``harmonics``, input
         speeds in ``sweep_rpm``) can cross and whose ρ_j,m in that mesh is at least this
-        [1] (:func:`pipeline.modal.campbell.tracked_modes`, on the basis modes up to
-        :data:`pipeline.modal.campbell.BASIS_FACTOR` × their highest frequency); needs
+        [1] (:func:`pipeline.modal.campbell.tracked_modes`, on the basis modes of
+        :func:`pipeline.modal.campbell.campbell_basis_size`); needs
         ``driver_teeth``. None: every mode up to ``campbell_limit``
     track_modes : track the lowest this many modes instead (same basis rule)
     sweep_rpm : (lowest, highest) input speed of the sweep [rpm] (default: the range of

@@ -103,6 +103,7 @@ class Campbell:
     n_dropped : (n_speed,) eigenvalues left out (zero or overdamped)
     method : "projected" or "full"
     mesh_names : mesh names (columns of ``mesh_ratio``)
+    basis_modes : mean-system modes of the projection (-1: the full state space)
     """
 
     speeds_rpm: np.ndarray
@@ -119,6 +120,7 @@ class Campbell:
     n_dropped: np.ndarray
     method: str
     mesh_names: tuple[str, ...]
+    basis_modes: int = -1
 
     @property
     def whirl(self) -> np.ndarray:
@@ -303,6 +305,12 @@ def projected_modes(reduced: ReducedModel, omegas: Mapping[str, float]
     return _state_modes(reduced.stiffness, c)
 
 
+def diagonal_stiffness(reduced: ReducedModel) -> bool:
+    """True when ΦᵀK̄Φ = diag(ω²) to round-off (1e-12 × ω²_max): K̄ has no skew part."""
+    return bool(np.allclose(reduced.stiffness, np.diag(reduced.omega2), rtol=0.0,
+                            atol=1e-12 * float(reduced.omega2.max())))
+
+
 def near_modes(reduced: ReducedModel, omegas: Mapping[str, float], shifts: Sequence[complex],
                starts: np.ndarray, powers: int = 3, max_powers: int = 12,
                tol: float = 1e-10) -> tuple[np.ndarray, np.ndarray, float]:
@@ -312,16 +320,16 @@ def near_modes(reduced: ReducedModel, omegas: Mapping[str, float], shifts: Seque
 
     In the scaled first-order form z = [Ω̃η; η̇] (Ω̃ = diag ω, nearly normal for light
     damping), A = [[0, Ω̃], [−Ω̃, −C̃]] with C̃ = ΦᵀCΦ + Σ_s Ω_s ΦᵀG_sΦ (K̃ = Ω̃² when K̄ is
-    symmetric). For each shift σ_j and start z_j = [Ω̃η_j; σ_j η_j], the Krylov vectors
-    z_j, S_j z_j, …, S_j^p z_j of the shift-inverted S_j = (A − σ_jI)⁻¹ (inverse iteration,
-    Bathe 1996 §11.2) span, together, the subspace on which A is solved by Rayleigh–Ritz
-    (Saad 2011 §4.3); (A − σI)⁻¹ comes from one LU of the m × m matrix
+    symmetric). Shifts within 10 % of each other form a group g of mean shift σ_g; for the
+    starts Z_g = [Ω̃η_j; σ_j η_j] of its members, the block Krylov vectors Z_g, S_g Z_g, …,
+    S_g^p Z_g of the shift-inverted S_g = (A − σ_gI)⁻¹ (block inverse iteration, Bathe 1996
+    §11.2) span, together, the subspace on which A is solved by Rayleigh–Ritz (Saad 2011
+    §4.3); (A − σI)⁻¹ comes from one LU of the m × m matrix
     P = Ω̃ + σ(C̃ + σI)Ω̃⁻¹: x₁ = −P⁻¹(b₂ + (C̃ + σI)Ω̃⁻¹b₁), x₂ = Ω̃⁻¹(b₁ + σx₁). The powers
     grow (up to ``max_powers``) until the Ritz pair nearest each shift has the relative
     residual ‖Az − λz‖ / (|λ|‖z‖) ≤ ``tol``; the residual reached is returned (the caller
     solves the whole spectrum when it stays above ``tol``)."""
-    if not np.allclose(reduced.stiffness, np.diag(reduced.omega2), rtol=0.0,
-                       atol=1e-12 * float(reduced.omega2.max())):
+    if not diagonal_stiffness(reduced):
         raise ValueError("near_modes needs K̃ = diag(ω²) (a symmetric K̄)")
     c = reduced.damping.copy()
     for name, w in omegas.items():
@@ -329,33 +337,44 @@ def near_modes(reduced: ReducedModel, omegas: Mapping[str, float], shifts: Seque
             c = c + w * reduced.gyroscopic[name]
     w = np.sqrt(reduced.omega2)
     m = w.size
-    a = np.block([[np.zeros((m, m)), np.diag(w)], [-np.diag(w), -c]])
-    factors = []
-    for sigma in shifts:
+    shifts = np.asarray(shifts, dtype=complex)
+
+    def a_times(z):  # A z = [Ω̃ z₂; −Ω̃ z₁ − C̃ z₂]
+        return np.vstack([w[:, None] * z[m:], -w[:, None] * z[:m] - c @ z[m:]])
+
+    # shifts within 10 % of each other share one factorisation (a block of start vectors)
+    order = np.argsort(np.abs(shifts))
+    groups = [[int(order[0])]]
+    for j in order[1:]:
+        if abs(shifts[j]) > 1.1 * abs(shifts[groups[-1][0]]):
+            groups.append([])
+        groups[-1].append(int(j))
+    factors, blocks = [], []
+    for members in groups:
+        sigma = complex(np.mean(shifts[members]))
         cs = c + sigma * np.eye(m)
         factors.append((sigma, cs, sla.lu_factor(np.diag(w) + sigma * cs / w[None, :],
                                                  check_finite=False)))
+        z = np.vstack([w[:, None] * starts[:, members], sigma * starts[:, members]])
+        blocks.append([z.astype(complex) / np.linalg.norm(z, axis=0)])
 
-    def apply(j, x):
-        sigma, cs, lu = factors[j]
+    def apply(g, x):
+        sigma, cs, lu = factors[g]
         x1 = -sla.lu_solve(lu, x[m:] + cs @ (x[:m] / w[:, None]), check_finite=False)
         return np.vstack([x1, (x[:m] + sigma * x1) / w[:, None]])
 
-    blocks = []
-    for j, sigma in enumerate(shifts):
-        z = np.concatenate([w * starts[:, j], sigma * starts[:, j]]).astype(complex)[:, None]
-        blocks.append([z / np.linalg.norm(z)])
     residual = np.inf
     for depth in range(1, max_powers + 1):
-        for j in range(len(shifts)):
-            x = apply(j, blocks[j][-1])
-            blocks[j].append(x / np.linalg.norm(x))
+        for g in range(len(groups)):
+            x = apply(g, blocks[g][-1])
+            blocks[g].append(x / np.linalg.norm(x, axis=0))
         if depth < powers:
             continue
         q, _ = np.linalg.qr(np.hstack([v for blk in blocks for v in blk]))
-        theta, y = sla.eig(q.conj().T @ (a @ q), check_finite=False)
+        aq = a_times(q)
+        theta, y = sla.eig(q.conj().T @ aq, check_finite=False)
         z = q @ y
-        res = (np.linalg.norm(a @ z - z * theta, axis=0)
+        res = (np.linalg.norm(aq @ y - z * theta, axis=0)
                / np.maximum(np.abs(theta) * np.linalg.norm(z, axis=0), 1e-300))
         nearest = [int(np.argmin(np.abs(theta - sigma))) for sigma in shifts]
         residual = float(res[nearest].max())
@@ -437,10 +456,56 @@ def _complex_rho(dpsi: np.ndarray, strain: np.ndarray, kbar: np.ndarray) -> np.n
     return (kbar[:, None] * np.abs(dpsi) ** 2 / np.maximum(strain, 1e-300)).T
 
 
-#: the projected Campbell basis reaches this multiple of the highest tracked frequency (the
-#: truncation error of the tracks, measured in benchmarks/bench_campbell.py against the
-#: complete basis: 2× ≈ 1e-4, 3× ≈ 3e-5, 4× ≈ 1e-5 relative in frequency)
-BASIS_FACTOR = 3.0
+#: the projected Campbell basis of tracked modes reaches at least this multiple of their
+#: highest frequency (the rule of the RuntimeWarning below) …
+BASIS_FACTOR = 2.0
+
+#: … and further, until the estimated truncation error of every tracked eigenvalue
+#: (:func:`truncation_error`) is at most this [1]
+TRUNCATION_TOL = 1e-5
+
+
+def truncation_error(reduced: ReducedModel, modes: np.ndarray,
+                     omegas_list: Sequence[Mapping[str, float]]) -> np.ndarray:
+    """Estimated relative eigenvalue error of each mode in ``modes`` when the projected model
+    keeps only its first n modes: (len(modes), m + 1) [1], column n for the basis of n modes.
+
+    Eliminating the left-out modes F from λ²η + λC̃η + Ω̃²η = 0 adds −λ² C̃_jF Q_FF(λ)⁻¹ C̃_Fj
+    to mode j's equation (Q_FF = λ²I + λC̃_FF + Ω̃_F²); with Q_FF diagonal, λ = iω_j and
+    δλ = −δQ/Q'(λ) ≈ −δQ/2λ, the relative error is bounded by
+    ½ Σ_{k∈F} |C̃_jk C̃_kj| / |ω_k² − ω_j² + iω_j C̃_kk| (second-order perturbation; Meirovitch
+    1980 §4.10), the largest over the shaft speeds ``omegas_list`` [rad/s]. The mean-system
+    frequencies are the ω_j; a left-out mode near ω_j makes the bound large, as it should.
+    """
+    w2 = reduced.omega2
+    w = np.sqrt(w2)
+    worst = np.zeros((modes.size, w.size + 1))
+    for omegas in omegas_list:
+        c = reduced.damping.copy()
+        for name, speed in omegas.items():
+            if speed:
+                c = c + speed * reduced.gyroscopic[name]
+        cj = c[modes]
+        wj = w[modes][:, None]
+        term = (0.5 * np.abs(cj * c[:, modes].T)
+                / np.maximum(np.abs(w2[None, :] - wj**2 + 1j * wj * np.diag(c)[None, :]),
+                             1e-300))
+        term[np.arange(modes.size), modes] = 0.0
+        tail = np.concatenate([np.cumsum(term[:, ::-1], axis=1)[:, ::-1],
+                               np.zeros((modes.size, 1))], axis=1)
+        worst = np.maximum(worst, tail)
+    return worst
+
+
+def campbell_basis_size(basis: ModalBasis, reduced: ReducedModel, modes: np.ndarray,
+                        top: float, omegas_list: Sequence[Mapping[str, float]]) -> int:
+    """Number of basis modes of the projected Campbell diagram of ``modes``: those up to
+    :data:`BASIS_FACTOR` × ``top`` [Hz] and more until :func:`truncation_error` ≤
+    :data:`TRUNCATION_TOL` (at most the whole basis)."""
+    least = max(int(np.sum(basis.frequencies <= BASIS_FACTOR * top)), int(modes.max()) + 1)
+    error = truncation_error(reduced, modes, omegas_list).max(axis=0)
+    enough = np.flatnonzero(error <= TRUNCATION_TOL)
+    return int(max(least, enough[0] if enough.size else basis.n_modes))
 
 
 def campbell(
@@ -471,7 +536,9 @@ def campbell(
     frequency_limit : [Hz] limit for the default ``n_tracks`` (None: the basis limit)
     modes : indices of the mean-system modes to track (:func:`tracked_modes`), each followed
         from the complex mode it dominates at the first speed; the projected solver then
-        uses only the basis modes up to :data:`BASIS_FACTOR` × ``tracked_top``
+        uses only the basis modes of :func:`campbell_basis_size` (up to ≥
+        :data:`BASIS_FACTOR` × ``tracked_top`` and an estimated truncation error ≤
+        :data:`TRUNCATION_TOL`)
     tracked_top : highest frequency the tracked modes reach [Hz] (default: the highest of
         their mean-system frequencies)
     reduced : :func:`project` of ``basis`` when already computed
@@ -492,9 +559,8 @@ def campbell(
         if chosen is not None:
             top = (float(basis.frequencies[chosen].max()) if tracked_top is None
                    else float(tracked_top))
-            kept = max(int(np.sum(basis.frequencies <= BASIS_FACTOR * top)),
-                       int(chosen.max()) + 1)
-            reduced = truncate(reduced, kept)
+            spins = [shaft_speeds(ratios, 0.0), shaft_speeds(ratios, float(np.abs(speeds).max()))]
+            reduced = truncate(reduced, campbell_basis_size(basis, reduced, chosen, top, spins))
     else:
         reduced = None
     sense = 1.0 if speeds[np.argmax(np.abs(speeds))] >= 0 else -1.0
@@ -505,9 +571,9 @@ def campbell(
                  else float(basis.frequencies[-1]))
     complete = basis.complete and (reduced is None or reduced.omega2.size == basis.n_modes)
 
-    partial = (chosen is not None and reduced is not None and not reduced.damping.size == 0
-               and 8 * chosen.size < reduced.omega2.size
-               and np.array_equal(reduced.stiffness, np.diag(reduced.omega2)))
+    # only the modes near the tracks (near_modes) while they are few against the basis
+    partial = (chosen is not None and reduced is not None and 4 * chosen.size <= reduced.omega2.size
+               and diagonal_stiffness(reduced))
 
     def eigen(rpm, shifts=None, starts=None):
         """(λ, tracking coordinates, M-weight of the MAC, n_dropped) at one speed; with
@@ -621,7 +687,8 @@ def campbell(
                     damping_ratios=zeta, whirl_index=widx, lateral_share=lat,
                     forward_share=fwd, backward_share=bwd, mesh_ratio=rho,
                     mac=mac, mean_mode=mean, n_dropped=dropped, method=method,
-                    mesh_names=mesh_names(model))
+                    mesh_names=mesh_names(model),
+                    basis_modes=-1 if reduced is None else int(reduced.omega2.size))
 
 
 def driver_teeth_in_order(model: DriveTrain,

@@ -16,8 +16,8 @@ the modal core (:mod:`pipeline.modal`) gives
   terms at each shaft's own speed and the damping of the model), tracked by MAC, with whirl,
   of the modes that matter: those a mesh line h·fe_m of the table can cross within the sweep
   and whose ρ_j,m reaches ``modal.track_energy_ratio`` (or the lowest ``modal.track_modes``),
-  projected on the basis modes up to :data:`pipeline.modal.campbell.BASIS_FACTOR` × their
-  highest frequency;
+  projected on the basis modes of :func:`pipeline.modal.campbell.campbell_basis_size` (up to
+  ≥ 2× their highest frequency and an estimated truncation error ≤ 1e-5);
 - the critical-speed table: every crossing h·fe_m = f_j within the sweep's speed range for
   h = 1 … ``modal.harmonics``, ranked by ρ_j,m.
 
@@ -86,7 +86,7 @@ def compute_modes(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset,
     if limit is None and count is None:
         limit = band_top(piece["harmonics"], per_rpm, sweep.max())
     # tracked modes: those a line of the table can cross with ρ ≥ modal.track_energy_ratio
-    # (or the lowest modal.track_modes), on the basis modes up to BASIS_FACTOR × their top
+    # (or the lowest modal.track_modes), on a basis of estimated truncation error ≤ 1e-5
     needed = 1.05 * modal["harmonics"] * float(per_rpm.max()) * float(sweep.max())
     result = modal_analysis(matrices, built.model, built.input_node, frequency_limit=limit,
                             count=count, speeds_rpm=campbell_speeds(piece), driver_teeth=teeth,
@@ -102,10 +102,10 @@ def compute_modes(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset,
     LOG.info("%d modes up to %.6g Hz (%s), rigid: %s", basis.n_modes, basis.frequencies.max(),
              basis.method, basis.rigid_report)
     LOG.info("Campbell: %d speeds, %d tracked modes (mean modes %s; ρ ≥ %g or %s lowest) up to "
-             "%.6g Hz; lines up to %.6g Hz", diagram.speeds_rpm.size,
+             "%.6g Hz on %d basis modes; lines up to %.6g Hz", diagram.speeds_rpm.size,
              diagram.frequencies.shape[1], sorted(set(diagram.mean_mode[0].tolist())),
              modal["track_energy_ratio"], modal.get("track_modes"),
-             float(np.nanmax(diagram.frequencies)), needed)
+             float(np.nanmax(diagram.frequencies)), diagram.basis_modes, needed)
     criticals = [c for c in result.criticals
                  if sweep.min() <= c.input_speed_rpm <= sweep.max()]
     LOG.info("%d critical crossings within the sweep %.6g–%.6g rpm", len(criticals),
@@ -222,7 +222,7 @@ def modes_dataset(basis, indicators, diagram, criticals, matrices, per_rpm,
     attrs = {"frequency_limit_hz": float(basis.frequency_limit or np.nan),
              "eigen_method": basis.method, "max_residual": float(basis.residual),
              "rigid_report": basis.rigid_report, "campbell_method": diagram.method,
-             "tracks": n_tracks}
+             "tracks": n_tracks, "campbell_basis_modes": diagram.basis_modes}
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
