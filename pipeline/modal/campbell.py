@@ -472,10 +472,11 @@ def truncation_error(reduced: ReducedModel, modes: np.ndarray,
 
     Eliminating the left-out modes F from λ²η + λC̃η + Ω̃²η = 0 adds −λ² C̃_jF Q_FF(λ)⁻¹ C̃_Fj
     to mode j's equation (Q_FF = λ²I + λC̃_FF + Ω̃_F²); with Q_FF diagonal, λ = iω_j and
-    δλ = −δQ/Q'(λ) ≈ −δQ/2λ, the relative error is bounded by
+    δλ = −δQ/Q'(λ) ≈ −δQ/2λ, the relative error is estimated by
     ½ Σ_{k∈F} |C̃_jk C̃_kj| / |ω_k² − ω_j² + iω_j C̃_kk| (second-order perturbation; Meirovitch
-    1980 §4.10), the largest over the shaft speeds ``omegas_list`` [rad/s]. The mean-system
-    frequencies are the ω_j; a left-out mode near ω_j makes the bound large, as it should.
+    1980 §4.10), the largest over the shaft speeds ``omegas_list`` [rad/s]: an estimate, not a
+    bound (within 30 % of the error measured in tests/modal/test_tracking.py). A left-out mode
+    near ω_j makes it large, as it should.
     """
     w2 = reduced.omega2
     w = np.sqrt(w2)

@@ -107,3 +107,27 @@ def test_near_modes_equal_the_dense_state_space_solution():
         k = int(np.argmin(np.abs(got - lam[j])))
         assert abs(got[k] / lam[j] - 1) < 1e-9
         assert mac_matrix(eta[:, [j]], shapes[:, [k]])[0, 0] > 1 - 1e-9
+
+
+def test_truncation_error_estimate_matches_the_projected_eigenvalue_error():
+    """Second method: the relative error of the tracked eigenvalues on the first n basis modes
+    (against all of them, dense) lies within a factor 2 of :func:`truncation_error`'s
+    estimate for every n tried (measured: within 30 %), and the estimate is non-increasing
+    in n and zero on the whole basis."""
+    from pipeline.modal.campbell import projected_modes, truncate, truncation_error
+
+    model, info = gear_chain(2, 24)
+    sysm = assemble(model, rayleigh_mass=5.0, rayleigh_stiffness=1e-6)
+    basis = mean_modes(sysm, model=model, frequency_limit=20e3)
+    reduced = project(basis, sysm)
+    omegas = shaft_speeds(speed_ratios(model, basis, info["input"]), 20000.0)
+    chosen = np.array([2, 5, 9])
+    estimate = truncation_error(reduced, chosen, [omegas])
+    assert np.all(np.diff(estimate, axis=1) <= 1e-18) and np.all(estimate[:, -1] == 0.0)
+    lam, _, _ = projected_modes(reduced, omegas)
+    for n in (12, 20, 30):
+        few, _, _ = projected_modes(truncate(reduced, n), omegas)
+        for row, j in enumerate(chosen):
+            exact = lam[np.argmin(np.abs(lam - 1j * basis.angular[j]))]
+            err = np.min(np.abs(few / exact - 1))
+            assert 0.5 * estimate[row, n] <= err <= 2.0 * estimate[row, n], (n, j, err)
