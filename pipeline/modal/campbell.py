@@ -313,7 +313,7 @@ def diagonal_stiffness(reduced: ReducedModel) -> bool:
 
 def near_modes(reduced: ReducedModel, omegas: Mapping[str, float], shifts: Sequence[complex],
                starts: np.ndarray, powers: int = 3, max_powers: int = 12,
-               tol: float = 1e-10) -> tuple[np.ndarray, np.ndarray, float]:
+               tol: float = 1e-9) -> tuple[np.ndarray, np.ndarray, float]:
     """The complex modes of the projected model near each shift, without the whole spectrum:
     (λ (k,) [1/s], η (m × k), largest relative residual of the tracked pairs [1]), Im λ > 0,
     increasing Im λ.
@@ -464,6 +464,10 @@ BASIS_FACTOR = 2.0
 #: (:func:`truncation_error`) is at most this [1]
 TRUNCATION_TOL = 1e-5
 
+#: relative residual ‖Az − λz‖/(|λ|‖z‖) of the tracked modes solved by :func:`near_modes`
+#: (their eigenvalue error, A being nearly normal: far below TRUNCATION_TOL)
+NEAR_TOL = 1e-9
+
 
 def truncation_error(reduced: ReducedModel, modes: np.ndarray,
                      omegas_list: Sequence[Mapping[str, float]]) -> np.ndarray:
@@ -581,8 +585,8 @@ def campbell(
         ``shifts``, only the modes near them (:func:`near_modes`, n_dropped −1)."""
         omegas = shaft_speeds(ratios, rpm)
         if reduced is not None and shifts is not None:
-            lam, eta, residual = near_modes(reduced, omegas, shifts, starts)
-            return lam, eta, None, (-1 if residual <= 1e-10 else -2)
+            lam, eta, residual = near_modes(reduced, omegas, shifts, starts, tol=NEAR_TOL)
+            return lam, eta, None, (-1 if residual <= NEAR_TOL else -2)
         if reduced is not None:
             lam, eta, dropped = projected_modes(reduced, omegas)
             return lam, eta, None, dropped

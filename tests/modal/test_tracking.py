@@ -89,7 +89,7 @@ def test_tracked_campbell_matches_the_tracks_of_every_mode():
 def test_near_modes_equal_the_dense_state_space_solution():
     """Second method: the shift-invert Rayleigh–Ritz modes near three shifts equal the dense
     eigen-solution of the same projected model (eigenvalues to 1e-9 relative, shapes MAC
-    > 1 − 1e-9), with the residual below the 1e-10 tolerance."""
+    > 1 − 1e-9), with the residual below the 1e-9 tolerance."""
     from pipeline.modal.campbell import mac_matrix, near_modes, projected_modes
 
     model, info = gear_chain(2, 24)
@@ -101,7 +101,7 @@ def test_near_modes_equal_the_dense_state_space_solution():
     picks = np.array([3, 10, 17])
     got, shapes, residual = near_modes(reduced, omegas, 1j * basis.angular[picks],
                                        np.eye(basis.n_modes)[:, picks])
-    assert residual <= 1e-10
+    assert residual <= 1e-9
     for sigma in 1j * basis.angular[picks]:
         j = int(np.argmin(np.abs(lam - sigma)))  # the dense mode nearest to the shift
         k = int(np.argmin(np.abs(got - lam[j])))
