@@ -100,7 +100,8 @@ class Campbell:
     mesh_ratio : (n_speed, n_track, n_mesh) ρ of the complex mode [1]
     mac : (n_speed, n_track) MAC with the same track at the previous speed (1 at the first)
     mean_mode : (n_speed, n_track) index of the mean-system mode with the largest share
-    n_dropped : (n_speed,) eigenvalues left out (zero or overdamped)
+    n_dropped : (n_speed,) eigenvalues left out (zero or overdamped); −1 where only the
+        modes near the tracks were solved (:func:`near_modes`)
     method : "projected" or "full"
     mesh_names : mesh names (columns of ``mesh_ratio``)
     basis_modes : mean-system modes of the projection (-1: the full state space)
@@ -612,10 +613,11 @@ def campbell(
         return dict(rho=rho, whirl=idx, lateral=lat, forward=fw, backward=bw,
                     mean=np.argmax(share, axis=0))
 
+    dropped0 = -2
     if partial:  # near the chosen mean modes, from their undamped frequencies
         lam0, vec0, weight, dropped0 = eigen(speeds[0], 1j * basis.angular[chosen],
                                              np.eye(reduced.omega2.size)[:, chosen])
-    else:
+    if dropped0 == -2:  # not partial, or not converged: every mode
         lam0, vec0, weight, dropped0 = eigen(speeds[0])
     f0 = lam0.imag / TWO_PI
     if chosen is not None:
