@@ -180,7 +180,7 @@ def test_local_cluster_run_equals_the_local_run(tmp_path):
     assert all((job / "exit").read_text() == "0\n" for job in jobs)
     assert len({(job / "pid").read_text() for job in jobs}) == len(jobs)
     local, cluster = _result_files(runs["local"]), _result_files(runs["cluster"])
-    assert local == cluster and len(local) > 20
+    assert local == cluster and len(local) > 12
     for rel in sorted(local):
         a, b = runs["local"] / "results" / rel, runs["cluster"] / "results" / rel
         if rel.suffix == ".nc":

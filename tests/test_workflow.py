@@ -154,6 +154,39 @@ def test_added_speed_block_reruns_no_existing_response(copy_of_run):
     assert all(p.endswith("extra.nc") for p in paths if "/response/" in p)
 
 
+def test_report_only_edit_plans_only_the_report(copy_of_run):
+    """Kind: invariant of the data flow (issue #13 item 4). The report keys are the report's
+    alone: editing them plans the report and nothing else."""
+    study = yaml.safe_load((copy_of_run / "study.yaml").read_text())
+    study.setdefault("report", {})["components"] = ["Fx", "Fy"]
+    write_yaml(study, copy_of_run / "study.yaml")
+    assert planned(copy_of_run) == {"results/report/index.html"}
+
+
+def test_time_histories_edit_plans_only_spectra_and_report(copy_of_run):
+    """Kind: invariant of the data flow (issue #13 item 4). ``spectra.time_histories_rpm``
+    changes what the spectra files store: the spectra (and the export they write) and the
+    report rerun, never a response or anything before it."""
+    study = yaml.safe_load((copy_of_run / "study.yaml").read_text())
+    block = study["operating"]["speeds_rpm"][0]
+    study.setdefault("spectra", {})["time_histories_rpm"] = [float(block["start"])]
+    write_yaml(study, copy_of_run / "study.yaml")
+    assert _stages(planned(copy_of_run)) == {"spectra", "export", "report"}
+
+
+def test_adding_a_case_plans_only_that_case(copy_of_run):
+    """Kind: invariant of the data flow (issue #13 item 4). A new case plans its own jobs and
+    the report (which shows every case), no job of an existing case."""
+    study = yaml.safe_load((copy_of_run / "study.yaml").read_text())
+    study["cases"]["added"] = dict(study["cases"]["optimal"])
+    write_yaml(study, copy_of_run / "study.yaml")
+    paths = planned(copy_of_run)
+    assert "results/report/index.html" in paths
+    assert {p for p in paths if p != "results/report/index.html"}
+    assert all(p.startswith("results/added/") for p in paths
+               if p != "results/report/index.html"), sorted(paths)
+
+
 def test_logs_are_written(small_run):
     logs = list((small_run / "results").glob("*/logs/ste/*/*.log"))
     assert logs and "wrote" in logs[0].read_text()
