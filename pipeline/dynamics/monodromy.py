@@ -204,7 +204,10 @@ def _monodromy(basis: ModalReduction, modes: np.ndarray, r: np.ndarray,
     # K(t) W⁻¹ at the Gauss points, W = diag(ω_j): under the similarity S = diag(W, I) (state
     # (ω_j η_j, η̇_j)) A(t) = [[0, W], [−K(t) W⁻¹, −C]] — the same multipliers, ‖h A‖ ~ h ω_top
     # instead of h ω_top² (no squarings in the exponentials, a better-conditioned product)
-    kw = (np.einsum("im,skmn,jn->skij", b, e, b) + np.diag(w**2)) / w     # (s, 2n, m, m)
+    # b E bᵀ as one product: Σ_mn E_mn (b_m b_nᵀ) over the M² mesh pairs
+    outer = np.einsum("im,jn->mnij", b, b).reshape(nm * nm, m * m)
+    kw = ((e.reshape(-1, nm * nm) @ outer).reshape(ns, 2 * n, m, m)
+          + np.diag(w**2)) / w                                            # (s, 2n, m, m)
     kw = kw.reshape(ns, n, 2, m, m)
     hh = h[:, None, None, None]
     om = np.zeros((ns, n, 2 * m, 2 * m))

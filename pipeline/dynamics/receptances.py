@@ -15,11 +15,26 @@ outputs y = A q + B q̇, with Z(ω) = K̄ − ω²M + iωC(Ω) and C(Ω) = C + �
 On a lattice (:func:`point_receptances`, :func:`receptance_chunks`) the receptances are taken
 at every lattice point's ω_k [rad/s]; with real matrices x_{−k} = conj x_k, so the
 diagonal-damping path computes half the lattice.
+
+Long speed blocks with gyroscopic terms (:class:`LatticeModes`): every lattice frequency and
+every shaft speed is proportional to one speed variable u (ω_k = κ_k u, Ω_s = ρ_s u; the mesh
+frequencies are proportional to the input speed), so at one lattice point the modal dynamic
+stiffness is a quadratic in u with speed-independent coefficients,
+
+    Z_k(u) = Λ − ω_k² I + iω_k (C₀ + Σ_s Ω_s G_s) = u² P_k(1/u),
+    P_k(ν) = ν² Λ + ν iκ_k C₀ + (iκ_k Σ_s ρ_s G_s − κ_k² I),
+
+whose companion form (leading coefficient Λ, diagonal and invertible) is diagonalised once per
+lattice point for the whole block: Z_k(u)⁻¹ b = V_top diag(1/(u − u² μ_j)) V⁻¹ [0; Λ⁻¹ b].
+That is one complex eigendecomposition of size 2m per half-lattice point instead of one real one
+per speed (the complex modes of the state matrix, :func:`_modal_dense_transfer`), and per speed
+only products with the mesh participations and the output rows.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
@@ -29,7 +44,14 @@ from .model import ModalReduction, OutputOperator, output_stack, static_pinv
 from .reduced_problem import ReducedProblem, lattice_omegas
 from .result import SolverTrouble
 
-__all__ = ["modal_damping", "point_receptances", "receptance_chunks", "receptances"]
+__all__ = ["LatticeModes", "lattice_modes", "modal_damping", "point_receptances",
+           "receptance_chunks", "receptances"]
+
+#: lattice-point complex modes (:class:`LatticeModes`) when a call holds at least this many
+#: speeds per half-lattice point (a complex eigendecomposition costs about three real ones) [1]
+LATTICE_MODES_MIN_SPEEDS = 3.0
+#: relative error allowed between the complex-mode and a dense solve at the check speeds [1]
+COMPLEX_MODES_TOLERANCE = 1e-8
 
 
 def modal_damping(basis: ModalReduction, speeds: Mapping[str, float] | None) -> np.ndarray | None:
@@ -231,12 +253,244 @@ def _modal_lattice(prob: ReducedProblem, om: np.ndarray, basis: ModalReduction, 
     return _mirror(h), out_fn
 
 
+@dataclass(frozen=True, eq=False)
+class LatticeModes:
+    """Complex modes of the modal dynamic stiffness at every half-lattice point for speeds
+    whose lattice frequencies and shaft speeds are proportional to one speed variable u [rad/s]
+    (module docstring): Z_k(u)⁻¹ b = Σ_j e_kj d_kj(u) f_kjᵀ with d_kj = 1/(u − u² μ_kj).
+
+    kappa : κ_k = ω_k/u (K,) [1] of the half lattice (points c…P−1); rho : ρ_s = Ω_s/u [1]
+    mu : μ_kj (K, J) [1/(rad/s)]; the origin and other 0 Hz points have J columns of
+        d = 1 (Z = Λ there), marked by ``static``
+    mesh : bᵀ e_kj (K, M, J) [1/√kg …]; force : f_kjᵀ (K, J, M) [1/√kg …]
+    rows : the distinct output rows on the modes (:func:`_output_rows`) times e_kj
+        (K, R_u, J)
+    dense : half-lattice points whose eigenvectors failed the check (dense solves there)
+    out_rows : the output rows on the modes the ``rows`` were formed with (R_u × m)
+    """
+
+    kappa: np.ndarray
+    rho: dict
+    mu: np.ndarray
+    static: np.ndarray
+    mesh: np.ndarray
+    force: np.ndarray
+    rows: np.ndarray
+    dense: np.ndarray
+    out_rows: np.ndarray
+
+    def matches(self, kappa: np.ndarray, rho: Mapping[str, float], out_rows) -> bool:
+        """True when these modes are those of the ratios ``kappa``, ``rho`` (to 1e-12) and the
+        output rows ``out_rows``."""
+        return (kappa.shape == self.kappa.shape
+                and out_rows.shape == self.out_rows.shape
+                and np.array_equal(out_rows, self.out_rows)
+                and np.allclose(kappa, self.kappa, rtol=1e-12, atol=0.0)
+                and set(rho) == set(self.rho)
+                and all(np.isclose(rho[k], self.rho[k], rtol=1e-12, atol=0.0) for k in rho))
+
+
+def _proportional(om_half: np.ndarray, shaft_speeds: Mapping[str, np.ndarray] | None):
+    """(u (n_s,), κ (K,), ρ {shaft: Ω_s/u}) when every lattice frequency and shaft speed is
+    proportional to u = the largest |ω| of the half lattice at each speed (to 1e-12), else
+    None."""
+    u = np.abs(om_half).max(axis=1)
+    if u.size == 0 or not np.all(u > 0):
+        return None
+    ratio = om_half / u[:, None]
+    kappa = ratio[int(np.argmax(u))]
+    if not np.allclose(ratio, kappa[None], rtol=1e-12, atol=1e-12):
+        return None
+    rho = {}
+    for name, v in (shaft_speeds or {}).items():
+        r = np.asarray(v, float).ravel() / u
+        if not np.allclose(r, r[-1], rtol=1e-12, atol=0.0):
+            return None
+        rho[name] = float(r[int(np.argmax(u))])
+    return u, kappa, rho
+
+
+def lattice_modes(basis: ModalReduction, kappa: np.ndarray, rho: Mapping[str, float],
+                  out_rows: np.ndarray, check_u: np.ndarray) -> LatticeModes:
+    """:class:`LatticeModes` of ``basis`` for the lattice ratios ``kappa`` (K,) and shaft-speed
+    ratios ``rho``; ``out_rows`` the output rows on the modes (R_u × m); each point's
+    eigenvectors are checked against a dense solve at the speeds ``check_u`` [rad/s] (relative
+    error ≤ :data:`COMPLEX_MODES_TOLERANCE`), else the point is solved densely per speed."""
+    b = basis.mesh_modal
+    m, nm = b.shape
+    lam = basis.omega**2
+    c0 = (np.diag(2.0 * basis.damping_ratios * basis.omega) if basis.damping_matrix is None
+          else np.asarray(basis.damping_matrix, float))
+    g = _gyroscopic_sum(basis, rho)
+    k_pts = kappa.size
+    static = kappa == 0
+    j = 2 * m
+    mu = np.zeros((k_pts, j), complex)
+    mesh = np.zeros((k_pts, nm, j), complex)
+    force = np.zeros((k_pts, j, nm), complex)
+    rows = np.zeros((k_pts, out_rows.shape[0], j), complex)
+    dense = []
+    zero_b = np.vstack([np.zeros_like(b), b / lam[:, None]])
+    for k, kap in enumerate(kappa):
+        if static[k]:                                 # Z = Λ: d = 1 on the first m columns
+            force[k, :m] = (b / lam[:, None])
+            mesh[k, :, :m] = b.T
+            rows[k, :, :m] = out_rows
+            continue
+        a1 = 1j * kap * c0
+        a2 = 1j * kap * g - kap**2 * np.eye(m)
+        comp = np.block([[np.zeros((m, m)), np.eye(m)],
+                         [-a2 / lam[:, None], -a1 / lam[:, None]]])
+        ok = False
+        try:
+            ev, v = np.linalg.eig(comp)
+            f = np.linalg.solve(v, zero_b)                           # V⁻¹ [0; Λ⁻¹ b]  (J, M)
+            top = v[:m]
+            ok = bool(np.all(np.isfinite(f)))
+            for u in check_u:
+                z = np.diag(lam) + u * a1 + u**2 * a2
+                ref = np.linalg.solve(z, b)
+                test = top @ (f / (u - u**2 * ev)[:, None])
+                ok = ok and bool(np.all(np.isfinite(test))) and (
+                    np.abs(test - ref).max()
+                    <= COMPLEX_MODES_TOLERANCE * max(np.abs(ref).max(), 1e-300))
+        except np.linalg.LinAlgError:
+            ok = False
+        if not ok:
+            dense.append(k)
+            continue
+        mu[k] = ev
+        force[k] = f
+        mesh[k] = b.T @ top
+        rows[k] = out_rows @ top
+    return LatticeModes(np.asarray(kappa, float), dict(rho), mu, static, mesh, force, rows,
+                        np.asarray(dense, int), out_rows)
+
+
+def _output_rows(basis: ModalReduction, a, bv) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The distinct output row directions on the modes and how every row of A and B is made of
+    them: (S Φ (R_u × m), index (n_A + n_B,), scale (n_A + n_B,)) with row i of [A; B] equal to
+    scale_i × row index_i of S (index −1 and scale 0 for a zero row). Rows are one direction
+    when their nonzero pattern is the same and their values divided by the first one are
+    bitwise equal (bearing stiffness and damping rows of one DoF, the same stiffness row in two
+    outputs), so the outputs are products with these R_u rows only."""
+    rows = sp.vstack([sp.csr_matrix(a), sp.csr_matrix(bv)]).tocsr()
+    rows.sort_indices()
+    index = np.full(rows.shape[0], -1, int)
+    scale = np.zeros(rows.shape[0])
+    seen: dict[bytes, int] = {}
+    reps, first = [], []
+    for i in range(rows.shape[0]):
+        lo, hi = rows.indptr[i], rows.indptr[i + 1]
+        data = rows.data[lo:hi]
+        nz = data != 0
+        if not nz.any():
+            continue
+        idx, val = rows.indices[lo:hi][nz], data[nz]
+        key = idx.tobytes() + (val / val[0]).tobytes()
+        if key not in seen:
+            seen[key] = len(reps)
+            reps.append(i)
+            first.append(val[0])
+        index[i] = seen[key]
+        scale[i] = val[0] / first[index[i]]
+    out = np.asarray(rows[reps] @ basis.shapes) if reps else np.zeros((0, basis.n_modes))
+    return out, index, scale
+
+
+def _gyroscopic_sum(basis: ModalReduction, rho: Mapping[str, float]) -> np.ndarray:
+    """Σ_s ρ_s Φᵀ G_s Φ (m × m) [1] over the shafts with a gyroscopic block."""
+    g = np.zeros((basis.n_modes, basis.n_modes))
+    for name, r in rho.items():
+        if name in basis.gyroscopic and r != 0:
+            g = g + r * basis.gyroscopic[name]
+    return g
+
+
+def _lattice_modes_receptances(prob: ReducedProblem, om: np.ndarray, basis: ModalReduction,
+                               a, bv, mesh_vectors, modes: LatticeModes, u: np.ndarray):
+    """H on the lattice and the output map from :class:`LatticeModes` (gyroscopic modal path of
+    a long block), on the half lattice (conjugate symmetry)."""
+    c = prob.lattice.size // 2
+    oh = om[:, c:]
+    ns, ph = oh.shape
+    b = basis.mesh_modal
+    m, nm = b.shape
+    lam = basis.omega**2
+    hres = np.asarray(mesh_vectors @ basis.residual)
+    c0 = (np.diag(2.0 * basis.damping_ratios * basis.omega) if basis.damping_matrix is None
+          else np.asarray(basis.damping_matrix, float))
+    g = _gyroscopic_sum(basis, modes.rho)
+    d = 1.0 / (u[:, None, None] - u[:, None, None] ** 2 * modes.mu[None])   # (n_s, K, J)
+    d[:, modes.static] = 0.0
+    d[:, modes.static, :m] = 1.0
+    h = np.empty((ns, ph, nm, nm), complex)
+    for k in range(ph):
+        h[:, k] = (modes.mesh[k][None] * d[:, k, None, :]) @ modes.force[k]
+    dense_q = {}
+    for k in modes.dense:                              # points whose eigenvectors failed
+        z = (np.diag(lam)[None] + (1j * oh[:, k, None, None]) * (c0[None] + u[:, None, None] * g)
+             - oh[:, k, None, None] ** 2 * np.eye(m))
+        q = np.linalg.solve(z, np.broadcast_to(b, (ns, m, nm)))
+        dense_q[int(k)] = q
+        h[:, k] = np.einsum("ja,sjc->sac", b, q)
+    h = h + hres
+    n_a = a.shape[0]
+    out_rows, index, scale = _output_rows(basis, a, bv)
+    ares = np.asarray(a @ basis.residual)
+    bres = np.asarray(bv @ basis.residual) if bv.nnz else None
+    pick = np.where(index >= 0, index, 0)
+
+    def out_fn(w: np.ndarray) -> np.ndarray:
+        wh = w.reshape(ns, prob.lattice.size, nm)[:, c:]                 # (n_s, K, M)
+        y = np.empty((ns, ph, out_rows.shape[0]), complex)
+        for k in range(ph):
+            q = dense_q.get(k)
+            if q is None:
+                z = (wh[:, k] @ modes.force[k].T) * d[:, k]               # (n_s, J)
+                y[:, k] = z @ modes.rows[k].T
+            else:
+                y[:, k] = np.einsum("sjc,sc->sj", q, wh[:, k]) @ out_rows.T
+        full = y[..., pick] * scale                                       # rows of [A; B]
+        out = full[..., :n_a] + wh @ ares.T
+        if bres is not None:
+            out = out + 1j * oh[..., None] * (full[..., n_a:] + wh @ bres.T)
+        return _mirror(out)
+
+    return _mirror(h), out_fn
+
+
+def _block_lattice_modes(prob: ReducedProblem, om: np.ndarray, basis: ModalReduction, a, bv,
+                         shaft_speeds, build: bool) -> tuple[LatticeModes, np.ndarray] | None:
+    """(:class:`LatticeModes`, u (n_s,)) for speeds proportional to one variable u: the ones
+    kept on ``basis`` from an earlier call when they match, else new ones when ``build``
+    (kept on ``basis`` for the next chunks of the block); None otherwise."""
+    c = prob.lattice.size // 2
+    prop = _proportional(om[:, c:], shaft_speeds)
+    if prop is None:
+        return None
+    u, kappa, rho = prop
+    out_rows = _output_rows(basis, a, bv)[0]
+    kept = basis.__dict__.get("_lattice_modes")
+    if kept is not None and kept.matches(kappa, rho, out_rows):
+        return kept, u
+    if not build:
+        return None
+    modes = lattice_modes(basis, kappa, rho, out_rows, np.unique([u.min(), u.max()]))
+    object.__setattr__(basis, "_lattice_modes", modes)
+    return modes, u
+
+
 def point_receptances(system, prob: ReducedProblem, mesh_frequencies: np.ndarray,
                       outputs: Sequence[OutputOperator], reduction: str,
                       basis: ModalReduction | None,
-                      shaft_speeds: Mapping[str, np.ndarray] | None, static=None):
+                      shaft_speeds: Mapping[str, np.ndarray] | None, static=None,
+                      block_modes: bool = False):
     """H (n_s, P, M, M) [m/N] on the lattice and a map w ↦ output coefficients (n_s, P, R)
-    from the mesh-force coefficients w = f − T y (n_s, P·M) [N]."""
+    from the mesh-force coefficients w = f − T y (n_s, P·M) [N]. ``block_modes``: build the
+    lattice-point complex modes (:class:`LatticeModes`) for the gyroscopic modal path when
+    the speeds allow it (a long block); modes built by an earlier call on ``basis`` for the
+    same ratios are used whatever ``block_modes``."""
     om = lattice_omegas(prob, mesh_frequencies)
     om[np.abs(om) < 1e-9 * max(np.abs(om).max(), 1e-300)] = 0.0
     per_speed = reduction == "direct" or bool(shaft_speeds) or (
@@ -244,6 +498,12 @@ def point_receptances(system, prob: ReducedProblem, mesh_frequencies: np.ndarray
     if not per_speed:
         a, bv = output_stack(outputs, system.mass.shape[0])
         return _modal_lattice(prob, om, basis, a, bv, sp.csr_matrix(system.mesh_vectors))
+    if reduction == "modal" and basis is not None and basis.n_modes:
+        a, bv = output_stack(outputs, system.mass.shape[0])
+        found = _block_lattice_modes(prob, om, basis, a, bv, shaft_speeds, block_modes)
+        if found is not None:
+            return _lattice_modes_receptances(prob, om, basis, a, bv,
+                                              sp.csr_matrix(system.mesh_vectors), *found)
     hs, gs = [], []
     for i in range(om.shape[0]):
         sp_i = {k: float(np.asarray(v).ravel()[i]) for k, v in (shaft_speeds or {}).items()}
@@ -276,7 +536,9 @@ def receptance_chunks(system, prob: ReducedProblem, fe: np.ndarray,
     size = prob.lattice.size * nm * (prob.lattice.size * nm + n_rows + 8) + 1
     if basis is not None:
         size += prob.lattice.size * basis.n_modes * nm
+    block = fe.shape[0] >= LATTICE_MODES_MIN_SPEEDS * (prob.lattice.size // 2 + 1)
     for sl in _speed_chunks(fe.shape[0], size, budget_bytes):
         sub = {k: np.asarray(v).ravel()[sl] for k, v in (shaft_speeds or {}).items()}
-        h, g = point_receptances(system, prob, fe[sl], outputs, reduction, basis, sub, static)
+        h, g = point_receptances(system, prob, fe[sl], outputs, reduction, basis, sub, static,
+                                 block)
         yield sl, h, g

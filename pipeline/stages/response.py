@@ -78,8 +78,10 @@ from pipeline.study.speeds import speed_block
 
 LOG = logging.getLogger("pipeline.stages.response")
 
-#: speeds solved together between two progress lines of the log
-SPEEDS_PER_CHUNK = 16
+#: speeds solved together between two progress lines of the log (a long block's first chunk
+#: builds the lattice-point complex modes of the gyroscopic modal path for the whole block,
+#: :class:`pipeline.dynamics.receptances.LatticeModes`)
+SPEEDS_PER_CHUNK = 512
 #: lines below this fraction of the largest line of a stiffness/STE signal are round-off [1]
 LINE_FLOOR = 1e-10
 

@@ -226,3 +226,63 @@ def test_sparse_modal_reduction_reaches_the_frequency_limit():
     sparse = modal_reduction(system, max_frequency=limit, residual=False, dense_limit=10)
     assert sparse.frequencies.size == 300
     np.testing.assert_allclose(sparse.frequencies, dense.frequencies[:300], rtol=1e-9)
+
+
+def test_lattice_point_modes_equal_per_speed_complex_modes(monkeypatch):
+    """Second method: the lattice-point complex modes of a long block (one companion
+    eigendecomposition per half-lattice point, :class:`~pipeline.dynamics.receptances.
+    LatticeModes`) against the per-speed path (complex modes of the state matrix, or dense
+    solves) on the B4 model with Rayleigh damping and gyroscopic terms at 6 speeds (pinion
+    300…2000 rad/s, wheel −(30/80) of it, modes ≤ 40 kHz): DTE, mesh-force and bearing-load
+    lines agree within 1e-9 of the largest line; the lattice path ran (its modes are kept on the
+    basis) and gyroscopics change the bearing lines by > 1e-4 (the check is not void)."""
+    import pipeline.dynamics.receptances as rec
+
+    model, _ = two_shaft_helical()
+    system = assemble(model, rayleigh_mass=100.0, rayleigh_stiffness=1.6e-6)
+    kbar = system.mesh_stiffness[0]
+    meshes = mesh_excitations(system, [kbar * np.array([1.0, 0.1, 0.03])], [[3e-6, 1e-6, 4e-7]])
+    outs = [OutputOperator("bearing", *bearing_load_operators(model))]
+    pinion = np.linspace(300.0, 2000.0, 6)
+    speeds = {"pinion": pinion, "wheel": -0.375 * pinion}
+    fe = pinion * 30 / (2 * np.pi)
+    opts = SolverOptions(harmonics=4)
+
+    def solve(threshold, spin=speeds):
+        monkeypatch.setattr(rec, "LATTICE_MODES_MIN_SPEEDS", threshold)
+        basis = modal_reduction(system, max_frequency=40e3)
+        r = solve_harmonic_balance(system, meshes, fe, outs, opts, basis, shaft_speeds=spin,
+                                   stability="none")
+        return r, basis
+
+    per_speed, b1 = solve(np.inf)
+    block, b2 = solve(0.0)
+    still, _ = solve(np.inf, None)
+    assert "_lattice_modes" not in b1.__dict__ and "_lattice_modes" in b2.__dict__
+    for ref, new in ((per_speed.dte, block.dte), (per_speed.mesh_force, block.mesh_force),
+                     (per_speed.outputs["bearing"], block.outputs["bearing"])):
+        np.testing.assert_allclose(new, ref, rtol=0, atol=1e-9 * np.abs(ref).max())
+    change = np.abs(per_speed.outputs["bearing"] - still.outputs["bearing"]).max()
+    assert change > 1e-4 * np.abs(still.outputs["bearing"]).max()
+
+
+def test_output_rows_rebuild_every_row():
+    """Invariant: every row of the stacked output operators [A; B] is scale × one of the
+    distinct row directions the lattice-point path multiplies (bitwise on the B4 bearing
+    operators, listed twice as the response stage does: total and elastic loads), with fewer
+    distinct rows than rows."""
+    from pipeline.dynamics.model import output_stack
+    from pipeline.dynamics.receptances import _output_rows
+
+    model, _ = two_shaft_helical()
+    system = assemble(model, rayleigh_mass=100.0, rayleigh_stiffness=1.6e-6)
+    bk, bc = bearing_load_operators(model)
+    a, bv = output_stack([OutputOperator("b", bk, bc), OutputOperator("e", bk, None)],
+                         model.n_dof)
+    basis = modal_reduction(system, max_frequency=20e3)
+    rows, index, scale = _output_rows(basis, a, bv)
+    stacked = np.vstack([a.toarray(), bv.toarray()]) @ basis.shapes
+    rebuilt = np.where(index[:, None] >= 0, rows[np.maximum(index, 0)], 0.0) * scale[:, None]
+    np.testing.assert_allclose(rebuilt, stacked, rtol=1e-15,
+                               atol=1e-15 * np.abs(stacked).max())
+    assert rows.shape[0] < stacked.shape[0] / 2
