@@ -33,6 +33,7 @@ only products with the mesh participations and the output rows.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -267,6 +268,7 @@ class LatticeModes:
         (K, R_u, J)
     dense : half-lattice points whose eigenvectors failed the check (dense solves there)
     out_rows : the output rows on the modes the ``rows`` were formed with (R_u × m)
+    checked : speeds u [rad/s] at which every point not in ``dense`` passed the check
     """
 
     kappa: np.ndarray
@@ -278,6 +280,7 @@ class LatticeModes:
     rows: np.ndarray
     dense: np.ndarray
     out_rows: np.ndarray
+    checked: tuple[float, ...] = ()
 
     def matches(self, kappa: np.ndarray, rho: Mapping[str, float], out_rows) -> bool:
         """True when these modes are those of the ratios ``kappa``, ``rho`` (to 1e-12) and the
@@ -310,12 +313,43 @@ def _proportional(om_half: np.ndarray, shaft_speeds: Mapping[str, np.ndarray] | 
     return u, kappa, rho
 
 
+def _failed_points(basis: ModalReduction, modes: LatticeModes, check_u) -> list[int]:
+    """Half-lattice points of ``modes`` (not static, not already dense) whose complex-mode
+    receptances [bᵀ; S Φ] Z_k(u)⁻¹ b differ from a dense solve by more than
+    :data:`COMPLEX_MODES_TOLERANCE` of the largest entry at one of the speeds ``check_u``
+    [rad/s] (or are not finite)."""
+    b = basis.mesh_modal
+    m = b.shape[0]
+    lam = basis.omega**2
+    c0 = (np.diag(2.0 * basis.damping_ratios * basis.omega) if basis.damping_matrix is None
+          else np.asarray(basis.damping_matrix, float))
+    g = _gyroscopic_sum(basis, modes.rho)
+    left = np.vstack([b.T, modes.out_rows])
+    failed = []
+    for k, kap in enumerate(modes.kappa):
+        if modes.static[k] or k in modes.dense:
+            continue
+        ok = True
+        for u in check_u:
+            z = np.diag(lam) + 1j * kap * u * c0 + u**2 * (1j * kap * g - kap**2 * np.eye(m))
+            ref = left @ np.linalg.solve(z, b)
+            d = 1.0 / (u - u**2 * modes.mu[k])
+            test = np.vstack([(modes.mesh[k] * d) @ modes.force[k],
+                              (modes.rows[k] * d) @ modes.force[k]])
+            ok = ok and bool(np.all(np.isfinite(test))) and (
+                np.abs(test - ref).max()
+                <= COMPLEX_MODES_TOLERANCE * max(np.abs(ref).max(), 1e-300))
+        if not ok:
+            failed.append(k)
+    return failed
+
+
 def lattice_modes(basis: ModalReduction, kappa: np.ndarray, rho: Mapping[str, float],
                   out_rows: np.ndarray, check_u: np.ndarray) -> LatticeModes:
     """:class:`LatticeModes` of ``basis`` for the lattice ratios ``kappa`` (K,) and shaft-speed
     ratios ``rho``; ``out_rows`` the output rows on the modes (R_u × m); each point's
-    eigenvectors are checked against a dense solve at the speeds ``check_u`` [rad/s] (relative
-    error ≤ :data:`COMPLEX_MODES_TOLERANCE`), else the point is solved densely per speed."""
+    eigenvectors are checked against a dense solve at the speeds ``check_u`` [rad/s]
+    (:func:`_failed_points`), else the point is solved densely per speed."""
     b = basis.mesh_modal
     m, nm = b.shape
     lam = basis.omega**2
@@ -341,30 +375,23 @@ def lattice_modes(basis: ModalReduction, kappa: np.ndarray, rho: Mapping[str, fl
         a2 = 1j * kap * g - kap**2 * np.eye(m)
         comp = np.block([[np.zeros((m, m)), np.eye(m)],
                          [-a2 / lam[:, None], -a1 / lam[:, None]]])
-        ok = False
         try:
             ev, v = np.linalg.eig(comp)
             f = np.linalg.solve(v, zero_b)                           # V⁻¹ [0; Λ⁻¹ b]  (J, M)
-            top = v[:m]
-            ok = bool(np.all(np.isfinite(f)))
-            for u in check_u:
-                z = np.diag(lam) + u * a1 + u**2 * a2
-                ref = np.linalg.solve(z, b)
-                test = top @ (f / (u - u**2 * ev)[:, None])
-                ok = ok and bool(np.all(np.isfinite(test))) and (
-                    np.abs(test - ref).max()
-                    <= COMPLEX_MODES_TOLERANCE * max(np.abs(ref).max(), 1e-300))
         except np.linalg.LinAlgError:
-            ok = False
-        if not ok:
             dense.append(k)
             continue
+        top = v[:m]
         mu[k] = ev
         force[k] = f
         mesh[k] = b.T @ top
         rows[k] = out_rows @ top
-    return LatticeModes(np.asarray(kappa, float), dict(rho), mu, static, mesh, force, rows,
-                        np.asarray(dense, int), out_rows)
+    modes = LatticeModes(np.asarray(kappa, float), dict(rho), mu, static, mesh, force, rows,
+                         np.asarray(dense, int), out_rows, tuple(float(u) for u in check_u))
+    failed = _failed_points(basis, modes, check_u)
+    if failed:
+        modes = dataclasses.replace(modes, dense=np.union1d(modes.dense, failed).astype(int))
+    return modes
 
 
 def _output_rows(basis: ModalReduction, a, bv) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -473,6 +500,13 @@ def _block_lattice_modes(prob: ReducedProblem, om: np.ndarray, basis: ModalReduc
     out_rows = _output_rows(basis, a, bv)[0]
     kept = basis.__dict__.get("_lattice_modes")
     if kept is not None and kept.matches(kappa, rho, out_rows):
+        new = [x for x in (float(u.min()), float(u.max()))
+               if not min(kept.checked) <= x <= max(kept.checked)]
+        if new:                                       # a chunk beyond the speeds checked
+            failed = _failed_points(basis, kept, new)
+            kept = dataclasses.replace(kept, dense=np.union1d(kept.dense, failed).astype(int),
+                                       checked=kept.checked + tuple(new))
+            object.__setattr__(basis, "_lattice_modes", kept)
         return kept, u
     if not build:
         return None

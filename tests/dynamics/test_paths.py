@@ -235,7 +235,8 @@ def test_lattice_point_modes_equal_per_speed_complex_modes(monkeypatch):
     solves) on the B4 model with Rayleigh damping and gyroscopic terms at 6 speeds (pinion
     300…2000 rad/s, wheel −(30/80) of it, modes ≤ 40 kHz): DTE, mesh-force and bearing-load
     lines agree within 1e-9 of the largest line; the lattice path ran (its modes are kept on the
-    basis) and gyroscopics change the bearing lines by > 1e-4 (the check is not void)."""
+    basis) and gyroscopics change the bearing lines by > 1e-4 (the check is not void); a later
+    call at 1.5× the speeds reuses the kept modes, checks them at its speeds and agrees too."""
     import pipeline.dynamics.receptances as rec
 
     model, _ = two_shaft_helical()
@@ -264,6 +265,18 @@ def test_lattice_point_modes_equal_per_speed_complex_modes(monkeypatch):
         np.testing.assert_allclose(new, ref, rtol=0, atol=1e-9 * np.abs(ref).max())
     change = np.abs(per_speed.outputs["bearing"] - still.outputs["bearing"]).max()
     assert change > 1e-4 * np.abs(still.outputs["bearing"]).max()
+    # a later chunk at higher speeds reuses the kept modes, checked at its own speeds
+    faster = {k: 1.5 * v for k, v in speeds.items()}
+    monkeypatch.setattr(rec, "LATTICE_MODES_MIN_SPEEDS", np.inf)
+    reused = solve_harmonic_balance(system, meshes, 1.5 * fe, outs, opts, b2,
+                                    shaft_speeds=faster, stability="none")
+    ref = solve_harmonic_balance(system, meshes, 1.5 * fe, outs, opts,
+                                 modal_reduction(system, max_frequency=40e3),
+                                 shaft_speeds=faster, stability="none")
+    assert max(b2.__dict__["_lattice_modes"].checked) == pytest.approx(1.5 * max(
+        b2.__dict__["_lattice_modes"].checked[:2]), rel=1e-12)
+    np.testing.assert_allclose(reused.outputs["bearing"], ref.outputs["bearing"], rtol=0,
+                               atol=1e-9 * np.abs(ref.outputs["bearing"]).max())
 
 
 def test_output_rows_rebuild_every_row():
