@@ -63,6 +63,11 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
+try:  # the Padé kernels of scipy.linalg.expm (scipy ≥ 1.9), called per matrix by expm_stack
+    from scipy.linalg._matfuncs_expm import pade_UV_calc, pick_pade_structure
+except ImportError:  # pragma: no cover - other scipy versions: scipy.linalg.expm itself
+    pade_UV_calc = pick_pade_structure = None
+
 from .lattice import as_speed_mesh, common_period
 from .model import MeshExcitation, ModalReduction
 
@@ -175,6 +180,39 @@ def _product(p: np.ndarray) -> np.ndarray:
     return p[:, 0]
 
 
+def expm_stack(a: np.ndarray) -> np.ndarray:
+    """e^A of every matrix of the stack ``a`` (…, d, d): the algorithm of
+    :func:`scipy.linalg.expm` (Al-Mohy & Higham, SIAM J. Matrix Anal. Appl. 31 (2009) 970: Padé
+    degree and scaling by norm estimates, then squaring), bit for bit, with its Padé kernels
+    called directly. scipy's own loop over a stack spends most of its time in per-matrix
+    checks (bandwidth, array-namespace dispatch) for the thousands of small exponentials of a
+    monodromy; a matrix that is diagonal or triangular (scipy's special cases) goes to
+    :func:`scipy.linalg.expm` itself, as does everything when the kernels are unavailable."""
+    a = np.asarray(a, float)
+    if pick_pade_structure is None or a.shape[-1] < 2 or a.size == 0:
+        return sla.expm(a)
+    shape, d = a.shape, a.shape[-1]
+    flat = a.reshape(-1, d, d)
+    lower = np.any(np.tril(flat, -1) != 0, axis=(1, 2))
+    upper = np.any(np.triu(flat, 1) != 0, axis=(1, 2))
+    out = np.empty_like(flat)
+    work = np.empty((5, d, d))
+    for i in range(flat.shape[0]):
+        if not (lower[i] and upper[i]):
+            out[i] = sla.expm(flat[i])
+            continue
+        work[0] = flat[i]
+        degree, squarings = pick_pade_structure(work)
+        if degree < 0 or pade_UV_calc(work, degree) != 0:
+            out[i] = sla.expm(flat[i])
+            continue
+        r = work[0]
+        for _ in range(squarings):
+            r = r @ r
+        out[i] = r
+    return out.reshape(shape)
+
+
 def _significant_order(lines: np.ndarray, rel: float = 1e-4) -> int:
     a = np.abs(lines)
     if a.size == 0 or a.max() == 0:
@@ -220,7 +258,7 @@ def _monodromy(basis: ModalReduction, modes: np.ndarray, r: np.ndarray,
     om[..., m:, :m] = -0.5 * hh * (kw[:, :, 0] + kw[:, :, 1]) - c * (cs[:, None] @ y)
     om[..., m:, m:] = -hh * cs[:, None] - c * (y * w[None, :])
     with np.errstate(over="ignore", invalid="ignore"):
-        return _product(sla.expm(om))
+        return _product(expm_stack(om))
 
 
 def floquet_margin(basis: ModalReduction, meshes: Sequence[MeshExcitation], system_mesh_vectors,

@@ -224,3 +224,18 @@ def test_magnus_monodromy_against_dop853():
     still = floquet_margin(basis, meshes, system.mesh_vectors, fe,
                            modes=np.arange(basis.n_modes), residual=False)
     assert np.abs(still.growth_rate - fm.growth_rate).max() > 1e-3
+
+
+def test_expm_stack_is_scipy_expm_bit_for_bit():
+    """Second method, bitwise: the monodromy's exponentials of a stack (scipy's Padé kernels
+    called per matrix) equal :func:`scipy.linalg.expm` exactly, for full matrices of small and
+    large norm (degrees 3…13, with squarings) and a triangular one (scipy's special case)."""
+    import scipy.linalg as sla
+
+    from pipeline.dynamics.monodromy import expm_stack
+
+    rng = np.random.default_rng(3)
+    a = rng.standard_normal((40, 2, 3, 8, 8))
+    a *= np.logspace(-4, 2, 40)[:, None, None, None, None] / 8
+    a[7, 1, 2] = np.triu(a[7, 1, 2])
+    assert np.array_equal(expm_stack(a), sla.expm(a))
