@@ -261,8 +261,8 @@ class LatticeModes:
     (module docstring): Z_k(u)⁻¹ b = Σ_j e_kj d_kj(u) f_kjᵀ with d_kj = 1/(u − u² μ_kj).
 
     kappa : κ_k = ω_k/u (K,) [1] of the half lattice (points c…P−1); rho : ρ_s = Ω_s/u [1]
-    mu : μ_kj (K, J) [1/(rad/s)]; the origin and other 0 Hz points have J columns of
-        d = 1 (Z = Λ there), marked by ``static``
+    mu : μ_kj (K, J = 2m) [1/(rad/s)]; the origin and other 0 Hz points (``static``) have
+        d = 1 on their first m columns and 0 on the others (Z = Λ there)
     mesh : bᵀ e_kj (K, M, J) [1/√kg …]; force : f_kjᵀ (K, J, M) [1/√kg …]
     rows : the distinct output rows on the modes (:func:`_output_rows`) times e_kj
         (K, R_u, J)
