@@ -571,6 +571,13 @@ def receptance_chunks(system, prob: ReducedProblem, fe: np.ndarray,
     if basis is not None:
         size += prob.lattice.size * basis.n_modes * nm
     block = fe.shape[0] >= LATTICE_MODES_MIN_SPEEDS * (prob.lattice.size // 2 + 1)
+    if block and reduction == "modal" and basis is not None and basis.n_modes and shaft_speeds:
+        # built (or extended) once for every speed of the call, so the memory chunks below
+        # find them checked at their speeds
+        om = lattice_omegas(prob, fe)
+        om[np.abs(om) < 1e-9 * max(np.abs(om).max(), 1e-300)] = 0.0
+        _block_lattice_modes(prob, om, basis, *output_stack(outputs, system.mass.shape[0]),
+                             shaft_speeds, True)
     for sl in _speed_chunks(fe.shape[0], size, budget_bytes):
         sub = {k: np.asarray(v).ravel()[sl] for k, v in (shaft_speeds or {}).items()}
         h, g = point_receptances(system, prob, fe[sl], outputs, reduction, basis, sub, static,
