@@ -25,7 +25,11 @@ The train (housing frame: every shaft axis along X, shaft centres in the YZ plan
 - Synthetic excitation (``k = k̄(1 + 0.1 sin(z₁θ₁))``, k̄ = 20 N/(mm·µm) × face width,
   ISO 6336-1 method C order), one torque, one speed block of ``speeds`` speeds, solver
   harmonics N (default 1: the box lattice of the harmonic balance has (2N + 1)^stages points,
-  docs/solvers.md §2.1, so N = 1 is the only affordable choice for 8 or more meshes).
+  docs/solvers.md §2.1, so N = 1 is the only affordable choice for 8 or more meshes) and the
+  spectral iteration (``solver.method: spectral_iteration``, docs/solvers.md §5) by default:
+  it needs no factorisation of the reduced lattice system, whose sparse LU (the
+  harmonic_balance method) takes minutes and gigabytes per speed at 8 meshes (3^8 × 8 =
+  52,488 unknowns coupled along 8 lattice axes; ``benchmarks/bench_large.py``).
 
 The function is pure; the CLI writes the study as YAML.
 """
@@ -108,7 +112,8 @@ def stage_teeth(stages: int) -> list[tuple[int, int]]:
 
 def large_gearbox(stages: int = 8, elements_per_shaft: int = 90, speeds: int = 200,
                   torque: float = 400.0, speed_range_rpm: tuple[float, float] = (1000.0, 4000.0),
-                  harmonics: int = 1, coupled_shafts: bool = True) -> dict:
+                  harmonics: int = 1, coupled_shafts: bool = True,
+                  method: str = "spectral_iteration") -> dict:
     """The study mapping of a ``stages``-stage series train (module docstring).
 
     Parameters
@@ -118,6 +123,7 @@ def large_gearbox(stages: int = 8, elements_per_shaft: int = 90, speeds: int = 2
     speeds : input speeds of the one speed block ``sweep`` over ``speed_range_rpm`` [rpm]
     torque : the one input torque [N·m]
     harmonics : solver.harmonics N
+    method : solver.method (harmonic_balance, spectral_iteration or newmark)
     coupled_shafts : add the engine and rotor drive shafts on couplings
     """
     if stages < 1 or elements_per_shaft < 3 or speeds < 1:
@@ -185,7 +191,7 @@ def large_gearbox(stages: int = 8, elements_per_shaft: int = 90, speeds: int = 2
                                       "num": int(speeds)}]},
         "ste": {"points_per_period": 32},
         "damping": {"modal_ratio": 0.02, "mesh_ratio": 0.05},
-        "solver": {"method": "harmonic_balance", "harmonics": int(harmonics)},
+        "solver": {"method": method, "harmonics": int(harmonics)},
         "report": {"bearings": [f"B{i:02d}a" for i in (0, stages)], "harmonics": 1},
     }
 
@@ -197,10 +203,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--speeds", type=int, default=200)
     parser.add_argument("--torque", type=float, default=400.0)
     parser.add_argument("--harmonics", type=int, default=1)
+    parser.add_argument("--method", default="spectral_iteration",
+                        choices=("harmonic_balance", "spectral_iteration", "newmark"))
     parser.add_argument("--output", type=Path, required=True)
     args = parser.parse_args(argv)
     study = large_gearbox(args.stages, args.elements_per_shaft, args.speeds, args.torque,
-                          harmonics=args.harmonics)
+                          harmonics=args.harmonics, method=args.method)
     args.output.parent.mkdir(parents=True, exist_ok=True)
     args.output.write_text(f"# {study['study']['description']}\n"
                            + yaml.safe_dump(study, sort_keys=False), encoding="utf-8")

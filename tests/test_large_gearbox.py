@@ -118,3 +118,10 @@ def test_cli_writes_a_study_that_validates(tmp_path: Path):
     written = yaml.safe_load(path.read_text(encoding="utf-8"))
     assert written == large_gearbox(2, 6, 4)
     prepare_study(written, tmp_path)
+
+
+def test_committed_example_is_the_generated_study():
+    """Consistency: examples/large/study.yaml is the generator's default output (regenerate
+    it with the command in examples/large/README.md after changing the generator)."""
+    path = REPO / "examples" / "large" / "study.yaml"
+    assert yaml.safe_load(path.read_text(encoding="utf-8")) == large_gearbox()

@@ -1,0 +1,140 @@
+"""Benchmark of a large synthetic gearbox (benchmarks/large_gearbox.py) through the stages.
+
+    python benchmarks/bench_large.py                      # 8 stages, 90 elements, 200 speeds
+    python benchmarks/bench_large.py --speeds 4 --profile # where the response's time goes
+    python benchmarks/bench_large.py --output bench_large.json
+
+Runs the computing stages in process exactly as the workflow's jobs call them (ste and
+stiffness per mesh, model, basis, modes, response of the one speed block; the stage functions
+of pipeline.stages, without the NetCDF files), and prints per stage the wall time, the CPU
+time of the process (the machine may be shared: CPU time is the figure to compare) and the
+peak resident memory so far (ru_maxrss, monotonic). ``--profile`` adds the cProfile of the
+response stage (top functions by cumulative time). Target of issue #13 item 7: a 200-speed
+sweep at one torque ≤ 120 s with peak memory ≤ 2 GB on 2 cores.
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import io
+import json
+import logging
+import pstats
+import resource
+import sys
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO / "benchmarks"))
+
+from large_gearbox import large_gearbox  # noqa: E402
+
+from pipeline.stages.basis import compute_basis  # noqa: E402
+from pipeline.stages.model import compute_model  # noqa: E402
+from pipeline.stages.modes import compute_modes  # noqa: E402
+from pipeline.stages.response import compute_response  # noqa: E402
+from pipeline.stages.ste import compute_ste  # noqa: E402
+from pipeline.stages.stiffness import compute_stiffness  # noqa: E402
+from pipeline.study.cases import prepare_study  # noqa: E402
+from pipeline.study.slices import (  # noqa: E402
+    basis_slice,
+    modes_slice,
+    response_slice,
+    ste_slice,
+)
+
+
+def peak_mb() -> float:
+    """Peak resident memory of this process so far [MB] (Linux ru_maxrss is in kB)."""
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+class Timer:
+    """Wall and CPU seconds of one stage, and the peak memory after it."""
+
+    def __init__(self, rows: list, name: str):
+        self.rows, self.name = rows, name
+
+    def __enter__(self):
+        self.wall, self.cpu = time.perf_counter(), time.process_time()
+        return self
+
+    def __exit__(self, *exc):
+        row = {"stage": self.name, "wall_s": time.perf_counter() - self.wall,
+               "cpu_s": time.process_time() - self.cpu, "peak_mb": peak_mb()}
+        self.rows.append(row)
+        print(f"{row['stage']:<16} wall {row['wall_s']:8.2f} s   cpu {row['cpu_s']:8.2f} s   "
+              f"peak {row['peak_mb']:7.0f} MB", flush=True)
+
+
+def run(stages: int, elements: int, speeds: int, profile: bool,
+        method: str = "spectral_iteration") -> dict:
+    config = large_gearbox(stages, elements, speeds, method=method)
+    rows: list[dict] = []
+    with Timer(rows, "prepare_study"):
+        case = prepare_study(config, REPO).case("base")
+    label = case.torque_labels[0]
+    with Timer(rows, "ste+stiffness"):
+        stiffness = {m: compute_stiffness(compute_ste(ste_slice(case, m, label)))
+                     for m in case.meshes}
+    with Timer(rows, "model"):
+        model = compute_model(case.config, stiffness, case.torque(label), case.name)
+    with Timer(rows, "basis"):
+        basis = compute_basis(basis_slice(case, label), model)
+    with Timer(rows, "modes"):
+        modes = compute_modes(modes_slice(case, label), model, basis)
+    piece = response_slice(case, label, case.speed_blocks[0].name)
+    profiler = cProfile.Profile() if profile else None
+    with Timer(rows, "response"):
+        if profiler:
+            profiler.enable()
+        response = compute_response(piece, model, basis)
+        if profiler:
+            profiler.disable()
+    total_wall = sum(r["wall_s"] for r in rows)
+    total_cpu = sum(r["cpu_s"] for r in rows)
+    summary = {
+        "stages": stages, "method": method, "elements_per_shaft": elements, "speeds": speeds,
+        "shafts": len(config["shafts"]), "meshes": len(config["meshes"]),
+        "dof": int(model.sizes["dof"]), "basis_modes": int(basis.sizes["mode"]),
+        "modes_kept": int(modes.sizes["mode"]), "lines": int(response.sizes["line"]),
+        "rows": rows, "total_wall_s": total_wall, "total_cpu_s": total_cpu,
+        "peak_mb": peak_mb(),
+        "response_ms_per_speed": 1e3 * rows[-1]["wall_s"] / speeds,
+    }
+    print(f"{summary['shafts']} shafts, {summary['meshes']} meshes, {summary['dof']} DoF, "
+          f"{summary['basis_modes']} basis modes, {summary['lines']} response lines")
+    print(f"total: wall {total_wall:.1f} s, cpu {total_cpu:.1f} s, peak {summary['peak_mb']:.0f} "
+          f"MB; response {summary['response_ms_per_speed']:.0f} ms per speed "
+          f"(target: 200 speeds ≤ 120 s, ≤ 2 GB)")
+    if profiler:
+        text = io.StringIO()
+        pstats.Stats(profiler, stream=text).sort_stats("cumulative").print_stats(30)
+        summary["response_profile"] = text.getvalue()
+        print(text.getvalue())
+    return summary
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--stages", type=int, default=8)
+    parser.add_argument("--elements-per-shaft", type=int, default=90)
+    parser.add_argument("--speeds", type=int, default=200)
+    parser.add_argument("--method", default="spectral_iteration",
+                        choices=("harmonic_balance", "spectral_iteration", "newmark"))
+    parser.add_argument("--profile", action="store_true")
+    parser.add_argument("--output", type=Path, help="also write the figures as JSON here")
+    parser.add_argument("--log", action="store_true", help="the stages' progress log (INFO)")
+    args = parser.parse_args(argv)
+    if args.log:
+        logging.basicConfig(level=logging.INFO, format="%(relativeCreated)9.0f ms %(message)s")
+    summary = run(args.stages, args.elements_per_shaft, args.speeds, args.profile, args.method)
+    if args.output:
+        args.output.write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
