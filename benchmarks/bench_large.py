@@ -11,6 +11,29 @@ time of the process (the machine may be shared: CPU time is the figure to compar
 peak resident memory so far (ru_maxrss, monotonic). ``--profile`` adds the cProfile of the
 response stage (top functions by cumulative time). Target of issue #13 item 7: a 200-speed
 sweep at one torque ≤ 120 s with peak memory ≤ 2 GB on 2 cores.
+
+Measured (examples/large/study.yaml: 8 stages, 11 shafts, 5,478 DoF, 56 basis modes,
+spectral iteration, N = 1; 2 cores shared with other jobs, load 3–5): ste + stiffness 0.04 s
+CPU, model 0.14 s, basis 1.4 s, modes 1.8 s, response 339 s CPU (199 s user + 145 s
+system; 579 s wall), peak 1.73 GB: the time target is missed, the memory one met. Where the
+response's time goes (``--speeds 16 --profile``: 42.3 s wall, 30.2 s CPU):
+
+- 90 % in ``pipeline.dynamics.receptances.receptances`` (modal path), 75 % in its own body:
+  the output receptances G = A Φ q(ω) + A R (+ iω B …) at every lattice point, 6,561 points ×
+  288 output rows (24 bearings and couplings × 6, two operators) × 56 modes × 8 meshes, about
+  1.7e9 complex multiply-adds and a 242 MB array per speed; 9 % in the gyroscopic modal
+  transfer (``_modal_dense_transfer``, one dense solve per lattice point). The lattice of
+  the 8 meshes holds 6,561 points but only 39 distinct frequencies (mesh frequencies 3:2,
+  k·fe₀/3, |k| ≤ 20), so 168 of every 169 receptance evaluations repeat one already made
+  (the direct reduction caches by |ω|, the modal path does not).
+- 1 % in the Neumann iteration itself, 2 % in the output map, 2 % in rebuilding the damped
+  model; the system time (145 s) is the allocation of the per-speed arrays (1.5 M page
+  faults). The peak memory is those arrays: G per speed plus the per-point outputs of a
+  chunk of 16 speeds before they are summed into the 20 lines.
+- With ``solver.method: harmonic_balance`` the reduced system (52,488 unknowns) goes to one
+  sparse LU per speed, whose fill-in on the 8-axis lattice is the cost: more than 3.5 min
+  CPU and 2.8 GB before the first speed finished (stopped); the whole response stage takes
+  35 s CPU (0.95 GB) for 2 speeds at 7 meshes (15,309 unknowns), 1.3 s at 6.
 """
 
 from __future__ import annotations
