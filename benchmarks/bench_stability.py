@@ -13,6 +13,11 @@ edges by an independent DOP853 monodromy (prints figures, never asserts times).
    65 spur-mesh periods), the response stage: solve against stability check.
 3. Spur pair in torsion, ε = 0.4 pure sine, ζ = 0.004: edges of the second-order tongue by
    DOP853 (rtol 1e-11, physical coordinates, brentq to 1e-6) against the Magnus monodromy.
+4. Default study, case ``designed`` (analytic stiffness: 64 spur lines with a 1/n tail, 24
+   modes), 955 N·m, 12 speeds 4000–6300 rpm: the stability check with its step-error
+   control (the default) against three steps per significant harmonic and 32 per period at
+   least without control (the rule before): CPU time, steps, largest difference of the
+   margin and the error estimate.
 """
 
 from __future__ import annotations
@@ -157,8 +162,56 @@ def part3() -> None:
           f"{abs(hi / ref[1] - 1):.1e}")
 
 
+def part4() -> None:
+
+    from pipeline.config.load import DEFAULT_CONFIG_PATH, load_yaml
+    from pipeline.dynamics import monodromy
+    from pipeline.stages.basis import compute_basis
+    from pipeline.stages.model import compute_model
+    from pipeline.stages.response import compute_response
+    from pipeline.stages.ste import compute_ste
+    from pipeline.stages.stiffness import compute_stiffness
+    from pipeline.study.cases import prepare_study
+    from pipeline.study.slices import basis_slice, response_slice, ste_slice
+
+    study = prepare_study(load_yaml(DEFAULT_CONFIG_PATH), DEFAULT_CONFIG_PATH.parent)
+    case = study.case("designed")
+    lines = {m: compute_stiffness(compute_ste(ste_slice(case, m, "955"))) for m in case.meshes}
+    model_ds = compute_model(case.config, lines, 955.0, case.name)
+    basis_ds = compute_basis(basis_slice(case, "955"), model_ds)
+    piece = response_slice(case, "955", case.speed_blocks[-1].name)
+    piece["block"] = {"name": "bench", "start": 4000.0, "stop": 6300.0, "num": 12}
+    original = stab.floquet_margin
+    rules = {"error control (default)": {},
+             "3 steps per harmonic, no control": dict(steps_per_harmonic=3, min_steps=32,
+                                                      refinements=0, checks=1)}
+    seen, margins = {}, {}
+    try:
+        for name, kw in rules.items():
+            def run(*args, kw=kw, **kwargs):
+                out = original(*args, **{**kwargs, **kw})
+                seen[name] = out
+                return out
+            stab.floquet_margin = run
+            start = time.process_time()
+            ds = compute_response(piece, model_ds, basis_ds)
+            spent = time.process_time() - start
+            margins[name] = ds["stability_margin"].values
+            fm = seen[name]
+            print(f"[4] designed, 955 N*m, 12 speeds, {name}: response stage {spent:.1f} s CPU, "
+                  f"{int(fm.steps.max())} steps per common period, {fm.modes.size} modes, "
+                  f"error estimate {float(fm.error.max()):.2g}")
+    finally:
+        stab.floquet_margin = original
+    a, b = margins.values()
+    print(f"    margin {np.nanmin(b):.4g} to {np.nanmax(b):.4g}; largest difference "
+          f"{np.nanmax(np.abs(a - b)):.2g} (relative {np.nanmax(np.abs(a - b) / np.abs(b)):.2g}); "
+          f"{monodromy.__name__}.floquet_margin")
+
+
 if __name__ == "__main__":
     with_dop853 = "--no-dop853" not in sys.argv
     part3()
     part1(with_dop853)
     part2()
+    part4()

@@ -37,10 +37,23 @@ scaled to (ω_j η_j, η̇_j) (a similarity: the same multipliers) so that ‖Ω
 exponentials need no squaring; they are batched over steps and speeds and the product is
 formed by pairwise reduction. When the system is undamped and not gyroscopic, A(t) is
 Hamiltonian and so is Ω_k: Ψ is symplectic to round-off (stable multipliers stay on the unit
-circle). Steps per period of the fastest mesh: enough for the highest significant stiffness
-harmonic (``steps_per_harmonic``) and for the highest kept mode (``steps_per_cycle``). Error
+circle).
+
+Steps, with error control: the first steps per period of the fastest mesh resolve the highest
+significant stiffness harmonic at ``steps_per_harmonic`` (0.5: the Gauss points sample each
+harmonic; a stiffness with jumps has a 1/n tail of lines that need not be resolved one by one)
+and the highest kept mode at ``steps_per_cycle`` (2), at least ``min_steps`` (16). The speeds
+sharing modes and steps are one group; at four of them (the least stable, where the sign of g
+is decided, and the group's first and last speed) the monodromy is formed again with half the
+steps, and the group is accepted when |g_n − g_{n/2}| ≤ max(10⁻³ |g_n|, 10⁻⁷); otherwise its
+steps are doubled (up to four times; a group that does not meet it is reported, never silently
+kept). The difference is a conservative estimate of the error of g_n (for a fourth-order
+method it is ≈ 15× the error). Measured: on the default study's ``designed`` case (two meshes,
+65 spur periods per common period, 64 spur stiffness lines with a 1/n tail, 24 modes) 2,080
+steps instead of the 12,480 of three steps per harmonic, 5× less time, g within 7e-9 of the
+finer result (benchmarks/bench_stability.py, part 4);
 against DOP853 (tests): fourth order, 7e-6 in max|μ| at 32 steps per fastest-mesh period on a
-strongly unstable speed, 4e-9 on the 60-DoF benchmark with 3 steps per harmonic.
+strongly unstable speed.
 
 Modes kept (:func:`stability_modes`): a first-order tongue of modes i, j at h·fe ≈ f_i + f_j
 needs ε_h √(ρ_i ρ_j)/4 > √(ζ_i ζ_j) (ε_h = |K_h|/k̄, ρ the mesh strain-energy ratio;
@@ -88,6 +101,10 @@ class FloquetMargin:
     period : T (n_speed,) [s]; steps : Magnus steps per common period (n_speed,) [1]
     modes : indices of the modes in the monodromy at one speed at least (m,)
     note : per speed, why no monodromy could be formed ("" otherwise)
+    error : estimated error of ``growth_rate`` per speed, |g_n − g_{n/2}| at the checked
+        speeds of its group (0 where no monodromy was needed) [1]
+    converged : per speed, whether that estimate met the tolerance (see
+        :func:`floquet_margin`)
     """
 
     growth_rate: np.ndarray
@@ -96,6 +113,8 @@ class FloquetMargin:
     steps: np.ndarray
     modes: np.ndarray
     note: tuple[str, ...]
+    error: np.ndarray
+    converged: np.ndarray
 
 
 def _zeta(basis: ModalReduction) -> np.ndarray:
@@ -261,13 +280,39 @@ def _monodromy(basis: ModalReduction, modes: np.ndarray, r: np.ndarray,
         return _product(expm_stack(om))
 
 
+def _check_indices(growth: np.ndarray, checks: int) -> np.ndarray:
+    """Positions (into ``growth``) of the speeds whose step error is estimated: the ``checks``
+    − 2 least stable (largest growth rate: where the stable/unstable decision is made) and the
+    first and last speed of the group (the extremes of fe, hence of the steps per mode
+    period)."""
+    n = growth.size
+    if n <= checks:
+        return np.arange(n)
+    key = np.where(np.isnan(growth), -np.inf, growth)
+    worst = np.argsort(-key, kind="stable")[:max(checks - 2, 1)]
+    return np.unique(np.concatenate([worst, [0, n - 1]]))
+
+
+def _agree(fine: np.ndarray, coarse: np.ndarray, rtol: float, atol: float
+           ) -> tuple[np.ndarray, np.ndarray]:
+    """(error estimate |g_n − g_{n/2}|, accepted) per checked speed; equal values (the
+    left-out modes' decay, or both overflowing) are exact."""
+    with np.errstate(invalid="ignore"):
+        err = np.abs(fine - coarse)
+    same = fine == coarse
+    err = np.where(same, 0.0, err)
+    ok = same | (err <= np.maximum(rtol * np.abs(fine), atol))
+    return err, ok
+
+
 def floquet_margin(basis: ModalReduction, meshes: Sequence[MeshExcitation], system_mesh_vectors,
                    mesh_frequencies: np.ndarray,
                    shaft_speeds: Mapping[str, np.ndarray] | None = None,
                    modes: Sequence[int] | None = None, band: float = 3.0,
-                   steps_per_harmonic: int = 3, steps_per_cycle: float = 2.0,
-                   min_steps: int = 32, residual: bool = True,
-                   budget_bytes: float = 1e8) -> FloquetMargin:
+                   steps_per_harmonic: float = 0.5, steps_per_cycle: float = 2.0,
+                   min_steps: int = 16, residual: bool = True,
+                   budget_bytes: float = 1e8, rtol: float = 1e-3, atol: float = 1e-7,
+                   checks: int = 4, refinements: int = 4) -> FloquetMargin:
     """Floquet multipliers of the reduced modal system at every speed (module docstring).
 
     basis : modal reduction of the mean system (damping ratios or projected damping matrix,
@@ -284,9 +329,16 @@ def floquet_margin(basis: ModalReduction, meshes: Sequence[MeshExcitation], syst
         with a low mode), of width ∝ (ε ρ)^order: with band 3 and ε ρ ≤ 0.4 they close for
         ζ ≳ 1e-3. With no mode left the speed is quasi-static: the margin is the slowest decay
         of the mean system, max_j(−ζ_j ω_j)/(2π fe_1) [1] (no steps)
-    steps_per_harmonic, steps_per_cycle, min_steps : Magnus steps per period of the fastest
-        mesh ≥ steps_per_harmonic × H, ≥ steps_per_cycle × f_top/fe_fast (f_top the highest
-        kept mode) and ≥ min_steps [1]
+    steps_per_harmonic, steps_per_cycle, min_steps : first Magnus steps per period of the
+        fastest mesh ≥ steps_per_harmonic × H, ≥ steps_per_cycle × f_top/fe_fast (f_top the
+        highest kept mode) and ≥ min_steps [1], rounded up to even
+    rtol, atol, checks, refinements : step-error control. The speeds sharing kept modes and
+        steps form a group; at ``checks`` of them (:func:`_check_indices`: the least stable
+        and the group's first and last) the monodromy is formed again with half the steps,
+        and the group is accepted when |g_n − g_{n/2}| ≤ max(rtol |g_n|, atol) at each
+        (a conservative estimate of the error of g_n: fourth order makes it ≈ 15× the
+        error); otherwise the group's steps are doubled (the previous run becoming the
+        half-step one), at most ``refinements`` times. ``error`` and ``converged`` report it
     residual : include the residual flexibility r (False: plain modal truncation, as
         :func:`pipeline.dynamics.stability.floquet_multipliers`)
     budget_bytes : memory for the batched step exponentials (speeds are chunked) [B]
@@ -298,6 +350,8 @@ def floquet_margin(basis: ModalReduction, meshes: Sequence[MeshExcitation], syst
     mult = np.full(ns, np.nan)
     period = np.full(ns, np.nan)
     steps = np.zeros(ns, int)
+    error = np.zeros(ns)
+    converged = np.ones(ns, bool)
     note = [""] * ns
     lines = [np.asarray(me.stiffness_lines[1:], complex) for me in meshes]
     ok = np.zeros(ns, bool)
@@ -322,6 +376,7 @@ def floquet_margin(basis: ModalReduction, meshes: Sequence[MeshExcitation], syst
         top = basis.frequencies[list(kept)].max() if kept else 0.0
         per_fast = max(min_steps, int(np.ceil(steps_per_harmonic * h_sig[i])),
                        int(np.ceil(steps_per_cycle * top / fast[i])))
+        per_fast += per_fast % 2
         steps[i] = int(np.rint(period[i] * fast[i])) * per_fast
         keys.setdefault((kept, int(steps[i])), []).append(i)
     decay = -_zeta(basis) * basis.omega                                   # mean system [1/s]
@@ -330,28 +385,51 @@ def floquet_margin(basis: ModalReduction, meshes: Sequence[MeshExcitation], syst
         idx = np.asarray(members)
         out = np.setdiff1d(np.arange(basis.n_modes), kept)
         slow = float(decay[out].max(initial=-np.inf))
-        growth[idx] = slow / (2.0 * np.pi * fe[idx, 0])
-        mult[idx] = np.exp(slow * period[idx])
+        floor = np.exp(slow * period[idx])
         if not kept:
+            growth[idx] = slow / (2.0 * np.pi * fe[idx, 0])
+            mult[idx] = floor
             steps[idx] = 0
             continue
         km = np.asarray(kept)
         used |= set(kept)
         r = (residual_flexibility(basis, system_mesh_vectors, km) if residual
              else np.zeros((nm, nm)))
-        d = 2 * km.size
-        per = max(1, int(budget_bytes // (n * d * d * 8 * 6)))
-        for start in range(0, idx.size, per):
-            sel = idx[start:start + per]
-            cs = np.stack([_modal_c(basis, {k: float(np.asarray(v).ravel()[i])
-                                            for k, v in (shaft_speeds or {}).items()}
-                                    )[np.ix_(km, km)] for i in sel])
-            psi = _monodromy(basis, km, r, lines, fe[sel], period[sel], n, cs)
-            fin = np.all(np.isfinite(psi), axis=(1, 2))
-            mu = np.full(sel.size, np.inf)
-            if fin.any():
-                mu[fin] = np.abs(np.linalg.eigvals(psi[fin])).max(axis=1)
-            mult[sel] = np.maximum(mult[sel], mu)
+        cs = np.stack([_modal_c(basis, {k: float(np.asarray(v).ravel()[i])
+                                        for k, v in (shaft_speeds or {}).items()}
+                                )[np.ix_(km, km)] for i in idx])
+
+        def run(pos: np.ndarray, n_steps: int, km=km, r=r, cs=cs, idx=idx, floor=floor):
+            """(max |μ| with the left-out floor, growth rate) at the group's speeds ``pos``."""
+            d = 2 * km.size
+            per = max(1, int(budget_bytes // (n_steps * d * d * 8 * 6)))
+            mu = np.full(pos.size, np.inf)
+            for start in range(0, pos.size, per):
+                part = pos[start:start + per]
+                sel = idx[part]
+                psi = _monodromy(basis, km, r, lines, fe[sel], period[sel], n_steps, cs[part])
+                fin = np.all(np.isfinite(psi), axis=(1, 2))
+                if fin.any():
+                    mu[start:start + part.size][fin] = np.abs(
+                        np.linalg.eigvals(psi[fin])).max(axis=1)
+            mu = np.maximum(floor[pos], mu)
             with np.errstate(divide="ignore"):
-                growth[sel] = np.log(mult[sel]) / (2.0 * np.pi * fe[sel, 0] * period[sel])
-    return FloquetMargin(growth, mult, period, steps, np.array(sorted(used), int), tuple(note))
+                g = np.log(mu) / (2.0 * np.pi * fe[idx[pos], 0] * period[idx[pos]])
+            return mu, g
+
+        every = np.arange(idx.size)
+        mu, g = run(every, n)
+        check = _check_indices(g, checks)
+        _, g_half = run(check, n // 2)
+        for level in range(refinements + 1):
+            err, good = _agree(g[check], g_half, rtol, atol)
+            if good.all() or level == refinements:
+                break
+            g_half = g[check]
+            n *= 2
+            mu, g = run(every, n)
+        mult[idx], growth[idx], steps[idx] = mu, g, n
+        error[idx] = float(np.nanmax(err, initial=0.0)) if err.size else 0.0
+        converged[idx] = bool(good.all())
+    return FloquetMargin(growth, mult, period, steps, np.array(sorted(used), int), tuple(note),
+                         error, converged)

@@ -190,12 +190,18 @@ class StabilityCheck:
     unstable : (n_speed,) bool; reasons : per speed ("" when stable)
     margin : (n_speed,) largest Floquet growth rate max Re(s)/(2π fe_1) [1] (NaN where no
         monodromy was formed); modes : modes of the monodromy (mode "monodromy")
+    margin_error : (n_speed,) estimated error of ``margin`` (mode "monodromy": the Magnus
+        step-error estimate of :func:`pipeline.dynamics.monodromy.floquet_margin`; modes
+        "screen" and "floquet": DOP853 at rtol 1e-11, taken as 0) [1]
+    margin_converged : (n_speed,) bool, whether that estimate met its tolerance
     """
 
     unstable: np.ndarray
     reasons: tuple[str, ...]
     margin: np.ndarray
     modes: np.ndarray
+    margin_error: np.ndarray
+    margin_converged: np.ndarray
 
 
 MODES = ("monodromy", "screen", "floquet")
@@ -251,7 +257,7 @@ def check_stability(basis: ModalReduction, meshes: Sequence[MeshExcitation],
                               f"{fm.multiplier[s]:.6g} over the common period, growth rate "
                               f"Re(s)/(2π fe_1) = {fm.growth_rate[s]:.4g} (Magnus monodromy of "
                               f"{kept.size} modes)")
-        return StabilityCheck(unstable, tuple(reasons), margin, kept)
+        return StabilityCheck(unstable, tuple(reasons), margin, kept, fm.error, fm.converged)
     flags, cands = stability_screen(basis, meshes, fe)
     check = np.ones(ns, bool) if mode == "floquet" else flags
     rank = np.argsort(-basis.energy_ratio.max(axis=1)) if basis.n_modes else np.zeros(0, int)
@@ -276,7 +282,8 @@ def check_stability(basis: ModalReduction, meshes: Sequence[MeshExcitation],
             reasons[s] = (f"parametric instability: max |Floquet multiplier| = {mx:.6f}"
                           + (f" (screen tongue(s) (mesh, h, i, j) {cands[s]})" if cands[s]
                              else ""))
-    return StabilityCheck(unstable, tuple(reasons), margin, kept)
+    return StabilityCheck(unstable, tuple(reasons), margin, kept, np.zeros(ns),
+                          np.ones(ns, bool))
 
 
 def unstable_speeds(basis: ModalReduction, meshes: Sequence[MeshExcitation],
@@ -324,5 +331,11 @@ def mark_unstable(resp, system, meshes: Sequence[MeshExcitation], basis: ModalRe
             v = v.copy()
             v[unstable] = np.nan
             outs[k] = v
+    # the step-error control of the monodromy, per block: the largest estimated error of the
+    # margin and the number of speeds whose estimate missed its tolerance (never silent)
+    diagnostics = dict(resp.diagnostics,
+                       stability_margin_error=float(np.nanmax(chk.margin_error, initial=0.0)),
+                       stability_unconverged=int(np.count_nonzero(~chk.margin_converged)))
     return dataclasses.replace(resp, dte=dte, mesh_force=mf, outputs=outs, stable=~unstable,
-                               stability_reason=reasons, stability_margin=chk.margin)
+                               stability_reason=reasons, stability_margin=chk.margin,
+                               diagnostics=diagnostics)

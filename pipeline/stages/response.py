@@ -275,6 +275,12 @@ def compute_response(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset) ->
     if unstable:
         LOG.warning("block %s: %d of %d speeds are parametrically unstable (flagged; no steady "
                     "state reported there)", block.name, unstable, speeds.size)
+    if resp.diagnostics["stability_unconverged"]:
+        LOG.warning("block %s: the stability margin's step-error estimate exceeds its tolerance "
+                    "at %d of %d speeds (largest estimated error %.3g; attribute "
+                    "diagnostic_stability_margin_error)", block.name,
+                    resp.diagnostics["stability_unconverged"], speeds.size,
+                    resp.diagnostics["stability_margin_error"])
     LOG.info("block %s: %d speeds solved in %.3f s (%d lines)", block.name, speeds.size,
              time.perf_counter() - started, resp.n_line)
     for key, value in resp.diagnostics.items():  # per-speed flags, e.g. spectral fall-backs

@@ -239,3 +239,37 @@ def test_expm_stack_is_scipy_expm_bit_for_bit():
     a *= np.logspace(-4, 2, 40)[:, None, None, None, None] / 8
     a[7, 1, 2] = np.triu(a[7, 1, 2])
     assert np.array_equal(expm_stack(a), sla.expm(a))
+
+
+def test_monodromy_step_error_control_refines_to_dop853():
+    """Second method (DOP853 monodromy, rtol 1e-11) and an invariant of the error control:
+    started from far too few steps (4 per fastest-mesh period), the step doubling refines each
+    group until |g_n − g_{n/2}| meets max(rtol |g|, atol), and the accepted growth rates then
+    agree with DOP853's within 10 × that tolerance (the estimate is conservative by ≈ 15 for a
+    fourth-order method); with no refinement allowed the same start is reported unconverged,
+    never silently returned. System: 4 DoF, dense damping, gyroscopic terms, two meshes with
+    fe₂/fe₁ = 2/3, speeds through stable and unstable regions."""
+    system, meshes = _gyro_system()
+    basis = modal_reduction(system)
+    fe1 = np.array([0.30, 0.519, 0.64, 0.764])
+    fe = np.stack([fe1, fe1 * 2 / 3], axis=1)
+    speeds = {"a": np.full(4, 1.5), "b": np.full(4, -2.0)}
+    common = dict(modes=np.arange(basis.n_modes), residual=False, min_steps=4,
+                  steps_per_cycle=0.0, steps_per_harmonic=0.0)
+    rtol, atol = 1e-4, 1e-8
+    fm = floquet_margin(basis, meshes, system.mesh_vectors, fe, speeds, rtol=rtol, atol=atol,
+                        refinements=8, **common)
+    ref = np.array([np.abs(floquet_multipliers(basis, meshes, fe[i], None,
+                                               {"a": 1.5, "b": -2.0})).max()
+                    for i in range(fe.shape[0])])
+    g_ref = np.log(ref) / (2.0 * np.pi * fe1 * fm.period)
+    assert fm.converged.all()
+    assert (fm.steps > 3 * 4).all(), fm.steps               # refined from 3 periods × 4 steps
+    assert (fm.error <= np.maximum(rtol * np.abs(fm.growth_rate), atol)).all()
+    np.testing.assert_allclose(fm.growth_rate, g_ref,
+                               atol=10 * np.maximum(rtol * np.abs(g_ref), atol).max())
+    stuck = floquet_margin(basis, meshes, system.mesh_vectors, fe, speeds, rtol=rtol,
+                           atol=atol, refinements=0, **common)
+    assert not stuck.converged.all()
+    assert (stuck.error > 0).any()
+    np.testing.assert_array_equal(stuck.steps, 12)
