@@ -188,7 +188,7 @@ def part4() -> None:
     seen, margins = {}, {}
     try:
         for name, kw in rules.items():
-            def run(*args, kw=kw, **kwargs):
+            def run(*args, kw=kw, name=name, **kwargs):
                 out = original(*args, **{**kwargs, **kw})
                 seen[name] = out
                 return out
