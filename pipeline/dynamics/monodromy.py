@@ -42,7 +42,7 @@ circle).
 Steps, with error control: the first steps per period of the fastest mesh resolve the highest
 significant stiffness harmonic at ``steps_per_harmonic`` (0.5: the Gauss points sample each
 harmonic; a stiffness with jumps has a 1/n tail of lines that need not be resolved one by one)
-and the highest kept mode at ``steps_per_cycle`` (2), at least ``min_steps`` (16). The speeds
+and the highest kept mode at ``steps_per_cycle`` (2), at least ``min_steps`` (8). The speeds
 sharing modes and steps are one group; at four of them (the least stable, where the sign of g
 is decided, and the group's first and last speed) the monodromy is formed again with half the
 steps, and the group is accepted when |g_n − g_{n/2}| ≤ max(10⁻³ |g_n|, 10⁻⁷); otherwise its
@@ -310,7 +310,7 @@ def floquet_margin(basis: ModalReduction, meshes: Sequence[MeshExcitation], syst
                    shaft_speeds: Mapping[str, np.ndarray] | None = None,
                    modes: Sequence[int] | None = None, band: float = 3.0,
                    steps_per_harmonic: float = 0.5, steps_per_cycle: float = 2.0,
-                   min_steps: int = 16, residual: bool = True,
+                   min_steps: int = 8, residual: bool = True,
                    budget_bytes: float = 1e8, rtol: float = 1e-3, atol: float = 1e-7,
                    checks: int = 4, refinements: int = 4) -> FloquetMargin:
     """Floquet multipliers of the reduced modal system at every speed (module docstring).
