@@ -57,8 +57,11 @@ strongly unstable speed.
 
 Modes kept (:func:`stability_modes`): a first-order tongue of modes i, j at h·fe ≈ f_i + f_j
 needs ε_h √(ρ_i ρ_j)/4 > √(ζ_i ζ_j) (ε_h = |K_h|/k̄, ρ the mesh strain-energy ratio;
-docs/solvers.md §6.1), i.e. s_i s_j > 1 with the strength s_j = ε ρ_j/(4 ζ_j), ε = Σ_h ε_h (the peak
-relative fluctuation, an upper bound for any harmonic); higher-order tongues need more. Mode j is
+docs/solvers.md §6.1), i.e. s_i s_j > 1 with the strength s_j = ε ρ_j/(4 ζ_j), ε an upper bound of
+every ε_h: min(Σ_h ε_h, 2 max_θ |δk|/k̄) (:func:`fluctuation_bound`; the peak bound is the
+tighter one for a stiffness with jumps, whose 1/n tail of lines makes the sum grow with the
+number of lines: 0.63 against 0.94 for the default study's analytic spur mesh, 17 modes kept
+instead of 24, margins within 1e-3 relative); higher-order tongues need more. Mode j is
 kept when s_j s_max ≥ ``strength`` (default 0.1: a factor 10 below the threshold of a combination
 with the strongest mode), together with the modes coupled to a kept one by damping or
 gyroscopic terms at that speed comparable to their frequency spacing, |C_jk(Ω)| ≥
@@ -133,6 +136,21 @@ def _modal_c(basis: ModalReduction, speeds: Mapping[str, float] | None) -> np.nd
     return c
 
 
+def fluctuation_bound(lines: np.ndarray, samples: int = 16) -> float:
+    """An upper bound of every harmonic amplitude |K_h| (h ≥ 1) of the fluctuation δk(θ) =
+    Re Σ_{h≥1} K_h e^{i h θ} [N/m]: min(Σ_h |K_h|, 2 max_θ |δk|), the second because
+    |K_h| = |(1/π) ∫ δk e^{−i h θ} dθ| ≤ 2 max |δk|. The maximum is taken on ``samples`` points
+    per period of the highest line (a stiffness with jumps has a 1/n tail of lines whose sum
+    grows like ln H while its peak stays bounded)."""
+    k = np.asarray(lines[1:], complex)
+    total = float(np.abs(k).sum())
+    if k.size == 0 or total == 0.0:
+        return total
+    theta = np.linspace(0.0, 2.0 * np.pi, samples * k.size, endpoint=False)
+    peak = float(np.abs(np.real(np.exp(1j * np.outer(theta, np.arange(1, k.size + 1))) @ k)).max())
+    return min(total, 2.0 * peak)
+
+
 def stability_modes(basis: ModalReduction, meshes: Sequence[MeshExcitation],
                     shaft_speeds: Mapping[str, np.ndarray] | None = None,
                     strength: float = 0.1, max_modes: int = 24) -> np.ndarray:
@@ -144,7 +162,7 @@ def stability_modes(basis: ModalReduction, meshes: Sequence[MeshExcitation],
     """
     if basis.n_modes == 0:
         return np.zeros(0, int)
-    eps = np.array([np.abs(me.stiffness_lines[1:]).sum() / me.mean_stiffness for me in meshes])
+    eps = np.array([fluctuation_bound(me.stiffness_lines) / me.mean_stiffness for me in meshes])
     zeta = np.maximum(_zeta(basis), 1e-6)
     s = (basis.energy_ratio * eps[None]).max(axis=1) / (4.0 * zeta)
     order = np.argsort(-s, kind="stable")

@@ -273,3 +273,23 @@ def test_monodromy_step_error_control_refines_to_dop853():
     assert not stuck.converged.all()
     assert (stuck.error > 0).any()
     np.testing.assert_array_equal(stuck.steps, 12)
+
+
+def test_fluctuation_bound_bounds_every_harmonic():
+    """Closed form and invariant: for a square-wave stiffness (±a with a = 1, lines K_h =
+    4a/(π h) at odd h, 63 lines) the bound is 2 × the peak of the truncated series,
+    2 × (2/π) Si(π) a = 2 × 1.17898 a (Gibbs), below the sum of the lines (3.46 a); for a
+    pure sine it is the amplitude itself; it is never below any single line (random spectra,
+    tolerance round-off)."""
+    from pipeline.dynamics.monodromy import fluctuation_bound
+
+    h = np.arange(1, 64)
+    square = np.concatenate([[10.0], np.where(h % 2 == 1, 4.0 / (np.pi * h), 0.0) * -1j])
+    bound = fluctuation_bound(square)
+    assert bound < np.abs(square[1:]).sum()
+    np.testing.assert_allclose(bound, 2.0 * 1.17898, rtol=5e-3)
+    np.testing.assert_allclose(fluctuation_bound(np.array([1.0, 0.3j])), 0.3, rtol=1e-12)
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        lines = rng.standard_normal(12) + 1j * rng.standard_normal(12)
+        assert fluctuation_bound(lines) >= np.abs(lines[1:]).max() * (1 - 1e-12)
