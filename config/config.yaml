@@ -137,8 +137,10 @@ operating:
   rotation: positive
   torques: [500.0, 750.0, 955.0]          # 955 N·m ≈ 600 kW at 6000 rpm (max continuous)
   speeds_rpm:
-    - {name: approach, start: 4000.0, stop: 5600.0, num: 9}     # 200 rpm steps
-    - {name: nominal, start: 5700.0, stop: 6300.0, num: 21}     # 30 rpm steps
+    # 20 rpm steps: every critical speed of the modes stage's table in the sweep lies within
+    # 10 rpm of a computed speed (tests/test_modes_stage.py)
+    - {name: approach, start: 4000.0, stop: 5680.0, num: 85}
+    - {name: nominal, start: 5700.0, stop: 6300.0, num: 31}
 
 ste:
   points_per_period: 128

@@ -100,6 +100,20 @@ def test_critical_speed_table_is_consistent(modes):
     assert np.all(np.diff(rho) <= 1e-12)
 
 
+def test_default_speed_grid_resolves_every_critical_speed(modes, optimal):
+    """Property of the default study (issue #13): every critical speed of the table within the
+    sweep lies within 10 rpm of a speed the response stage computes (the blocks of
+    operating.speeds_rpm)."""
+    _, ds, _, _ = modes
+    case, _ = optimal
+    grid = np.concatenate([b.speeds_rpm for b in case.speed_blocks])
+    crit = ds["critical_speed"].values
+    crit = crit[(crit >= grid.min()) & (crit <= grid.max())]
+    assert crit.size > 0
+    gap = np.abs(crit[:, None] - grid[None, :]).min(axis=1)
+    assert gap.max() <= 10.0 + 1e-9, dict(zip(crit.tolist(), gap.tolist(), strict=True))
+
+
 def test_mode_shapes_are_mass_normalised(modes):
     """φᵀ M φ = I for the stored shapes, with M from the model file (1e-8)."""
     import scipy.sparse as sp
