@@ -51,6 +51,9 @@ __all__ = ["LatticeModes", "lattice_modes", "modal_damping", "point_receptances"
 #: lattice-point complex modes (:class:`LatticeModes`) when a call holds at least this many
 #: speeds per half-lattice point (a complex eigendecomposition costs about three real ones) [1]
 LATTICE_MODES_MIN_SPEEDS = 3.0
+#: lattice points of one integer frequency |k·w| share one receptance evaluation when their
+#: float |ω| agree to this fraction of the speed's largest |ω| [1]
+FREQUENCY_GROUP_RTOL = 1e-9
 #: relative error allowed between the complex-mode and a dense solve at the check speeds [1]
 COMPLEX_MODES_TOLERANCE = 1e-8
 
@@ -515,6 +518,35 @@ def _block_lattice_modes(prob: ReducedProblem, om: np.ndarray, basis: ModalReduc
     return modes, u
 
 
+def _distinct_frequencies(prob: ReducedProblem, om: np.ndarray):
+    """Per speed, the distinct lattice frequencies: a list of (|ω_u| (U,) [rad/s], index u of
+    every point (P,), ω_k < 0 (P,) bool) over the rows of ``om`` (n_s, P) [rad/s].
+
+    With the lattice's integer weights (``prob.lattice.weights``, frequencies k·w in units of
+    the common fundamental, :mod:`pipeline.dynamics.lattice`) the points are grouped by |k·w|,
+    exactly and for every speed alike (ω_u is the |ω| of the group's first point), when the
+    float |ω| of a group's points agree to 1e-12 of the speed's largest |ω| (round-off of the
+    sums Σ_m k_m 2π fe_m); otherwise, or without weights, by bitwise equal |ω|. A point and its
+    mirror −k always share a group (ω_{−k} = −ω_k bitwise)."""
+    weights = prob.lattice.weights
+    mag = np.abs(om)
+    if weights is not None:
+        key = np.abs(prob.lattice.points @ np.asarray(weights, np.int64))
+        _, inv_w, count = np.unique(key, return_inverse=True, return_counts=True)
+        inv_w = inv_w.ravel()
+    out = []
+    for i in range(om.shape[0]):
+        if weights is not None:
+            freqs = np.bincount(inv_w, weights=mag[i], minlength=count.size) / count
+            spread = np.abs(mag[i] - freqs[inv_w]).max(initial=0.0)
+            if spread <= FREQUENCY_GROUP_RTOL * mag[i].max(initial=0.0):
+                out.append((freqs, inv_w, om[i] < 0))
+                continue
+        freqs, inv = np.unique(mag[i], return_inverse=True)
+        out.append((freqs, inv.ravel(), om[i] < 0))
+    return out
+
+
 def point_receptances(system, prob: ReducedProblem, mesh_frequencies: np.ndarray,
                       outputs: Sequence[OutputOperator], reduction: str,
                       basis: ModalReduction | None,
@@ -538,17 +570,30 @@ def point_receptances(system, prob: ReducedProblem, mesh_frequencies: np.ndarray
         if found is not None:
             return _lattice_modes_receptances(prob, om, basis, a, bv,
                                               sp.csr_matrix(system.mesh_vectors), *found)
-    hs, gs = [], []
-    for i in range(om.shape[0]):
+    # per speed, the receptances at the distinct |ω| of the lattice only, mapped back to the
+    # points (x(−ω) = conj x(ω)); the gyroscopic terms depend on the speed, not on the point
+    hs, gs, groups = [], [], []
+    for i, (freqs, inv, neg) in enumerate(_distinct_frequencies(prob, om)):
         sp_i = {k: float(np.asarray(v).ravel()[i]) for k, v in (shaft_speeds or {}).items()}
-        h, g = receptances(system, om[i], outputs, reduction, basis, sp_i, static)
+        h_u, g_u = receptances(system, freqs, outputs, reduction, basis, sp_i, static)
+        h = h_u[inv]
+        h[neg] = np.conj(h[neg])
         hs.append(h)
-        gs.append(g)
-    g = np.stack(gs)
+        gs.append(g_u)
+        order = np.argsort(inv, kind="stable")
+        bounds = np.searchsorted(inv[order], np.arange(freqs.size + 1))
+        groups.append((tuple(order[bounds[u]:bounds[u + 1]] for u in range(freqs.size)), neg))
     nm = prob.n_row
 
     def out_fn(w: np.ndarray) -> np.ndarray:
-        return np.einsum("sprm,spm->spr", g, w.reshape(w.shape[0], -1, nm))
+        w = w.reshape(w.shape[0], -1, nm)
+        y = np.empty(w.shape[:2] + (gs[0].shape[1] if gs else 0,), complex)
+        for i, (members, neg) in enumerate(groups):
+            wi = np.where(neg[:, None], np.conj(w[i]), w[i])       # G(−ω) w = conj(G conj w)
+            for u, pts in enumerate(members):
+                y[i, pts] = wi[pts] @ gs[i][u].T
+            y[i, neg] = np.conj(y[i, neg])
+        return y
 
     return np.stack(hs), out_fn
 
