@@ -8,6 +8,7 @@ iteration diverges or stalls fall back to the direct reduced solve and are repor
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping, Sequence
 
 import numpy as np
@@ -17,7 +18,8 @@ from .model import MeshExcitation, ModalReduction, OutputOperator
 from .options import DEFAULT_OPTIONS, SolverOptions
 from .receptances import receptance_chunks
 from .reduced_problem import apply_coupling
-from .result import Response, finish_response
+from .result import Response, assemble_response, static_offset
+from .stability import mark_unstable
 
 __all__ = ["neumann_iteration", "solve_spectral"]
 
@@ -87,22 +89,36 @@ def solve_spectral(
     fe, prob, basis, static = prepare(system, meshes, mesh_frequencies, options, basis)
     shaft_speeds = options.spin(shaft_speeds)
     reduction = options.reduction
-    ys, gs, conv, its, rad, back = [], [], [], [], [], []
-    for _sl, h, out_fn in receptance_chunks(system, prob, fe, outputs, reduction, basis,
-                                            shaft_speeds, static):
+    label = f"spectral/{reduction}"
+    # each chunk of speeds is summed into its lines at once: the output coefficients at every
+    # lattice point (n_s, P, R) are never held for more than one chunk
+    offset = static_offset(system, meshes, static_load, outputs,
+                           basis.rigid if basis is not None else None)
+    parts, conv, its, rad, back = [], [], [], [], []
+    for sl, h, out_fn in receptance_chunks(system, prob, fe, outputs, reduction, basis,
+                                           shaft_speeds, static):
         y, c, it, r = neumann_iteration(h, prob.coupling, prob.forcing, options.tolerance,
                                         max_iter)
         fb = ~c
         if fb.any():
             y[fb] = solve_reduced(prob, h[fb])
-        ys.append(y)
-        gs.append(out_fn(prob.forcing[None] - apply_coupling(prob, y)))
+        g = out_fn(prob.forcing[None] - apply_coupling(prob, y))
+        parts.append(assemble_response(prob, y, g, fe[sl], outputs, label, offset, {}, meshes))
         conv.append(c)
         its.append(it)
         rad.append(r)
         back.append(fb)
     diag = {"converged": np.concatenate(conv), "fell_back": np.concatenate(back),
             "iterations": np.concatenate(its), "radius_estimate": np.concatenate(rad)}
-    return finish_response(system, meshes, prob, np.concatenate(ys), np.concatenate(gs), fe,
-                           outputs, f"spectral/{reduction}", diag, basis, static_load, stability,
-                           on_unstable, shaft_speeds)
+    resp = dataclasses.replace(
+        parts[0], frequencies=np.concatenate([p.frequencies for p in parts]),
+        mesh_frequencies=np.concatenate([p.mesh_frequencies for p in parts]),
+        dte=np.concatenate([p.dte for p in parts]),
+        mesh_force=np.concatenate([p.mesh_force for p in parts]),
+        outputs={k: np.concatenate([p.outputs[k] for p in parts]) for k in parts[0].outputs},
+        stable=np.concatenate([np.asarray(p.stable) for p in parts]),
+        stability_reason=tuple(r for p in parts for r in p.stability_reason), diagnostics=diag)
+    if stability == "none":
+        return resp
+    return mark_unstable(resp, system, meshes, basis, mode=stability, on_unstable=on_unstable,
+                         shaft_speeds=shaft_speeds)
