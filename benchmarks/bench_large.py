@@ -12,24 +12,29 @@ peak resident memory so far (ru_maxrss, monotonic). ``--profile`` adds the cProf
 response stage (top functions by cumulative time). Target of issue #13 item 7: a 200-speed
 sweep at one torque ≤ 120 s with peak memory ≤ 2 GB on 2 cores.
 
-Measured (examples/large/study.yaml: 8 stages, 11 shafts, 5,478 DoF, 56 basis modes,
-spectral iteration, N = 1; 2 cores shared with other jobs, load 3–5): ste + stiffness 0.04 s
-CPU, model 0.14 s, basis 1.4 s, modes 1.8 s, response 339 s CPU (199 s user + 145 s
-system; 579 s wall), peak 1.73 GB: the time target is missed, the memory one met. Where the
-response's time goes (``--speeds 16 --profile``: 42.3 s wall, 30.2 s CPU):
+Measured (``PYTHONPATH=$PWD OPENBLAS_NUM_THREADS=1 python benchmarks/bench_large.py``;
+examples/large/study.yaml: 8 stages, 11 shafts, 5,478 DoF, 56 basis modes, spectral
+iteration, N = 1; 2 cores shared with other jobs, load 3.3): ste + stiffness 0.03 s CPU,
+model 0.13 s, basis 1.0 s, modes 1.6 s, response 9.0 s CPU (15.6 s wall, 78 ms per speed),
+peak 461 MB: both targets met. Before the receptances were evaluated once per distinct
+frequency (the same command on commit a0555bc, 16 speeds: response 21.5 s CPU and 1.71 GB
+where it now takes 1.2 s and 375 MB; 200 speeds: 339 s CPU), the modal receptances
+G = A Φ q(ω) + A R (+ iω B …) were formed at all 6,561 lattice points of every speed
+(1.7e9 complex multiply-adds and a 242 MB array per speed) although the 8 meshes' lattice
+(mesh frequencies 3:2, weights w = (3, 2, 3, 2, …)) has only 21 distinct |k·w|; and the
+spectral iteration held the outputs at every lattice point of every speed of the block until
+the end (30 MB per speed: 12.9 GB at 200 speeds once the receptances were cached). Where the
+response's time goes now (``--profile``, 200 speeds: 16.1 s wall, 9.2 s CPU):
 
-- 90 % in ``pipeline.dynamics.receptances.receptances`` (modal path), 75 % in its own body:
-  the output receptances G = A Φ q(ω) + A R (+ iω B …) at every lattice point, 6,561 points ×
-  288 output rows (24 bearings and couplings × 6, two operators) × 56 modes × 8 meshes, about
-  1.7e9 complex multiply-adds and a 242 MB array per speed; 9 % in the gyroscopic modal
-  transfer (``_modal_dense_transfer``, one dense solve per lattice point). The lattice of
-  the 8 meshes holds 6,561 points but only 39 distinct frequencies (mesh frequencies 3:2,
-  k·fe₀/3, |k| ≤ 20), so 168 of every 169 receptance evaluations repeat one already made
-  (the direct reduction caches by |ω|, the modal path does not).
-- 1 % in the Neumann iteration itself, 2 % in the output map, 2 % in rebuilding the damped
-  model; the system time (145 s) is the allocation of the per-speed arrays (1.5 M page
-  faults). The peak memory is those arrays: G per speed plus the per-point outputs of a
-  chunk of 16 speeds before they are summed into the 20 lines.
+- 37 % in the output map (``point_receptances``' ``out_fn``): the outputs at every lattice
+  point, 6,561 points × 8 mesh forces × 288 output rows (24 bearings and couplings × 6, two
+  operators) per speed, 3e9 complex multiply-adds for the block;
+- 25 % in the Neumann iteration (H applied per lattice point and the sparse coupling T, about
+  10 iterations per speed), 16 % in the receptances (21 frequencies per speed: dense modal
+  solves, the output rows, H mapped back to the 6,561 points), 8 % in summing the lattice
+  points into the 20 lines, 5 % in rebuilding the damped model, 5 % in the monodromy
+  stability check. The peak memory is the stage's inputs (model, basis) plus one chunk's
+  per-point outputs (30 MB per speed) and H (6.7 MB per speed).
 - With ``solver.method: harmonic_balance`` the reduced system (52,488 unknowns) goes to one
   sparse LU per speed, whose fill-in on the 8-axis lattice is the cost: more than 3.5 min
   CPU and 2.8 GB before the first speed finished (stopped); the whole response stage takes

@@ -14,7 +14,12 @@ outputs y = A q + B q̇, with Z(ω) = K̄ − ω²M + iωC(Ω) and C(Ω) = C + �
 
 On a lattice (:func:`point_receptances`, :func:`receptance_chunks`) the receptances are taken
 at every lattice point's ω_k [rad/s]; with real matrices x_{−k} = conj x_k, so the
-diagonal-damping path computes half the lattice.
+diagonal-damping path computes half the lattice, and the per-speed path (projected damping,
+gyroscopic terms, direct reduction) evaluates each distinct |ω| of a speed once
+(:func:`_distinct_frequencies`: points of equal integer frequency |k·w| share it, e.g. 21
+distinct among the 6,561 points of an 8-mesh lattice with mesh frequencies 3:2), maps H back to
+the points and applies G group by group, conjugated for ω < 0 (the gyroscopic terms depend on
+the speed, not on the point).
 
 Long speed blocks with gyroscopic terms (:class:`LatticeModes`): every lattice frequency and
 every shaft speed is proportional to one speed variable u (ω_k = κ_k u, Ω_s = ρ_s u; the mesh
@@ -495,13 +500,15 @@ def _block_lattice_modes(prob: ReducedProblem, om: np.ndarray, basis: ModalReduc
     """(:class:`LatticeModes`, u (n_s,)) for speeds proportional to one variable u: the ones
     kept on ``basis`` from an earlier call when they match, else new ones when ``build``
     (kept on ``basis`` for the next chunks of the block); None otherwise."""
+    kept = basis.__dict__.get("_lattice_modes")
+    if kept is None and not build:
+        return None
     c = prob.lattice.size // 2
     prop = _proportional(om[:, c:], shaft_speeds)
     if prop is None:
         return None
     u, kappa, rho = prop
     out_rows = _output_rows(basis, a, bv)[0]
-    kept = basis.__dict__.get("_lattice_modes")
     if kept is not None and kept.matches(kappa, rho, out_rows):
         new = [x for x in (float(u.min()), float(u.max()))
                if not min(kept.checked) <= x <= max(kept.checked)]
@@ -524,10 +531,13 @@ def _distinct_frequencies(prob: ReducedProblem, om: np.ndarray):
 
     With the lattice's integer weights (``prob.lattice.weights``, frequencies k·w in units of
     the common fundamental, :mod:`pipeline.dynamics.lattice`) the points are grouped by |k·w|,
-    exactly and for every speed alike (ω_u is the |ω| of the group's first point), when the
-    float |ω| of a group's points agree to 1e-12 of the speed's largest |ω| (round-off of the
-    sums Σ_m k_m 2π fe_m); otherwise, or without weights, by bitwise equal |ω|. A point and its
-    mirror −k always share a group (ω_{−k} = −ω_k bitwise)."""
+    exactly and for every speed alike (ω_u the mean |ω| of the group's points), when the float
+    |ω| of a group's points agree to :data:`FREQUENCY_GROUP_RTOL` of the speed's largest |ω|
+    (float noise of the sums Σ_m k_m 2π fe_m and of the mesh frequencies themselves, whose
+    ratios are rational only to round-off: 1.0e-12 of the largest |ω| on
+    examples/large/study.yaml, which moves its lines by ≤ 2e-12 of the largest); otherwise, or
+    without weights, by bitwise equal |ω|. A point and its mirror −k always share a group
+    (ω_{−k} = −ω_k bitwise)."""
     weights = prob.lattice.weights
     mag = np.abs(om)
     if weights is not None:
@@ -580,19 +590,23 @@ def point_receptances(system, prob: ReducedProblem, mesh_frequencies: np.ndarray
         h[neg] = np.conj(h[neg])
         hs.append(h)
         gs.append(g_u)
-        order = np.argsort(inv, kind="stable")
-        bounds = np.searchsorted(inv[order], np.arange(freqs.size + 1))
-        groups.append((tuple(order[bounds[u]:bounds[u + 1]] for u in range(freqs.size)), neg))
+        order = np.argsort(inv, kind="stable")                     # points grouped by |ω|
+        groups.append((order, np.searchsorted(inv[order], np.arange(freqs.size + 1)),
+                       neg[order]))
     nm = prob.n_row
 
     def out_fn(w: np.ndarray) -> np.ndarray:
         w = w.reshape(w.shape[0], -1, nm)
         y = np.empty(w.shape[:2] + (gs[0].shape[1] if gs else 0,), complex)
-        for i, (members, neg) in enumerate(groups):
-            wi = np.where(neg[:, None], np.conj(w[i]), w[i])       # G(−ω) w = conj(G conj w)
-            for u, pts in enumerate(members):
-                y[i, pts] = wi[pts] @ gs[i][u].T
-            y[i, neg] = np.conj(y[i, neg])
+        for i, (order, bounds, neg) in enumerate(groups):
+            ws = w[i, order]
+            ws[neg] = np.conj(ws[neg])                             # G(−ω) w = conj(G conj w)
+            ys = np.empty((ws.shape[0], y.shape[2]), complex)
+            for u in range(bounds.size - 1):
+                lo, hi = bounds[u], bounds[u + 1]
+                np.matmul(ws[lo:hi], gs[i][u].T, out=ys[lo:hi])
+            ys[neg] = np.conj(ys[neg])
+            y[i, order] = ys
         return y
 
     return np.stack(hs), out_fn
