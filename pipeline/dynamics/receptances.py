@@ -14,7 +14,12 @@ outputs y = A q + B q̇, with Z(ω) = K̄ − ω²M + iωC(Ω) and C(Ω) = C + �
 
 On a lattice (:func:`point_receptances`, :func:`receptance_chunks`) the receptances are taken
 at every lattice point's ω_k [rad/s]; with real matrices x_{−k} = conj x_k, so the
-diagonal-damping path computes half the lattice.
+diagonal-damping path computes half the lattice, and the per-speed path (projected damping,
+gyroscopic terms, direct reduction) evaluates each distinct |ω| of a speed once
+(:func:`_distinct_frequencies`: points of equal integer frequency |k·w| share it, e.g. 21
+distinct among the 6,561 points of an 8-mesh lattice with mesh frequencies 3:2), maps H back to
+the points and applies G group by group, conjugated for ω < 0 (the gyroscopic terms depend on
+the speed, not on the point).
 
 Long speed blocks with gyroscopic terms (:class:`LatticeModes`): every lattice frequency and
 every shaft speed is proportional to one speed variable u (ω_k = κ_k u, Ω_s = ρ_s u; the mesh
@@ -51,6 +56,9 @@ __all__ = ["LatticeModes", "lattice_modes", "modal_damping", "point_receptances"
 #: lattice-point complex modes (:class:`LatticeModes`) when a call holds at least this many
 #: speeds per half-lattice point (a complex eigendecomposition costs about three real ones) [1]
 LATTICE_MODES_MIN_SPEEDS = 3.0
+#: lattice points of one integer frequency |k·w| share one receptance evaluation when their
+#: float |ω| agree to this fraction of the speed's largest |ω| [1]
+FREQUENCY_GROUP_RTOL = 1e-9
 #: relative error allowed between the complex-mode and a dense solve at the check speeds [1]
 COMPLEX_MODES_TOLERANCE = 1e-8
 
@@ -492,13 +500,15 @@ def _block_lattice_modes(prob: ReducedProblem, om: np.ndarray, basis: ModalReduc
     """(:class:`LatticeModes`, u (n_s,)) for speeds proportional to one variable u: the ones
     kept on ``basis`` from an earlier call when they match, else new ones when ``build``
     (kept on ``basis`` for the next chunks of the block); None otherwise."""
+    kept = basis.__dict__.get("_lattice_modes")
+    if kept is None and not build:
+        return None
     c = prob.lattice.size // 2
     prop = _proportional(om[:, c:], shaft_speeds)
     if prop is None:
         return None
     u, kappa, rho = prop
     out_rows = _output_rows(basis, a, bv)[0]
-    kept = basis.__dict__.get("_lattice_modes")
     if kept is not None and kept.matches(kappa, rho, out_rows):
         new = [x for x in (float(u.min()), float(u.max()))
                if not min(kept.checked) <= x <= max(kept.checked)]
@@ -513,6 +523,38 @@ def _block_lattice_modes(prob: ReducedProblem, om: np.ndarray, basis: ModalReduc
     modes = lattice_modes(basis, kappa, rho, out_rows, np.unique([u.min(), u.max()]))
     object.__setattr__(basis, "_lattice_modes", modes)
     return modes, u
+
+
+def _distinct_frequencies(prob: ReducedProblem, om: np.ndarray):
+    """Per speed, the distinct lattice frequencies: a list of (|ω_u| (U,) [rad/s], index u of
+    every point (P,), ω_k < 0 (P,) bool) over the rows of ``om`` (n_s, P) [rad/s].
+
+    With the lattice's integer weights (``prob.lattice.weights``, frequencies k·w in units of
+    the common fundamental, :mod:`pipeline.dynamics.lattice`) the points are grouped by |k·w|,
+    exactly and for every speed alike (ω_u the mean |ω| of the group's points), when the float
+    |ω| of a group's points agree to :data:`FREQUENCY_GROUP_RTOL` of the speed's largest |ω|
+    (float noise of the sums Σ_m k_m 2π fe_m and of the mesh frequencies themselves, whose
+    ratios are rational only to round-off: 1.0e-12 of the largest |ω| on
+    examples/large/study.yaml, which moves its lines by ≤ 2e-12 of the largest); otherwise, or
+    without weights, by bitwise equal |ω|. A point and its mirror −k always share a group
+    (ω_{−k} = −ω_k bitwise)."""
+    weights = prob.lattice.weights
+    mag = np.abs(om)
+    if weights is not None:
+        key = np.abs(prob.lattice.points @ np.asarray(weights, np.int64))
+        _, inv_w, count = np.unique(key, return_inverse=True, return_counts=True)
+        inv_w = inv_w.ravel()
+    out = []
+    for i in range(om.shape[0]):
+        if weights is not None:
+            freqs = np.bincount(inv_w, weights=mag[i], minlength=count.size) / count
+            spread = np.abs(mag[i] - freqs[inv_w]).max(initial=0.0)
+            if spread <= FREQUENCY_GROUP_RTOL * mag[i].max(initial=0.0):
+                out.append((freqs, inv_w, om[i] < 0))
+                continue
+        freqs, inv = np.unique(mag[i], return_inverse=True)
+        out.append((freqs, inv.ravel(), om[i] < 0))
+    return out
 
 
 def point_receptances(system, prob: ReducedProblem, mesh_frequencies: np.ndarray,
@@ -538,17 +580,34 @@ def point_receptances(system, prob: ReducedProblem, mesh_frequencies: np.ndarray
         if found is not None:
             return _lattice_modes_receptances(prob, om, basis, a, bv,
                                               sp.csr_matrix(system.mesh_vectors), *found)
-    hs, gs = [], []
-    for i in range(om.shape[0]):
+    # per speed, the receptances at the distinct |ω| of the lattice only, mapped back to the
+    # points (x(−ω) = conj x(ω)); the gyroscopic terms depend on the speed, not on the point
+    hs, gs, groups = [], [], []
+    for i, (freqs, inv, neg) in enumerate(_distinct_frequencies(prob, om)):
         sp_i = {k: float(np.asarray(v).ravel()[i]) for k, v in (shaft_speeds or {}).items()}
-        h, g = receptances(system, om[i], outputs, reduction, basis, sp_i, static)
+        h_u, g_u = receptances(system, freqs, outputs, reduction, basis, sp_i, static)
+        h = h_u[inv]
+        h[neg] = np.conj(h[neg])
         hs.append(h)
-        gs.append(g)
-    g = np.stack(gs)
+        gs.append(g_u)
+        order = np.argsort(inv, kind="stable")                     # points grouped by |ω|
+        groups.append((order, np.searchsorted(inv[order], np.arange(freqs.size + 1)),
+                       neg[order]))
     nm = prob.n_row
 
     def out_fn(w: np.ndarray) -> np.ndarray:
-        return np.einsum("sprm,spm->spr", g, w.reshape(w.shape[0], -1, nm))
+        w = w.reshape(w.shape[0], -1, nm)
+        y = np.empty(w.shape[:2] + (gs[0].shape[1] if gs else 0,), complex)
+        for i, (order, bounds, neg) in enumerate(groups):
+            ws = w[i, order]
+            ws[neg] = np.conj(ws[neg])                             # G(−ω) w = conj(G conj w)
+            ys = np.empty((ws.shape[0], y.shape[2]), complex)
+            for u in range(bounds.size - 1):
+                lo, hi = bounds[u], bounds[u + 1]
+                np.matmul(ws[lo:hi], gs[i][u].T, out=ys[lo:hi])
+            ys[neg] = np.conj(ys[neg])
+            y[i, order] = ys
+        return y
 
     return np.stack(hs), out_fn
 
