@@ -159,7 +159,8 @@ RESULTS: dict[str, ResultName] = {
     ),
     "bearing_load_elastic": ResultName(
         "N or N*m", "elastic part K_B q of the load of the shaft on the housing at the bearing "
-        "(line amplitude)", True
+        "(line amplitude; derived from bearing_load on read, "
+        "pipeline.stages.response.elastic_bearing_load)", True
     ),
     "dynamic_transmission_error": ResultName(
         "m", "dynamic transmission error (line amplitude)", True

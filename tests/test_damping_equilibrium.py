@@ -33,7 +33,7 @@ from pipeline.fem import assembly, static
 from pipeline.fem.damping import rigid_motions
 from pipeline.stages.basis import damped_drive_train
 from pipeline.stages.model import compute_model, stored_drive_train
-from pipeline.stages.response import compute_response, mesh_lines
+from pipeline.stages.response import compute_response, elastic_bearing_load, mesh_lines
 from pipeline.stages.ste import compute_ste
 from pipeline.stages.stiffness import compute_stiffness
 from pipeline.study.cases import prepare_study
@@ -192,11 +192,14 @@ def test_modal_damping_on_the_supported_modes_breaks_the_balance(study):
 
 @pytest.mark.parametrize("reduction", ["direct", "modal"])
 def test_the_stage_writes_both_bearing_load_forms_of_this_system(study, solved, reduction):
-    """The response stage solves this very system (1e-9) and writes both forms of
-    docs/equations.md §6: bearing_load = K_B X + iω C_B X and bearing_load_elastic = K_B X
-    (independently from X)."""
+    """The response stage solves this very system (1e-9) and gives both forms of
+    docs/equations.md §6: bearing_load = K_B X + iω C_B X as written and bearing_load_elastic =
+    K_B X derived from it (elastic_bearing_load; second method: independently from X, 1e-9 of
+    the largest line); the file holds no second copy."""
     case, _, model_ds, basis_ds = study
     ds = compute_response(_piece(case, reduction), model_ds, basis_ds)
+    assert "bearing_load_elastic" not in ds
+    derived = elastic_bearing_load(ds)
     resp, model, *_ = solved[reduction]
     nb = len(model.bearings)
     ns, _, nl = resp.outputs["bearings"].shape
@@ -206,13 +209,13 @@ def test_the_stage_writes_both_bearing_load_forms_of_this_system(study, solved, 
     bk, bc = static.bearing_load_operators(model)
     x = resp.outputs["q"]
     elastic = np.einsum("rn,snl->srl", bk.toarray(), x).reshape(ns, nb, 6, nl)
-    np.testing.assert_allclose(ds["bearing_load_elastic"].values, elastic, rtol=0,
+    np.testing.assert_allclose(derived.values, elastic, rtol=0,
                                atol=1e-9 * np.abs(elastic).max())
     velocity = (1j * 2.0 * np.pi * resp.frequencies[:, None, :]
                 * np.einsum("rn,snl->srl", bc.toarray(), x)).reshape(ns, nb, 6, nl)
-    np.testing.assert_allclose(got - ds["bearing_load_elastic"].values, velocity, rtol=0,
+    np.testing.assert_allclose(got - derived.values, velocity, rtol=0,
                                atol=1e-9 * np.abs(want).max())
-    assert ds["bearing_load_elastic"].attrs["units"] == "N or N*m"
+    assert derived.attrs["units"] == "N or N*m"
     assert np.abs(velocity).max() > 1e-3 * np.abs(want).max()  # the forms do differ
 
 

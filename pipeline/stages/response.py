@@ -32,9 +32,11 @@ the stiffness stage's Fourier lines stored in the model file, each pinion clocke
 matrix of the basis stage (bearings, meshes, and the internal group damping that stands for
 ``damping.rayleigh_stiffness`` and ``damping.modal_ratio``, :mod:`pipeline.study.damping`), the same
 for both reductions (the modal one projects it); nothing acts on an inertial ground, so the
-bearing loads balance the inertia of the train. Bearing loads are written in both forms of
-docs/equations.md §6: ``bearing_load`` = K_B q + C_B q̇ (the total load on the housing) and
-``bearing_load_elastic`` = K_B q. Gyroscopic terms act at each shaft's own speed. The
+bearing loads balance the inertia of the train. Bearing loads are written as the total load of
+docs/equations.md §6, ``bearing_load`` = K_B q + C_B q̇ (the load on the housing), with the
+bearings' 6 × 6 stiffness and damping matrices ``bearing_stiffness`` and ``bearing_damping``;
+its elastic part K_B q is :func:`elastic_bearing_load` of the file (derived on read, not
+stored twice). Gyroscopic terms act at each shaft's own speed. The
 static load F (input torque and output reaction) gives the mean (0 Hz) bearing loads.
 Parametrically unstable speeds are flagged (``stable`` = 0, amplitudes NaN), never
 presented as a steady state.
@@ -326,7 +328,6 @@ def response_dataset(resp, speeds, model, names, contact) -> xr.Dataset:
     n_speed, n_line = resp.frequencies.shape
     n_bearing = len(model.bearings)
     loads = resp.outputs["bearings"].reshape(n_speed, n_bearing, 6, n_line)
-    elastic = resp.outputs["bearings_elastic"].reshape(n_speed, n_bearing, 6, n_line)
     positions = np.array([model.nodes[b.node].position for b in model.bearings]).reshape(-1, 3)
     shafts = [s.name for s in model.shafts]
     # every shaft of the model; zero for shafts whose orders are no lattice dimension
@@ -342,8 +343,14 @@ def response_dataset(resp, speeds, model, names, contact) -> xr.Dataset:
                            registry.attrs("mesh_frequency")),
         "bearing_load": (("speed", "bearing", "component", "line"), loads,
                          registry.attrs("bearing_load")),
-        "bearing_load_elastic": (("speed", "bearing", "component", "line"), elastic,
-                                 registry.attrs("bearing_load_elastic")),
+        # K_B and C_B of F_B = K_B u + C_B u̇ (u = T q, static.bearing_load_operators): the
+        # elastic part K_B q of bearing_load is derived from them (elastic_bearing_load)
+        "bearing_stiffness": (("bearing", "component", "component_2"),
+                              np.array([b.stiffness for b in model.bearings], float)
+                              .reshape(n_bearing, 6, 6), registry.attrs("bearing_stiffness")),
+        "bearing_damping": (("bearing", "component", "component_2"),
+                            np.array([b.damping for b in model.bearings], float)
+                            .reshape(n_bearing, 6, 6), registry.attrs("bearing_damping")),
         "dynamic_transmission_error": (("speed", "mesh", "line"), resp.dte,
                                        registry.attrs("dynamic_transmission_error")),
         "mesh_force": (("speed", "mesh", "line"), resp.mesh_force, registry.attrs("mesh_force")),
@@ -384,6 +391,46 @@ def response_dataset(resp, speeds, model, names, contact) -> xr.Dataset:
                 for k, v in diagnostics.items()}}
     attrs = {k: (int(v) if isinstance(v, bool) else v) for k, v in attrs.items()}
     return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def elastic_bearing_load(response: xr.Dataset) -> xr.DataArray:
+    """Elastic part K_B q of the bearing loads of a response dataset [N or N*m] (speed,
+    bearing, component, line), docs/equations.md §6, derived from the stored total load.
+
+    Per bearing, line and speed the total load is F = (K + iωC) u with u = T q the bearing's
+    relative displacements (:func:`pipeline.fem.static.bearing_load_operators`), K and C
+    (``bearing_stiffness``, ``bearing_damping``) real symmetric positive semi-definite and
+    ω = 2π f (``frequency``). Then K u = K (K + iωC)⁺ F exactly: the null space of K + iωC
+    (ω real) is that of K and C together (uᴴKu = −iω uᴴCu forces both to 0), so the part of u
+    the pseudo-inverse leaves out carries no elastic load. At 0 Hz the two are equal; NaN
+    lines (unstable speeds) stay NaN. Round-off only (≈1e-16 of the line, the conditioning of
+    K + iωC).
+    """
+    total = response["bearing_load"].transpose("speed", "bearing", "component", "line")
+    k = response["bearing_stiffness"].values
+    c = response["bearing_damping"].values
+    omega = 2.0 * np.pi * response["frequency"].transpose("speed", "line").values
+    values = total.values
+    finite = np.isfinite(omega)
+    w = np.where(finite, omega, 0.0)
+    out = np.empty_like(values)
+    for b in range(k.shape[0]):
+        if np.count_nonzero(k[b] - np.diag(np.diag(k[b]))) == 0 \
+                and np.count_nonzero(c[b] - np.diag(np.diag(c[b]))) == 0:
+            # diagonal K and C: component by component, K u = k F / (k + iωc) (0 where both
+            # k and c are 0: no load there)
+            kd, cd = np.diag(k[b])[None, :, None], np.diag(c[b])[None, :, None]
+            dyn = kd + 1j * w[:, None, :] * cd
+            safe = np.where(dyn == 0, 1.0, dyn)
+            out[:, b] = np.where(dyn == 0, 0.0, kd * values[:, b] / safe)
+        else:   # (speed, line, 6, 6) dynamic stiffness of bearing b at every line
+            dyn = k[b][None, None] + 1j * w[:, :, None, None] * c[b][None, None]
+            u = np.einsum("slij,sjl->sil", np.linalg.pinv(dyn, rcond=1e-13),
+                          np.nan_to_num(values[:, b]))
+            out[:, b] = np.einsum("ij,sjl->sil", k[b], u)
+    out[~np.isfinite(values)] = np.nan
+    return xr.DataArray(out, dims=total.dims, coords=total.coords,
+                        attrs=registry.attrs("bearing_load_elastic"))
 
 
 def _valid(values: np.ndarray, stable) -> np.ndarray:
