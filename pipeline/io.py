@@ -12,7 +12,11 @@ Every stage writes its result through :func:`write_dataset`, which
   attribute ``complex_encoding`` says so in a file that has one);
 - compresses numeric variables (HDF5 byte shuffle, then zlib level 4: 5 % smaller than zlib
   alone on the response files, whose random doubles compress little; zero and NaN blocks
-  shrink to almost nothing);
+  shrink to almost nothing). Measured on the default model's response file (21 speeds,
+  benchmarks/bench_sizes.py), kB per speed: shuffle + zlib 1 / 4 / 9: 52.9 / 52.6 / 51.5; zlib
+  4 without shuffle 55.3; shuffle + zstd 9 or bzip2 9 (HDF5 plugins other readers may lack)
+  55.0 and 56.5; the line amplitudes' mantissas are close to random, so no setting pays
+  more than 2 %;
 - writes to a temporary file in the target folder and renames it, so that a failure leaves
   no partial file.
 """

@@ -45,8 +45,9 @@ STAGE_MODULES: dict[str, tuple[str, ...]] = {
                  "dynamics", *_TRAIN, *_WRITE),
     "spectra": ("stages/spectra.py", "stages/export.py", "exchange/nastran.py",
                 "exchange/load_lines.py",
-                "signal/lines.py", "signal/line_spectra.py", *_WRITE),
+                "signal/lines.py", "signal/line_spectra.py", "signal/spectra_file.py", *_WRITE),
     "report": ("stages/report.py", "plots", "signal/lines.py", "signal/line_spectra.py",
+               "signal/spectra_file.py",
                "paths.py", "study/speeds.py", *_WRITE),
     "ste_figure": ("stages/ste_figure.py", "plots/ste.py", *_WRITE),
 }

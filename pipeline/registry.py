@@ -317,6 +317,9 @@ RESULTS: dict[str, ResultName] = {
     "sideband_shaft": ResultName("1", "shafts whose rotation orders label sidebands "
                                  "(f_<shaft> in the labels)"),
     "line_multiplicity": ResultName("1", "number of lattice lines summed into the line"),
+    "merged_line": ResultName("1", "merged line of every response-file line (the lines the "
+                              "spectra file leaves to the response file are summed by it, "
+                              "pipeline.signal.spectra_file)"),
     "order_aliases": ResultName("1", "order labels of every lattice line summed into the "
                                 "line"),
     "base_frequency": ResultName("Hz", "base frequency f0 (gcd of the line frequencies); NaN "

@@ -121,7 +121,8 @@ def all_targets(study: Study) -> list[str]:
 
 
 def report_inputs(study: Study) -> list[str]:
-    """Every file the report reads: figures, modes and spectra of every case."""
+    """Every file the report reads: figures, modes, spectra and the response files that hold
+    the spectra's lines (:mod:`pipeline.signal.spectra_file`) of every case."""
     files = []
     for case in study.cases.values():
         files.append(PATTERNS["model_figure"].format(case=case.name))
@@ -130,8 +131,9 @@ def report_inputs(study: Study) -> list[str]:
                                                      torque=case.torque_labels[-1]))
         for torque in case.torque_labels:
             files.append(PATTERNS["modes"].format(case=case.name, torque=torque))
-            files += [PATTERNS["spectra"].format(case=case.name, torque=torque, block=b.name)
-                      for b in case.speed_blocks]
+            for b in case.speed_blocks:
+                files += [PATTERNS[kind].format(case=case.name, torque=torque, block=b.name)
+                          for kind in ("spectra", "response")]
     return files
 
 

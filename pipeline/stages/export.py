@@ -52,6 +52,7 @@ from pipeline.canonical import number_label, speed_label
 from pipeline.exchange.load_lines import ROUNDOFF_RTOL, LoadLines, load_lines
 from pipeline.exchange.nastran import NastranIds, write_nastran
 from pipeline.io import read_dataset, write_dataset
+from pipeline.signal.spectra_file import LINES_ATTR, with_lines
 
 __all__ = [
     "CSV_COLUMNS",
@@ -276,6 +277,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Export the speeds of one response (or spectra) file: CSV, NetCDF and Nastran."""
     p = argparse.ArgumentParser(description=main.__doc__)
     p.add_argument("dataset")
+    p.add_argument("--response", default=None,
+                   help="the response file of a spectra-file dataset (its merged lines)")
     p.add_argument("--case", required=True)
     p.add_argument("--torque", type=float, required=True, help="input torque [N*m]")
     p.add_argument("--output", required=True, help="folder")
@@ -285,7 +288,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--code", default="", help="fingerprint of the stage's code")
     a = p.parse_args(argv)
     speeds = "all" if a.speeds == "all" else [float(v) for v in a.speeds.split(",") if v]
-    files = export_case(read_dataset(a.dataset), a.output, case=a.case, torque=a.torque,
+    ds = read_dataset(a.dataset)
+    if LINES_ATTR in ds.attrs:
+        if a.response is None:
+            p.error(f"{a.dataset} is a spectra file whose lines are in its response file: "
+                    "pass it with --response")
+        ds = with_lines(ds, read_dataset(a.response))
+    files = export_case(ds, a.output, case=a.case, torque=a.torque,
                         block=a.block, speeds=speeds, formats=tuple(a.formats.split(",")),
                         code=a.code)
     for fmt, name in files.items():

@@ -39,7 +39,7 @@ from pipeline.io import read_dataset  # noqa: E402
 from pipeline.paths import PATTERNS  # noqa: E402
 from pipeline.plots import modes as mode_plots  # noqa: E402
 from pipeline.plots import spectra as spectra_plots  # noqa: E402
-from pipeline.signal.line_spectra import with_derived  # noqa: E402
+from pipeline.signal import spectra_file  # noqa: E402
 from pipeline.study.speeds import speed_block  # noqa: E402
 
 LOG = logging.getLogger("pipeline.stages.report")
@@ -98,10 +98,14 @@ def _safe(fn, *args, **kwargs) -> str:
         return f'<p class="warn">figure not drawn: {html.escape(str(exc))}</p>'
 
 
-def read_spectra(path: Path) -> xr.Dataset:
-    """A spectra-stage file with the magnitudes, phases and levels the stage leaves out
-    restored from its complex lines (:func:`pipeline.signal.line_spectra.with_derived`)."""
-    return with_derived(read_dataset(path))
+def read_spectra(results: Path, case: str, torque: str, block: str) -> xr.Dataset:
+    """The spectra-stage file of ``case``, ``torque`` (label) and ``block`` under ``results``
+    with what the stage leaves out restored: the merged lines from the block's response file
+    and the magnitudes, phases and levels
+    (:func:`pipeline.signal.spectra_file.read_spectra`)."""
+    where = {"case": case, "torque": torque, "block": block}
+    return spectra_file.read_spectra(results / PATTERNS["spectra"].format(**where),
+                                     results / PATTERNS["response"].format(**where))
 
 
 def main_component(spectra, bearing: str, components: list[str]) -> str:
@@ -180,8 +184,7 @@ def case_section(case: dict, results: Path) -> str:
     out.append(_table(["mode", "mesh", "h", "speed [rpm]", "frequency [Hz]", "ρ", "ζ", "whirl"],
                       rows, left=2) if rows else "<p>No crossing within the sweep.</p>")
     criticals = [float(v) for v in modes["critical_speed"].values[:5]] if rows else []
-    spectra = {b["name"]: read_spectra(results / PATTERNS["spectra"].format(
-        case=name, torque=top, block=b["name"])) for b in blocks}
+    spectra = {b["name"]: read_spectra(results, name, top, b["name"]) for b in blocks}
     last = spectra[blocks[-1]["name"]]
     unstable = [s for ds in spectra.values() for s, ok in zip(ds["speed"].values,
                                                              ds["stable"].values, strict=True)
@@ -218,8 +221,8 @@ def case_section(case: dict, results: Path) -> str:
         last, focus, focus_comp)), f"Bearing {focus} {focus_comp}: line levels over speed "
         "and frequency")))
     if len(torques) > 1:
-        by_torque = {float(t): read_spectra(results / PATTERNS["spectra"].format(
-            case=name, torque=t, block=blocks[-1]["name"])) for t in torques}
+        by_torque = {float(t): read_spectra(results, name, t, blocks[-1]["name"])
+                     for t in torques}
         out.append(_safe(lambda: _figure(_png(spectra_plots.torque_speed_map_figure(
             by_torque, focus, focus_comp)), f"Bearing {focus} {focus_comp}: RMS load over "
             "torque and speed")))
@@ -232,9 +235,7 @@ def validity_section(name: str, torques: list[str], blocks: list[dict], results:
     decision and margin, and the contact-loss margin min F(t)/W over the sweep."""
     rows, losses = [], []
     for torque in torques:
-        sets = [read_spectra(results / PATTERNS["spectra"].format(case=name, torque=torque,
-                                                                  block=b["name"]))
-                for b in blocks]
+        sets = [read_spectra(results, name, torque, b["name"]) for b in blocks]
         speeds = np.concatenate([ds["speed"].values for ds in sets])
         stable = np.concatenate([ds["stable"].values for ds in sets]).astype(bool)
         margin = (np.concatenate([ds["stability_margin"].values for ds in sets])
@@ -307,7 +308,7 @@ def comparison_section(cases: list[dict], results: Path) -> str:
         path = results / PATTERNS["spectra"].format(case=case["name"], torque=top,
                                                     block=blocks[-1]["name"])
         if path.is_file():
-            sets[case["name"]] = read_spectra(path)
+            sets[case["name"]] = read_spectra(results, case["name"], top, blocks[-1]["name"])
     bearings = list(first["bearings"]) if first["report"]["bearings"] == "all" else \
         list(first["report"]["bearings"])
     focus = "B5" if "B5" in bearings else bearings[0]

@@ -4,7 +4,10 @@ Reads a response-stage file (one case, torque and speed block, docs/conventions.
 writes :func:`pipeline.signal.line_spectra.compute_spectra` of it (merged lines, order
 labels, RMS, peak-to-peak, dominant lines; conventions in :mod:`pipeline.signal.lines`) less
 what the complex lines give back exactly (magnitudes, phases, levels:
-:func:`~pipeline.signal.line_spectra.stored_spectra`), with the time histories of the speeds
+:func:`~pipeline.signal.line_spectra.stored_spectra`) and less the merged lines themselves,
+which the response file gives back exactly (:func:`pipeline.signal.spectra_file.spectra_file`;
+a reader opens both with :func:`pipeline.signal.spectra_file.read_spectra`), with the time
+histories of the speeds
 ``spectra.time_histories_rpm`` only (any other is
 :func:`~pipeline.signal.line_spectra.time_history` of the lines); with ``--export`` the same
 job writes the CSV, NetCDF and Nastran files of the block's speeds ``export.speeds_rpm``
@@ -30,7 +33,8 @@ from collections.abc import Mapping, Sequence
 
 from pipeline.cli import run_stage, stage_parser
 from pipeline.io import read_dataset
-from pipeline.signal.line_spectra import compute_spectra, stored_spectra
+from pipeline.signal.line_spectra import compute_spectra
+from pipeline.signal.spectra_file import spectra_file
 from pipeline.stages.export import export_case
 
 __all__ = ["export_speeds", "main", "options_from_slice"]
@@ -72,8 +76,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--torque", type=float, default=None, help="input torque [N*m] (export)")
     args = parser.parse_args(argv)
     log = logging.getLogger("pipeline.stages.spectra")
-    ds = run_stage("spectra", args, lambda piece: stored_spectra(compute_spectra(
-        read_dataset(args.input), **options_from_slice(piece))), log)
+    response = read_dataset(args.input)
+    full = {}
+
+    def compute(piece):
+        full["spectra"] = compute_spectra(response, **options_from_slice(piece))
+        return spectra_file(full["spectra"], response)
+
+    run_stage("spectra", args, compute, log)
+    ds = full["spectra"]
     if args.export:
         piece = json.loads(args.slice)
         files = export_case(ds, args.export, case=args.case, torque=args.torque,

@@ -5,6 +5,10 @@ report draws the same figures, :mod:`pipeline.plots.spectra`).
 Command line::
 
     python -m pipeline.stages.spectra_figure response.nc --speed 3000 --bearing B1 --output f
+    python -m pipeline.stages.spectra_figure spectra.nc --response response.nc --speed 3000 ...
+
+A spectra file leaves its merged lines to its response file
+(:mod:`pipeline.signal.spectra_file`): pass that with ``--response``.
 """
 
 from __future__ import annotations
@@ -23,18 +27,26 @@ from pipeline.plots.spectra import (
     time_history_figure,
 )
 from pipeline.signal.line_spectra import as_spectra
+from pipeline.signal.spectra_file import LINES_ATTR, with_lines
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Spectrum, time-history and order-track figures of one response or spectra file."""
     p = argparse.ArgumentParser(description=main.__doc__)
     p.add_argument("dataset")
+    p.add_argument("--response", default=None,
+                   help="the response file of a spectra-file dataset (its merged lines)")
     p.add_argument("--speed", type=float, required=True)
     p.add_argument("--bearing", required=True)
     p.add_argument("--component", default="Fy")
     p.add_argument("--output", required=True, help="file stem; _spectrum.png etc. appended")
     a = p.parse_args(argv)
     ds = read_dataset(a.dataset)
+    if LINES_ATTR in ds.attrs:
+        if a.response is None:
+            p.error(f"{a.dataset} is a spectra file whose lines are in its response file: "
+                    "pass it with --response")
+        ds = with_lines(ds, read_dataset(a.response))
     spectra = as_spectra(ds)
     figs = {"spectrum": spectrum_figure(spectra, a.speed, a.bearing),
             "time": time_history_figure(spectra, a.speed),

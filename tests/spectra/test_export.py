@@ -417,3 +417,28 @@ def test_export_netcdf_units_parse_with_udunits(tmp_path):
         assert done.returncode == 0, unit
     bad = subprocess.run(["udunits2", "-H", "N or N*m", "-W", ""], capture_output=True)
     assert bad.returncode != 0
+
+
+def test_export_command_line_from_a_spectra_file_takes_its_response(tmp_path):
+    """Second method: from a spectra file (its lines left to the response file) with
+    ``--response``, the command line writes the same CSV as from the response file itself
+    (text equal); without ``--response`` it refuses (exit status 2)."""
+    from pipeline.io import read_dataset, write_dataset
+    from pipeline.signal.spectra_file import spectra_file
+    from pipeline.stages.export import main
+
+    src = write_dataset(make_response(stable=[1, 1, 0]), tmp_path / "resp.nc",
+                        stage="response", config_slice={})
+    r = read_dataset(src)
+    spec = write_dataset(spectra_file(compute_spectra(r), r), tmp_path / "s.nc",
+                         stage="spectra", config_slice={})
+    common = ["--case", "c2", "--torque", "50", "--block", "nominal", "--formats", "csv"]
+    assert main([str(src), *common, "--output", str(tmp_path / "a")]) == 0
+    assert main([str(spec), "--response", str(src), *common,
+                 "--output", str(tmp_path / "b")]) == 0
+    text = [(tmp_path / d / "c2_T50_nominal.csv").read_text(encoding="utf-8").splitlines()
+            for d in ("a", "b")]
+    assert text[0] == text[1] and len(text[0]) > 50
+    with pytest.raises(SystemExit) as stop:
+        main([str(spec), *common, "--output", str(tmp_path / "c")])
+    assert stop.value.code == 2

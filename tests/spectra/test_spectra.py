@@ -247,7 +247,9 @@ def test_unstable_speed_with_nan_response_is_flagged():
 
 def test_stage_command_line(tmp_path):
     """Reference: compute_spectra called directly with the same options; the command line
-    writes the same merged loads (exact) with the stage provenance and the slice options."""
+    writes the same merged loads (exact, read back with the response file's lines) with the
+    stage provenance and the slice options."""
+    from pipeline.signal.spectra_file import read_spectra
     from pipeline.stages.spectra import main
 
     r = make_response()
@@ -255,7 +257,8 @@ def test_stage_command_line(tmp_path):
     piece = '{"spectra": {"n_dominant": 2, "max_samples": 2048}}'
     assert main(["--input", str(src), "--slice", piece, "--output",
                  str(tmp_path / "s.nc")]) == 0
-    back = read_dataset(tmp_path / "s.nc")
+    assert "bearing_load" not in read_dataset(tmp_path / "s.nc")
+    back = read_spectra(tmp_path / "s.nc", src)
     ref = compute_spectra(r, n_dominant=2, max_samples=2048)
     np.testing.assert_array_equal(back["bearing_load"].values, ref["bearing_load"].values)
     assert back.sizes["rank"] == 2 and back.attrs["stage"] == "spectra"
@@ -315,3 +318,42 @@ def test_speed_selection():
     assert select_speeds(sp, []).tolist() == []
     with pytest.raises(ValueError):
         select_speeds(sp, "some")
+
+
+def test_file_leaves_the_lines_to_the_response_and_reads_back_bit_for_bit(tmp_path):
+    """Invariant: the spectra file holds no complex variable (the merged lines are the
+    response file's, summed by merged_line); read_spectra of it and its response file equals
+    compute_spectra bit for bit (the same sums in the same order: coincident lattice lines,
+    the real 0 Hz line, NaN at the unstable speed), every variable."""
+    from pipeline.signal.spectra_file import LINES_ATTR, read_spectra, spectra_file
+
+    r = read_dataset(write_dataset(make_response(stable=[1, 0, 1]), tmp_path / "r.nc",
+                                   stage="response", config_slice={}))
+    s = compute_spectra(r, time_histories_rpm=[])
+    assert np.any(s["line_multiplicity"].values > 1)      # the merge is exercised
+    stored = spectra_file(s, r)
+    assert not any(np.iscomplexobj(v) for v in stored.data_vars.values())
+    assert stored.attrs[LINES_ATTR].split() == ["bearing_load", "mesh_force",
+                                                "dynamic_transmission_error"]
+    np.testing.assert_array_equal(np.bincount(stored["merged_line"].values),
+                                  s["line_multiplicity"].values)
+    write_dataset(stored, tmp_path / "s.nc", stage="spectra", config_slice={})
+    back = read_spectra(tmp_path / "s.nc", tmp_path / "r.nc")
+    assert set(back.data_vars) == set(s.data_vars) | {"merged_line"}
+    for name in s.data_vars:
+        if s[name].dtype.kind in "fc":
+            assert np.array_equal(back[name].values, s[name].values, equal_nan=True), name
+        else:
+            assert np.array_equal(back[name].values, s[name].values), name
+    assert LINES_ATTR not in back.attrs
+
+
+def test_lines_refused_from_a_response_of_other_speeds(tmp_path):
+    """Negative control: the lines are rebuilt only from a response file of the same speeds
+    (another block's file is refused, not silently merged)."""
+    from pipeline.signal.spectra_file import spectra_file, with_lines
+
+    stored = spectra_file(compute_spectra(make_response(), time_histories_rpm=[]),
+                          make_response())
+    with pytest.raises(ValueError, match="other speeds"):
+        with_lines(stored, make_response(speeds=(1000.0, 2000.0, 3500.0)))
