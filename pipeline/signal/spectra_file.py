@@ -9,9 +9,12 @@ compressed) and a copy of what the response file holds, so the file leaves them 
 (:func:`spectra_file`) and keeps the map ``merged_line`` (response line → merged line) that
 rebuilds them; :func:`with_lines` sums the response file's lines again by that map, the same
 operation in the same order, so the restored lines equal the computed ones bit for bit
-(:func:`spectra_file` checks it before it drops them). :func:`read_spectra` reads a spectra
-file and its response file and restores the lines and the magnitudes, phases and levels
-(:func:`~pipeline.signal.line_spectra.with_derived`): the dataset ``compute_spectra`` gave.
+(:func:`spectra_file` checks it before it drops them). The magnitudes and frequencies of the
+dominant lines (``S_dominant_magnitude``, ``S_dominant_frequency``) are the merged lines'
+magnitude and frequency at ``S_dominant_line`` (NaN at rank −1) and are restored the same
+way. :func:`read_spectra` reads a spectra file and its response file and restores the lines
+and the magnitudes, phases and levels (:func:`~pipeline.signal.line_spectra.with_derived`):
+the dataset ``compute_spectra`` gave.
 """
 
 from __future__ import annotations
@@ -24,13 +27,18 @@ import xarray as xr
 from pipeline import registry
 from pipeline.io import read_dataset
 from pipeline.signal.line_spectra import SIGNALS, stored_spectra, with_derived
-from pipeline.signal.lines import group_coincident_lines, merge_groups
+from pipeline.signal.lines import group_coincident_lines, magnitude, merge_groups
 
-__all__ = ["LINES_ATTR", "merged_line_map", "read_spectra", "spectra_file", "with_lines"]
+__all__ = ["DOMINANT", "LINES_ATTR", "merged_line_map", "read_spectra", "spectra_file",
+           "with_lines"]
 
 #: dataset attribute of a spectra file listing the signals whose merged lines it leaves to
 #: its response file (space-separated names)
 LINES_ATTR = "lines_from_response"
+
+#: per-signal variables of the dominant lines that the file leaves out with the lines
+#: (``S_dominant_line`` stays: it is what they are taken at)
+DOMINANT = ("dominant_magnitude", "dominant_frequency")
 
 
 def merged_line_map(response: xr.Dataset, rtol: float) -> np.ndarray:
@@ -52,7 +60,9 @@ def with_lines(spectra: xr.Dataset, response: xr.Dataset) -> xr.Dataset:
     """``spectra`` (as read from a spectra file) with the merged complex lines of the signals
     its attribute :data:`LINES_ATTR` names, rebuilt from ``response``, the response file it
     was computed from: lines summed by ``merged_line``, the 0 Hz (``mean``) line real, NaN
-    where ``stable`` = 0. A dataset that has no such attribute is returned as it is."""
+    where ``stable`` = 0; and their dominant lines' magnitudes and frequencies at
+    ``S_dominant_line`` (NaN at index −1, as :func:`pipeline.signal.lines.dominant_lines`
+    gives them). A dataset that has no such attribute is returned as it is."""
     names = str(spectra.attrs.get(LINES_ATTR, "")).split()
     if not names:
         return spectra
@@ -80,6 +90,16 @@ def with_lines(spectra: xr.Dataset, response: xr.Dataset) -> xr.Dataset:
         extra = ({"component_units": "Fx Fy Fz: N; Mx My Mz: N*m"} if name == "bearing_load"
                  else {})
         out[name] = (tuple(dims) + ("line",), merged, {**registry.attrs(name), **extra})
+        idx = np.asarray(spectra[f"{name}_dominant_line"].values)
+        freq = np.asarray(spectra["frequency"].transpose("speed", "line").values, float)
+        fb = np.broadcast_to(freq.reshape((freq.shape[0],) + (1,) * (merged.ndim - 2)
+                                          + (freq.shape[1],)), merged.shape)
+        for kind, values in (("dominant_magnitude", magnitude(merged)),
+                             ("dominant_frequency", fb)):
+            taken = np.take_along_axis(values, np.maximum(idx, 0), axis=-1)
+            out[f"{name}_{kind}"] = (spectra[f"{name}_dominant_line"].dims,
+                                     np.where(idx >= 0, taken, np.nan),
+                                     registry.attrs(f"{name}_{kind}"))
     out.attrs.pop(LINES_ATTR)
     return out
 
@@ -87,8 +107,8 @@ def with_lines(spectra: xr.Dataset, response: xr.Dataset) -> xr.Dataset:
 def spectra_file(spectra: xr.Dataset, response: xr.Dataset) -> xr.Dataset:
     """What the spectra stage writes of ``spectra`` (:func:`compute_spectra` of
     ``response``): :func:`~pipeline.signal.line_spectra.stored_spectra` of it less the merged
-    complex lines, with ``merged_line`` (response_line) and the attribute
-    :data:`LINES_ATTR`.
+    complex lines and their dominant magnitudes and frequencies (:data:`DOMINANT`), with
+    ``merged_line`` (response_line) and the attribute :data:`LINES_ATTR`.
 
     Raises
     ------
@@ -96,16 +116,19 @@ def spectra_file(spectra: xr.Dataset, response: xr.Dataset) -> xr.Dataset:
         :func:`with_lines` would not give the lines of ``spectra`` back bit for bit.
     """
     names = [name for name in SIGNALS if name in spectra and name in response]
-    out = stored_spectra(spectra).drop_vars(names)
+    out = stored_spectra(spectra).drop_vars(
+        names + [f"{name}_{kind}" for name in names for kind in DOMINANT])
     out["merged_line"] = (("response_line",),
                           merged_line_map(response, float(spectra.attrs["merge_rtol"])),
                           registry.attrs("merged_line"))
     out.attrs[LINES_ATTR] = " ".join(names)
     back = with_lines(out, response)
-    for name in names:
-        if not np.array_equal(back[name].values, spectra[name].values, equal_nan=True):
-            raise RuntimeError(f"the merged lines of {name} are not rebuilt exactly from the "
-                               "response file; refusing to leave them out")
+    for name in names + [f"{name}_{kind}" for name in names for kind in DOMINANT]:
+        if not (np.array_equal(back[name].values, spectra[name].values, equal_nan=True)
+                and back[name].dims == spectra[name].dims
+                and back[name].attrs == spectra[name].attrs):
+            raise RuntimeError(f"{name} is not rebuilt exactly from the response file; "
+                               "refusing to leave it out")
     return out
 
 
