@@ -235,8 +235,9 @@ def compute_response(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset) ->
     # stability check below
     shaft_speeds = options.spin({s: ratio[s] * omega_in for s in ratio})
     bk, bc = static.bearing_load_operators(model)
-    outputs = [OutputOperator("bearings", bk, bc if bc.nnz else None, unit="N or N*m"),
-               OutputOperator("bearings_elastic", bk, None, unit="N or N*m")]
+    # the total bearing load only: its elastic part K_B X is derived on read
+    # (elastic_bearing_load), from the bearing matrices stored beside it
+    outputs = [OutputOperator("bearings", bk, bc if bc.nnz else None, unit="N or N*m")]
     basis_matrix = static.rigid_modes(matrices.stiffness, expected=None, model=model)
     load, _ = static.balanced_torque_load(model, basis_matrix, built.input_node,
                                           built.input_torque(float(model_ds["input_torque"])),
