@@ -1,4 +1,4 @@
-"""Figures of the modal analysis (matplotlib, Agg backend).
+"""Figures of the modal analysis (matplotlib figures without ``pyplot``, drawn by Agg).
 
 * :func:`campbell_figure` — Campbell diagram: tracked frequencies over input speed (colour by
   whirl: forward, backward, mixed, planar, none), mesh-frequency harmonic lines h·fe_m and
@@ -8,7 +8,8 @@
   undeformed shafts (grey), deformed centre lines (translations), torsion as spokes rotated
   by the spin rotation about each shaft's axis.
 
-Each builder returns a ``matplotlib.figure.Figure``; :func:`save_figure` writes and closes it.
+Each builder returns a ``matplotlib.figure.Figure`` (no ``pyplot``: it costs a process about
+0.05 s more to import and keeps every figure until closed); :func:`save_figure` writes it.
 """
 
 from __future__ import annotations
@@ -16,33 +17,31 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.figure import Figure  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
+from pipeline.fem.assembly import SystemMatrices
+from pipeline.fem.frames import local_frame
+from pipeline.fem.model import DriveTrain
+from pipeline.fem.static import mesh_frequency_per_rpm
 
-from pipeline.fem.assembly import SystemMatrices  # noqa: E402
-from pipeline.fem.frames import local_frame  # noqa: E402
-from pipeline.fem.model import DriveTrain  # noqa: E402
-from pipeline.fem.static import mesh_frequency_per_rpm  # noqa: E402
-
-from .campbell import Campbell, CriticalSpeed, driver_teeth_in_order  # noqa: E402
-from .eigen import ModalBasis  # noqa: E402
-from .indicators import ModeIndicators  # noqa: E402
+from .campbell import Campbell, CriticalSpeed, driver_teeth_in_order
+from .eigen import ModalBasis
+from .indicators import ModeIndicators
 
 WHIRL_COLOURS = {"forward": "tab:red", "backward": "tab:blue", "mixed": "k", "planar": "tab:olive",
                  "none": "0.35"}
 
 
 def save_figure(fig: Figure, path) -> Path:
-    """Write ``fig`` to ``path`` (format from the suffix, 130 dpi) and close it."""
+    """Write ``fig`` to ``path`` (format from the suffix, 130 dpi).
+
+    The figures of this module are plain :class:`~matplotlib.figure.Figure` objects, not held
+    by ``pyplot``: nothing to close, the figure is freed with its last reference."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=130, bbox_inches="tight")
-    plt.close(fig)
     return path
 
 
@@ -73,7 +72,8 @@ def campbell_figure(
     frequency_max : upper frequency of the plot [Hz] (None: the highest track)
     """
     n = diagram.speeds_rpm
-    fig, ax = plt.subplots(figsize=(9, 6))
+    fig = Figure(figsize=(9, 6))
+    ax = fig.subplots()
     whirl = diagram.whirl
     for j in range(diagram.frequencies.shape[1]):
         ax.plot(n, diagram.frequencies[:, j], color=WHIRL_COLOURS[_track_whirl(whirl[:, j])],
@@ -114,7 +114,8 @@ def mesh_ratio_figure(basis: ModalBasis, indicators: ModeIndicators,
         keep = keep[basis.frequencies[keep] <= frequency_max]
     rho = indicators.mesh_ratio[keep]
     n_mesh = rho.shape[1]
-    fig, ax = plt.subplots(figsize=(max(6.0, 0.28 * keep.size + 2.0), 4.5))
+    fig = Figure(figsize=(max(6.0, 0.28 * keep.size + 2.0), 4.5))
+    ax = fig.subplots()
     width = 0.8 / max(n_mesh, 1)
     x = np.arange(keep.size)
     for m in range(n_mesh):
@@ -153,7 +154,7 @@ def mode_shape_figure(basis: ModalBasis, matrices: SystemMatrices, model: DriveT
     modes = list(modes)
     cols = min(3, max(1, len(modes)))
     rows = int(np.ceil(len(modes) / cols)) if modes else 1
-    fig = plt.figure(figsize=(4.6 * cols, 4.2 * rows))
+    fig = Figure(figsize=(4.6 * cols, 4.2 * rows))
     for p, j in enumerate(modes):
         ax = fig.add_subplot(rows, cols, p + 1, projection="3d")
         phi = basis.shapes[:, j].reshape(-1, 6)

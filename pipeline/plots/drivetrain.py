@@ -11,13 +11,11 @@ The ``model_figure`` stage draws it (:mod:`pipeline.stages.model_figure`).
 from __future__ import annotations
 
 import matplotlib
+import numpy as np
+import xarray as xr
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import xarray as xr  # noqa: E402
-
-COLOURS = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+COLOURS = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
 
 
 def _node_positions(ds: xr.Dataset) -> np.ndarray:
@@ -40,7 +38,7 @@ def drivetrain_figure(ds: xr.Dataset, title: str = ""):
     pos = _node_positions(ds) * 1e3
     node_shaft = ds["dof_shaft"].values.reshape(-1, 6)[:, 0]
     shafts = list(ds["shaft"].values)
-    fig = plt.figure(figsize=(13, 5.2))
+    fig = Figure(figsize=(13, 5.2))
     views = [(fig.add_subplot(1, 3, 1, projection="3d"), None, "isometric"),
              (fig.add_subplot(1, 3, 2), (0, 1), "top view (X–Y)"),
              (fig.add_subplot(1, 3, 3), (0, 2), "side view (X–Z)")]

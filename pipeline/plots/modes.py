@@ -4,13 +4,11 @@ crossings, and the mesh strain-energy ratio of each mode (from a ``modes`` stage
 from __future__ import annotations
 
 import matplotlib
+import numpy as np
+import xarray as xr
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import xarray as xr  # noqa: E402
-
-COLOURS = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+COLOURS = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
 
 
 def campbell_figure(ds: xr.Dataset, harmonics: int = 3, sweep: tuple[float, float] | None = None,
@@ -21,7 +19,8 @@ def campbell_figure(ds: xr.Dataset, harmonics: int = 3, sweep: tuple[float, floa
     freq = ds["natural_frequency"].values
     top = max_frequency or (harmonics * float(ds["mesh_frequency_per_rpm"].max()) * speeds.max()
                             * 1.05)
-    fig, ax = plt.subplots(figsize=(9, 6))
+    fig = Figure(figsize=(9, 6))
+    ax = fig.subplots()
     rho = np.nanmax(ds["campbell_mesh_energy_ratio"].values, axis=(0, 2))  # per track
     for j in range(freq.shape[1]):
         if np.nanmin(freq[:, j]) > top:
@@ -53,7 +52,8 @@ def energy_ratio_figure(ds: xr.Dataset, max_frequency: float | None = None, titl
     f = ds["mean_natural_frequency"].values
     keep = np.flatnonzero(f <= (max_frequency or f.max()))
     rho = ds["mesh_energy_ratio"].values[:, keep]
-    fig, ax = plt.subplots(figsize=(10, 3.8))
+    fig = Figure(figsize=(10, 3.8))
+    ax = fig.subplots()
     width = 0.8 / rho.shape[0]
     for m, mesh in enumerate(ds["mesh"].values):
         ax.bar(np.arange(keep.size) + m * width, rho[m], width, label=str(mesh))

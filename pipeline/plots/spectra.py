@@ -15,14 +15,11 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 
 import matplotlib
+import numpy as np
+import xarray as xr
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import xarray as xr  # noqa: E402
-from matplotlib.figure import Figure  # noqa: E402
-
-from pipeline.signal.line_spectra import time_history  # noqa: E402
+from pipeline.signal.line_spectra import time_history
 
 __all__ = [
     "campbell_map_figure",
@@ -73,12 +70,12 @@ def spectrum_figure(
     """Magnitude (stems, log scale) and phase of each component of ``bearing`` at ``speed``
     [rpm]; the ``n_labels`` largest dynamic lines carry their order labels. Lines more than
     ``dynamic_range`` dB below the largest dynamic line of the component are not drawn."""
-    with plt.rc_context(STYLE):
+    with matplotlib.rc_context(STYLE):
         comps = list(components or [str(c) for c in spectra["component"].values])
         s = _speed_index(spectra, speed)
         sp = spectra.isel(speed=s).sel(bearing=bearing)
-        fig, axes = plt.subplots(len(comps), 2, figsize=(WIDTH, 1.6 * len(comps) + 0.6),
-                                 sharex=True, squeeze=False)
+        fig = Figure(figsize=(WIDTH, 1.6 * len(comps) + 0.6))
+        axes = fig.subplots(len(comps), 2, sharex=True, squeeze=False)
         f = sp["frequency"].values
         labels = [str(v) for v in sp["order_label"].values]
         for row, comp in zip(axes, comps, strict=True):
@@ -122,12 +119,12 @@ def time_history_figure(
     """Reconstructed load histories over the common period at ``speed`` [rpm] (stored, or
     synthesized from the lines: :func:`pipeline.signal.line_spectra.time_history`), one
     panel per bearing, with RMS and peak-to-peak in the legend (the paper's figures 12–13)."""
-    with plt.rc_context(STYLE):
+    with matplotlib.rc_context(STYLE):
         s = _speed_index(spectra, speed)
         sp = spectra.isel(speed=s)
         names = list(bearings or [str(b) for b in sp["bearing"].values])
-        fig, axes = plt.subplots(len(names), 1, figsize=(WIDTH, 1.9 * len(names) + 0.6),
-                                 sharex=True, squeeze=False)
+        fig = Figure(figsize=(WIDTH, 1.9 * len(names) + 0.6))
+        axes = fig.subplots(len(names), 1, sharex=True, squeeze=False)
         t, hist = time_history(spectra, speed)
         t_ms = t * 1e3
         for ax, b in zip(axes[:, 0], names, strict=True):
@@ -159,8 +156,9 @@ def time_history_overlay_figure(
     """Several cases (e.g. "optimal" and "realistic" gears) on one axes: the reconstructed
     ``component`` load history of ``bearing`` at ``speed`` [rpm] over the common period —
     the paper's figures 12–13 (dynamic load on bearing B5, cases 1 & 2)."""
-    with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=(WIDTH, 3.2))
+    with matplotlib.rc_context(STYLE):
+        fig = Figure(figsize=(WIDTH, 3.2))
+        ax = fig.subplots()
         for i, (name, ds) in enumerate(sets.items()):
             sp = ds.isel(speed=_speed_index(ds, speed))
             if not bool(sp["stable"]):
@@ -189,7 +187,7 @@ def order_track_figure(
     """Level [dB] (or magnitude) of order labels vs speed; unstable speeds shaded; vertical
     dashed lines at ``critical_speeds`` [rpm]. Default labels: the ``n_tracks`` largest
     dynamic orders."""
-    with plt.rc_context(STYLE):
+    with matplotlib.rc_context(STYLE):
         q = "level" if level else "magnitude"
         var = spectra[f"bearing_load_{q}"].sel(bearing=bearing, component=component)
         lab = [str(v) for v in spectra["order_label"].values]
@@ -197,7 +195,8 @@ def order_track_figure(
             mag = spectra["bearing_load_magnitude"].sel(bearing=bearing, component=component)
             peak = np.nanmax(np.nan_to_num(mag.values, nan=-np.inf), axis=0)
             labels = [lab[i] for i in np.argsort(-peak) if lab[i] != "mean"][:n_tracks]
-        fig, ax = plt.subplots(figsize=(WIDTH, 3.4))
+        fig = Figure(figsize=(WIDTH, 3.4))
+        ax = fig.subplots()
         sp = spectra["speed"].values
         for name in labels:
             ax.plot(sp, var.values[:, lab.index(name)], marker="o", ms=3, label=name)
@@ -217,12 +216,13 @@ def campbell_map_figure(spectra: xr.Dataset, bearing: str, component: str, *,
                         dynamic_range: float = 60.0) -> Figure:
     """Line level [dB re 1 N or 1 N·m RMS] as colour over speed [rpm] × frequency [Hz]
     (the mean line left out; unstable speeds hatched)."""
-    with plt.rc_context(STYLE):
+    with matplotlib.rc_context(STYLE):
         lvl = spectra["bearing_load_level"].sel(bearing=bearing, component=component).values
         f = spectra["frequency"].values
         sp = np.broadcast_to(spectra["speed"].values[:, None], f.shape)
         ok = (f > 0) & np.isfinite(lvl)
-        fig, ax = plt.subplots(figsize=(WIDTH, 4.0))
+        fig = Figure(figsize=(WIDTH, 4.0))
+        ax = fig.subplots()
         vmax = float(np.max(lvl[ok])) if ok.any() else 0.0
         sc = ax.scatter(sp[ok], f[ok], c=lvl[ok], s=14, cmap="viridis",
                         vmin=vmax - dynamic_range, vmax=vmax)
@@ -247,8 +247,9 @@ def overlay_figure(
     """Several cases on one axes: the line spectra at ``speed`` [rpm] (markers, log scale),
     with the ``n_labels`` largest lines of each case labelled (the paper's figures 15–17), or,
     when ``speed`` is None, the track of order ``label`` vs speed [dB]."""
-    with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=(WIDTH, 3.4))
+    with matplotlib.rc_context(STYLE):
+        fig = Figure(figsize=(WIDTH, 3.4))
+        ax = fig.subplots()
         markers = "osd^v<>p"
         for i, (name, ds) in enumerate(sets.items()):
             if speed is not None:
@@ -301,7 +302,7 @@ def torque_speed_map_figure(
 ) -> Figure:
     """Map over torque [N·m] × speed [rpm] of the level of order ``label`` [dB], or of the
     RMS load when ``label`` is None; unstable points hatched (left blank)."""
-    with plt.rc_context(STYLE):
+    with matplotlib.rc_context(STYLE):
         torques = sorted(sets)
         speeds = np.asarray(sets[torques[0]]["speed"].values, float)
         Z = np.full((len(torques), speeds.size), np.nan)
@@ -319,7 +320,8 @@ def torque_speed_map_figure(
                     lab = [str(x) for x in ds["order_label"].values]
                     Z[i, j] = float(ds["bearing_load_level"].sel(
                         bearing=bearing, component=component).values[s, lab.index(label)])
-        fig, ax = plt.subplots(figsize=(WIDTH, 3.6))
+        fig = Figure(figsize=(WIDTH, 3.6))
+        ax = fig.subplots()
         ax.set_facecolor("0.85")
         mesh = ax.pcolormesh(speeds, np.asarray(torques, float), Z, shading="nearest",
                              cmap="magma")

@@ -9,11 +9,8 @@ The ``ste_figure`` stage draws it (:mod:`pipeline.stages.ste_figure`).
 
 from __future__ import annotations
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import numpy as np
+from matplotlib.figure import Figure
 
 
 def ste_figure(stiffness_sets, ste_sets, title: str = ""):
@@ -21,7 +18,8 @@ def ste_figure(stiffness_sets, ste_sets, title: str = ""):
     order = np.argsort([float(ds["input_torque"]) for ds in stiffness_sets])
     stiffness_sets = [stiffness_sets[i] for i in order]
     ste_sets = [ste_sets[i] for i in order]
-    fig, axes = plt.subplots(2, 2, figsize=(11, 7.5))
+    fig = Figure(figsize=(11, 7.5))
+    axes = fig.subplots(2, 2)
     (a_ste, a_k), (a_share, a_map) = axes
     for ds in stiffness_sets:
         deg = np.degrees(ds["pinion_angle"].values)

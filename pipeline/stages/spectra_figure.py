@@ -13,8 +13,6 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-import matplotlib.pyplot as plt
-
 from pipeline.io import read_dataset
 from pipeline.plots.spectra import (
     campbell_map_figure,
@@ -42,7 +40,6 @@ def main(argv: Sequence[str] | None = None) -> int:
             "map": campbell_map_figure(spectra, a.bearing, a.component)}
     for key, fig in figs.items():
         fig.savefig(f"{a.output}_{key}.png", dpi=200)
-        plt.close(fig)
     return 0
 
 
