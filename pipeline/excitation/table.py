@@ -38,6 +38,10 @@ start. Both interpolants hold such jumps exactly:
   interpolation error: line n of a smooth STE sampled at N angles per mesh period is
   attenuated by about (π n / N)² / 3 (lines 1–4 off by 0.6–9 % at N = 24, 0.2–2 % at 48).
 
+Both cubic interpolants (the splines in angle, PCHIP in torque) are
+:mod:`pipeline.excitation.cubic`'s: SciPy's algorithms in NumPy, so that the ``ste`` stage,
+which imports this module for every mesh, does not import ``scipy.interpolate``.
+
 :func:`breakpoints` gives the angles where the interpolant may kink or jump, so that
 :func:`pipeline.signal.fourier.piecewise_lines` integrates it exactly segment by segment.
 """
@@ -49,7 +53,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import CubicSpline, PchipInterpolator
+
+from pipeline.excitation.cubic import cubic_spline, pchip
 
 COLUMNS = ("torque_Nm", "pinion_angle_deg", "ste_m")
 INTERPOLATIONS = ("linear", "spline")
@@ -235,7 +240,7 @@ def _spline_arcs(theta, ste, closing, span):
     jump = np.flatnonzero((np.diff(x) == 0) & (np.diff(y) != 0))
     if jump.size == 0 and closing == ste[0]:
         keep = np.append(np.diff(x) > 0, True)  # a repeated row of one value is no jump
-        return x[0], np.array([x[0]]), [CubicSpline(x[keep], y[keep], bc_type="periodic")]
+        return x[0], np.array([x[0]]), [cubic_spline(x[keep], y[keep], periodic=True)]
     # two periods unrolled, the closing value at θ₀ + S as the left limit of the second
     length = x.size
     x2 = np.concatenate([x, x[:-1] + span, [x[0] + 2 * span]])
@@ -249,7 +254,7 @@ def _spline_arcs(theta, ste, closing, span):
         if keep.sum() < 2:
             continue
         starts.append(xs[0])
-        splines.append(CubicSpline(xs[keep], ys[keep]))  # not-a-knot; 2 or 3 rows: line, parabola
+        splines.append(cubic_spline(xs[keep], ys[keep]))  # not-a-knot; 2 or 3 rows: line, parabola
     return x_r[0], np.array(starts), splines
 
 
@@ -326,4 +331,4 @@ def interpolate_ste(table: SteTable, torques, angles) -> np.ndarray:
         raise TableError(f"torque {torques[outside][0]:g} N·m is outside the table range "
                          f"{low:g}–{high:g} N·m (no extrapolation)")
     per_level = _at_angles(table, angles)
-    return PchipInterpolator(table.torques, per_level, axis=0)(np.clip(torques, low, high))
+    return pchip(table.torques, per_level)(np.clip(torques, low, high))
