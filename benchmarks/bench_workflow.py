@@ -303,6 +303,10 @@ def report(result: dict) -> str:
                      f"({'nothing to be done' if rerun['nothing_to_do'] else 'RAN JOBS'})")
     lines.append("import overhead per job (python -c 'import pipeline.stages.X', best of 3):")
     lines += [f"  {k:<18}{v:>6.2f} s" for k, v in result["imports"].items()]
+    rules = result["cold"]["rules"]
+    spent = sum(e["jobs"] * result["imports"].get(rule, 0.0) for rule, e in rules.items())
+    lines.append(f"  cold run: {spent:.0f} s of imports (jobs x import time) in "
+                 f"{sum(e['sum_s'] for e in rules.values()):.0f} s of job time")
     return "\n".join(lines)
 
 

@@ -2,6 +2,8 @@
 
     python benchmarks/run_all.py            # all
     python benchmarks/run_all.py stages     # those whose name contains 'stages'
+    python benchmarks/run_all.py workflow   # the whole default study end to end (one command:
+                                            # benchmarks/bench_workflow.py; about 8 min on 2 cores)
 """
 
 from __future__ import annotations
