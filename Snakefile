@@ -24,6 +24,10 @@ os.environ.setdefault("HDF5_USE_FILE_LOCKING", "FALSE")
 
 min_version("8.0")
 
+# Snakemake's own report (`snakemake --report report.html`): this description, and the figures
+# the rules flag with report(...), captioned from report/captions/.
+report: "report/workflow.rst"
+
 wf.use_default_study(config, workflow.overwrite_configfiles)
 STUDY = wf.load_study(config, wf.study_dir(workflow.overwrite_configfiles, workflow.basedir))
 

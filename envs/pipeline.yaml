@@ -17,4 +17,5 @@ dependencies:
   - matplotlib>=3.8
   - pyyaml>=6.0
   - jsonschema>=4.18
+  - pygments>=2.15
   - pip

@@ -23,7 +23,8 @@ rule model_figure:
     input:
         lambda w: wf.figure_model_input(STUDY, w),
     output:
-        report(wf.PATTERNS["model_figure"], caption="captions/drivetrain.rst", category="Model"),
+        report(wf.PATTERNS["model_figure"], caption="../report/captions/drivetrain.rst",
+               category="Drive-train model", subcategory="{case}"),
     log:
         wf.log_pattern("model_figure"),
     conda:

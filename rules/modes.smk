@@ -6,8 +6,9 @@ rule modes:
         basis=wf.PATTERNS["basis"],
     output:
         modes=wf.PATTERNS["modes"],
-        figure=report(wf.PATTERNS["modes_figure"], caption="captions/critical_modes.rst",
-                      category="Modes", subcategory="{case}"),
+        figure=report(wf.PATTERNS["modes_figure"],
+                      caption="../report/captions/critical_modes.rst",
+                      category="Critical modes", subcategory="{case}"),
     log:
         wf.log_pattern("modes"),
     conda:

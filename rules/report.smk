@@ -3,7 +3,8 @@ rule report:
     input:
         wf.report_inputs(STUDY),
     output:
-        report(wf.PATTERNS["report"], caption="captions/report.rst", category="Report"),
+        report(wf.PATTERNS["report"], caption="../report/captions/report.rst",
+               category="Study report"),
     log:
         "results/logs/report.log",
     conda:

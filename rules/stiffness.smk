@@ -22,7 +22,7 @@ rule ste_figure:
     input:
         unpack(lambda w: wf.ste_figure_inputs(STUDY, w)),
     output:
-        report(wf.PATTERNS["ste_figure"], caption="captions/ste_stiffness.rst",
+        report(wf.PATTERNS["ste_figure"], caption="../report/captions/ste_stiffness.rst",
                category="STE and mesh stiffness", subcategory="{case}"),
     log:
         wf.log_pattern("ste_figure"),
