@@ -27,12 +27,18 @@ _TRAIN = ("stages/model.py", "study/train.py", "study/train_spec.py", "study/lay
 #: when the workflow loads the study, before any job. The ``ste`` stage depends on its
 #: excitation method's modules only: an edit to the analytic tooth contact model does not
 #: rerun synthetic or tabulated meshes. Every method's run converts its slice with
-#: ``study/ste_inputs.py`` (the measuring geometry, the synthetic and table excitations);
-#: only the analytic method's branch of it calls ``study/pair.py``.
+#: ``study/ste_inputs.py`` (the measuring geometry, the synthetic and table excitations) and
+#: ``study/pair.py`` (the gears as the analytic model reads them), and writes the gear and
+#: mesh summary (:data:`_SUMMARY`: the model's geometry, not its tooth contact).
+#: the modules of the ste stage's gear and mesh summary (every method)
+_SUMMARY = ("gears/summary.py", "gears/geometry.py", "gears/mesh_geometry.py",
+            "gears/profile.py", "gears/bevel.py", "gears/spec.py", "gears/errors.py",
+            "study/pair.py")
+
 STAGE_MODULES: dict[str, tuple[str, ...]] = {
-    "ste:synthetic": ("stages/ste.py", "study/ste_inputs.py", *_WRITE, "gears/geometry.py",
+    "ste:synthetic": ("stages/ste.py", "study/ste_inputs.py", *_WRITE, *_SUMMARY,
                       "excitation/synthetic.py", "excitation/lines.py", "signal/fourier.py"),
-    "ste:table": ("stages/ste.py", "study/ste_inputs.py", *_WRITE, "gears/geometry.py",
+    "ste:table": ("stages/ste.py", "study/ste_inputs.py", *_WRITE, *_SUMMARY,
                   "excitation/table.py", "excitation/cubic.py", "excitation/lines.py",
                   "signal/fourier.py"),
     "ste:analytic": ("stages/ste.py", "study/ste_inputs.py", *_WRITE, "gears",

@@ -144,6 +144,50 @@ RESULTS: dict[str, ResultName] = {
                                  "(slice form of eq. 5: its load increment over the STE's)"),
     "face_position": ResultName("m", "face position of the thin slice centre from mid face, "
                                 "along the driver axis vector"),
+    # --- gear and mesh summary of the ste stage (pipeline.gears.summary) ---------------
+    "gear": ResultName("1", "gear name (the mesh's driver, then its driven gear)"),
+    "gear_teeth": ResultName("1", "number of teeth z"),
+    "gear_profile_shift": ResultName("1", "profile shift coefficient x"),
+    "reference_diameter": ResultName(
+        "m", "reference diameter d = z m_n / cos(beta) (bevel: of the virtual cylindrical gear)"),
+    "tip_diameter": ResultName(
+        "m", "tip diameter d_a = d + 2 (h_aP* + x) m_n (bevel: of the virtual cylindrical gear)"),
+    "root_diameter": ResultName(
+        "m", "root diameter d_f = d - 2 (h_fP* - x) m_n (bevel: of the virtual cylindrical "
+        "gear)"),
+    "base_diameter": ResultName(
+        "m", "base diameter d_b = d cos(alpha_t) (bevel: of the virtual cylindrical gear)"),
+    "normal_module": ResultName("m", "normal module m_n (bevel: mean normal module m_mn)"),
+    "normal_pressure_angle": ResultName("rad", "normal pressure angle alpha_n of the basic rack"),
+    "helix_angle": ResultName("rad", "reference helix angle beta (bevel: mean spiral angle "
+                              "beta_m)"),
+    "face_width": ResultName("m", "common face width b of the pair"),
+    "transverse_pressure_angle": ResultName(
+        "rad", "transverse pressure angle alpha_t (bevel: of the virtual cylindrical pair)"),
+    "centre_distance": ResultName(
+        "m", "operating centre distance a_w the gears need (tight mesh unless given; bevel: "
+        "virtual centre distance a_v)"),
+    "working_pressure_angle": ResultName(
+        "rad", "working transverse pressure angle alpha_wt (bevel: of the virtual pair)"),
+    "transverse_contact_ratio": ResultName(
+        "1", "transverse contact ratio epsilon_alpha (bevel: of the virtual pair)"),
+    "overlap_ratio": ResultName("1", "overlap ratio epsilon_beta = b sin(beta) / (pi m_n)"),
+    "total_contact_ratio": ResultName("1", "total contact ratio epsilon_alpha + epsilon_beta"),
+    "shaft_angle": ResultName("rad", "bevel shaft angle Sigma"),
+    "outer_transverse_module": ResultName("m", "bevel outer transverse module m_et"),
+    "outer_cone_distance": ResultName("m", "bevel outer cone distance R_e"),
+    "mean_cone_distance": ResultName("m", "bevel mean cone distance R_m = R_e - b/2"),
+    "pitch_angle": ResultName("rad", "bevel pitch cone angle delta"),
+    "outer_pitch_diameter": ResultName("m", "bevel outer pitch diameter d_e = z m_et"),
+    "mean_pitch_diameter": ResultName("m", "bevel mean pitch diameter d_m = d_e R_m / R_e"),
+    "mean_tip_diameter": ResultName("m", "bevel tip diameter at the mean point d_m + 2 h_am "
+                                    "cos(delta)"),
+    "mean_root_diameter": ResultName("m", "bevel root diameter at the mean point d_m - 2 h_fm "
+                                     "cos(delta)"),
+    "apex_to_mean_point": ResultName(
+        "m", "bevel: distance R_m cos(delta) from the pitch apex along the gear axis to the "
+        "foot of the mean point"),
+    "virtual_teeth": ResultName("1", "bevel virtual number of teeth z_v = z / cos(delta)"),
     # --- later stages (docs/conventions.md §5) -----------------------------------------
     "natural_frequency": ResultName("Hz", "natural frequency"),
     "damping_ratio": ResultName("1", "modal damping ratio"),

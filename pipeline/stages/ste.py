@@ -16,6 +16,12 @@ period, for the excitation method of the mesh:
   and errors; helical slices; spiral bevel through the virtual cylindrical pair). With pitch
   errors or runout the signal covers one pinion revolution (z₁ mesh periods).
 
+Every mesh gets its gear and mesh summary (:mod:`pipeline.gears.summary`: diameters, centre
+distance, contact ratios, bevel cone data, from the gears as the analytic model reads them,
+whatever the method): logged as a table (so that an analyst placing shafts sees the centre
+distance the gears need) and written into the file on a ``gear`` coordinate (driver, driven).
+A synthetic or table mesh whose gears the analytic model refuses gets a warning instead.
+
 For the ``table`` and ``synthetic`` methods, whose STE is a function of the angle (the
 table's interpolant, the closed-form signals), the stage also computes the Fourier lines of
 the stiffness of eq. 5 and of the loaded STE at T₁ from that function
@@ -47,9 +53,12 @@ from pipeline.excitation import synthetic
 from pipeline.excitation import table as ste_table
 from pipeline.gears import iso6336
 from pipeline.gears.analytic import loaded_ste
+from pipeline.gears.errors import GearGeometryError
+from pipeline.gears.summary import format_summary, pair_summary, summary_variables
 from pipeline.study.pair import AnalyticExcitation
 from pipeline.study.ste_inputs import (
     MeasuringGeometry,
+    SteInputs,
     SyntheticExcitation,
     TableExcitation,
     ste_inputs,
@@ -136,6 +145,35 @@ def iso_reference(pair, info: dict) -> dict:
     }
 
 
+def gear_summary(inputs: SteInputs) -> tuple[dict, dict]:
+    """The gear and mesh summary of the mesh (:func:`pipeline.gears.summary.pair_summary`),
+    logged as a table, as dataset variables and coordinates (``gear``: driver, driven).
+
+    For an analytic mesh a geometry the model refuses raises (the model would anyway); for
+    a synthetic or table mesh, whose STE does not use the tooth geometry, it is a warning and
+    no summary.
+    """
+    analytic = isinstance(inputs.excitation, AnalyticExcitation)
+    if inputs.gear_pair is None:
+        LOG.warning("mesh %s: no gear summary: the gears do not make a pair the analytic model "
+                    "accepts", inputs.mesh)
+        return {}, {}
+    try:
+        summary = pair_summary(inputs.gear_pair, inputs.gear_names)
+    except (GearGeometryError, ValueError) as exc:
+        if analytic:
+            raise
+        LOG.warning("mesh %s: no gear summary: %s", inputs.mesh, exc)
+        return {}, {}
+    LOG.info("%s", format_summary(summary, f"mesh {inputs.mesh}: gears and mesh"))
+    variables = {name: (("gear",) if per_gear else (), np.asarray(value),
+                        registry.attrs(name))
+                 for name, (value, per_gear) in summary_variables(summary).items()}
+    coords = {"gear": ("gear", np.array(inputs.gear_names, dtype=object),
+                       registry.attrs("gear"))}
+    return variables, coords
+
+
 def compute_ste(piece: dict, table_path: str | None = None) -> xr.Dataset:
     """The ``ste`` stage for one config slice (see :func:`pipeline.study.slices.ste_slice`).
 
@@ -182,8 +220,11 @@ def compute_ste(piece: dict, table_path: str | None = None) -> xr.Dataset:
 
         def ste_at(theta):
             return synthetic_ste(excitation, geom, torques, theta)
-    LOG.info("mesh %s: method %s, driver torque %.6g N*m, %d angles over %d mesh period(s)",
-             inputs.mesh, inputs.method, inputs.driver_torque, angles.size, periods)
+    LOG.info("mesh %s: method %s, driver torque %.6g N*m, %d angles over %d mesh period(s), "
+             "STE peak-to-peak %.4g um", inputs.mesh, inputs.method, inputs.driver_torque,
+             angles.size, periods, 1e6 * np.ptp(ste[1]))
+    summary_vars, summary_coords = gear_summary(inputs)
+    extra.update(summary_vars)
     attrs = {}
     if ste_at is not None:
         line_vars, attrs = definition_lines(inputs.mesh, ste_at, torques, geom, kinks, points,
@@ -204,6 +245,7 @@ def compute_ste(piece: dict, table_path: str | None = None) -> xr.Dataset:
         coords={
             "driver_torque": ("driver_torque", torques, registry.attrs("driver_torque")),
             "pinion_angle": ("pinion_angle", angles, registry.attrs("pinion_angle")),
+            **summary_coords,
         },
         attrs={"mesh": inputs.mesh, "excitation_method": inputs.method, "gear_kind": geom.kind,
                "mesh_periods": periods, **attrs, **info},

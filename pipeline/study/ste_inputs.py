@@ -30,7 +30,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 from pipeline.gears import geometry
-from pipeline.study.pair import AnalyticExcitation, analytic_excitation
+from pipeline.gears.spec import GearPairSpec
+from pipeline.study.pair import AnalyticExcitation, analytic_excitation, analytic_pair
 
 
 @dataclass(frozen=True)
@@ -183,6 +184,13 @@ class SteInputs:
         Pinion positions per mesh period (``ste.points_per_period``).
     relative_torque_step : float, 1
         s of the torque levels T₁(1 ∓ s) of eq. 5 (``ste.relative_torque_step``).
+    gear_names : (str, str)
+        The driver's and the driven gear's names.
+    gear_pair : :class:`pipeline.gears.spec.GearPairSpec` or None
+        The pair's gears as the analytic model reads them, whatever the method (the stage's
+        gear and mesh summary, :mod:`pipeline.gears.summary`): the analytic excitation's own
+        pair, or the same conversion of the gears of a synthetic or table mesh; None when that
+        spec refuses the gears of such a mesh (its STE does not need them).
     """
 
     mesh: str
@@ -193,6 +201,8 @@ class SteInputs:
     driver_torque: float
     points_per_period: int
     relative_torque_step: float
+    gear_names: tuple[str, str]
+    gear_pair: GearPairSpec | None
 
 
 def ste_inputs(piece: Mapping) -> SteInputs:
@@ -214,8 +224,17 @@ def ste_inputs(piece: Mapping) -> SteInputs:
     else:
         raise ValueError(f"excitation method {method!r} is not available in the ste stage")
     settings = piece["ste_settings"]
+    if isinstance(spec, AnalyticExcitation):
+        pair = spec.pair
+    else:
+        try:
+            pair, _ = analytic_pair(piece)
+        except ValueError:
+            pair = None
+    names = (str(piece["mesh_config"]["driver"]), str(piece["mesh_config"]["driven"]))
     return SteInputs(mesh=piece["mesh"], method=method, geometry=measuring_geometry(piece),
                      excitation=spec, input_torque=float(piece["input_torque"]),
                      driver_torque=float(piece["driver_torque"]),
                      points_per_period=int(settings["points_per_period"]),
-                     relative_torque_step=float(settings["relative_torque_step"]))
+                     relative_torque_step=float(settings["relative_torque_step"]),
+                     gear_names=names, gear_pair=pair)
