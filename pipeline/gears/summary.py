@@ -42,7 +42,7 @@ Worked example (closed form; ``tests/gears/test_summary.py``): spur z = 20/40, m
 α = 20°, x = 0, h_aP* = 1, h_fP* = 1.25: d = 100 / 200 mm, d_a = 110 / 210 mm,
 d_f = 87.5 / 187.5 mm, d_b = 93.969 / 187.939 mm, a = 150 mm, α_wt = 20°,
 ε_α = (28.591 + 46.849 − 51.303) / 14.761 = 1.6352. Helical, the same with β = 15° and
-b = 50 mm: ε_β = 50 sin 15° / (5π) = 0.8239. Bevel z = 20/40, Σ = 90°, m_et = 5 mm,
+b = 50 mm: ε_β = 50 sin 15° / (5π) = 0.82385. Bevel z = 20/40, Σ = 90°, m_et = 5 mm,
 b = 30 mm: δ = 26.565° / 63.435°, R_e = 50 √5 = 111.803 mm, R_m = 96.803 mm,
 z_v = 22.361 / 89.443.
 """
