@@ -21,6 +21,13 @@ _TRAIN = ("stages/model.py", "study/train.py", "study/train_spec.py", "study/lay
           "study/damping.py", "config/errors.py", "fem", "modal", "gears/geometry.py",
           "gears/spec.py", "excitation/face.py", "signal/fourier.py")
 
+#: the gear and mesh summary (:mod:`pipeline.gears.summary`: the analytic model's geometry,
+#: not its tooth contact) that the ste stage writes and the report reads back
+_GEAR_SUMMARY = ("gears/summary.py", "gears/geometry.py", "gears/mesh_geometry.py",
+                 "gears/profile.py", "gears/bevel.py", "gears/spec.py", "gears/errors.py")
+#: what every ste run needs for it: the summary and the gears as the analytic model reads them
+_SUMMARY = (*_GEAR_SUMMARY, "study/pair.py")
+
 #: Modules (files or sub-packages of ``pipeline``) each stage's result depends on;
 #: ``tests/test_provenance.py`` checks that every ``pipeline`` module these files import is
 #: listed. No stage imports the configuration checks (:mod:`pipeline.study.checks`): they run
@@ -30,11 +37,6 @@ _TRAIN = ("stages/model.py", "study/train.py", "study/train_spec.py", "study/lay
 #: ``study/ste_inputs.py`` (the measuring geometry, the synthetic and table excitations) and
 #: ``study/pair.py`` (the gears as the analytic model reads them), and writes the gear and
 #: mesh summary (:data:`_SUMMARY`: the model's geometry, not its tooth contact).
-#: the modules of the ste stage's gear and mesh summary (every method)
-_SUMMARY = ("gears/summary.py", "gears/geometry.py", "gears/mesh_geometry.py",
-            "gears/profile.py", "gears/bevel.py", "gears/spec.py", "gears/errors.py",
-            "study/pair.py")
-
 STAGE_MODULES: dict[str, tuple[str, ...]] = {
     "ste:synthetic": ("stages/ste.py", "study/ste_inputs.py", *_WRITE, *_SUMMARY,
                       "excitation/synthetic.py", "excitation/lines.py", "signal/fourier.py"),
@@ -55,7 +57,7 @@ STAGE_MODULES: dict[str, tuple[str, ...]] = {
                 "signal/lines.py", "signal/line_spectra.py", "signal/spectra_file.py", *_WRITE),
     "report": ("stages/report.py", "plots", "signal/lines.py", "signal/line_spectra.py",
                "signal/spectra_file.py",
-               "paths.py", "study/speeds.py", *_WRITE),
+               "paths.py", "study/speeds.py", *_GEAR_SUMMARY, *_WRITE),
     "ste_figure": ("stages/ste_figure.py", "plots/ste.py", *_WRITE),
 }
 

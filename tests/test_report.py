@@ -80,3 +80,30 @@ def test_histories_drawn_from_the_lines_when_none_is_stored(small_run, page):
         assert "bearing_load_magnitude" not in ds
     assert 'alt="Reconstructed load histories over one common period at 6000 rpm"' in page
     assert len(re.findall(r'alt="Bearing \w+ F\w: load histories of the cases', page)) == 3
+
+
+def test_gears_and_meshes_section(small_run, page):
+    """End to end: every case has its "Gears and meshes" section with, per mesh, both gears'
+    diameters, the centre distance the ste file holds (mm, 3 decimals), the mesh frequency of
+    the modes file and one row per torque whose STE peak-to-peak is the stiffness file's."""
+    from pipeline.io import read_dataset
+
+    study = yaml.safe_load((small_run / "study.yaml").read_text())
+    text = re.sub(r'src="data:[^"]*"', "", page)
+    assert text.count("<h3>Gears and meshes</h3>") == len(study["cases"])
+    labels = [format_torque(t) for t in study["operating"]["torques"]]
+    for case in study["cases"]:
+        section = text.split(f'id="case-{case}"', 1)[1].split("<h3>Static transmission", 1)[0]
+        modes = read_dataset(small_run / f"results/{case}/modes/T{labels[-1]}.nc")
+        for mesh, cfg in study["meshes"].items():
+            ste = read_dataset(small_run / f"results/{case}/ste/{mesh}/T{labels[-1]}.nc")
+            assert f"<h4>Mesh {mesh} (" in section
+            for gear in (cfg["driver"], cfg["driven"]):
+                assert f"<th class=\"\">{gear}</th>" in section
+            assert f"{float(ste['centre_distance']) * 1e3:.3f}</td>" in section
+            per_rpm = float(modes["mesh_frequency_per_rpm"].sel(mesh=mesh))
+            assert f"fe = {per_rpm:.6g} Hz per input rpm" in section
+            for label in labels:
+                k = read_dataset(small_run / f"results/{case}/stiffness/{mesh}/T{label}.nc")
+                assert f">{1e6 * float(k['ste_peak_to_peak']):.4g}</td>" in section
+    assert "centre distance a_w [mm]" in text and "mean cone distance R_m [mm]" in text

@@ -35,6 +35,7 @@ import xarray as xr  # noqa: E402
 
 from pipeline import __version__  # noqa: E402
 from pipeline.cli import configure_logging  # noqa: E402
+from pipeline.gears.summary import summary_from_variables, summary_rows  # noqa: E402
 from pipeline.io import read_dataset  # noqa: E402
 from pipeline.paths import PATTERNS  # noqa: E402
 from pipeline.plots import modes as mode_plots  # noqa: E402
@@ -146,6 +147,7 @@ def case_section(case: dict, results: Path) -> str:
         ["config hash", case["hash"][:16]],
     ]
     out.append(_table(["item", "value"], summary, left=2))
+    out.append(gear_section(name, list(meshes), torques, blocks, results))
     out.append("<h3>Static transmission error and mesh stiffness</h3><div class='grid'>")
     for mesh in meshes:
         path = results / PATTERNS["ste_figure"].format(case=name, mesh=mesh)
@@ -227,6 +229,50 @@ def case_section(case: dict, results: Path) -> str:
             by_torque, focus, focus_comp)), f"Bearing {focus} {focus_comp}: RMS load over "
             "torque and speed")))
     out.append("</div>")
+    return "\n".join(out)
+
+
+def gear_section(name: str, meshes: list[str], torques: list[str], blocks: list[dict],
+                 results: Path) -> str:
+    """Gears and meshes of a case, one block per mesh: the gear and mesh summary the ste stage
+    wrote (:mod:`pipeline.gears.summary`: diameters, centre distance, contact ratios, bevel
+    cone data; the same rows as the ste log), the mesh frequency per input rpm (modes file)
+    and, per torque, the mean mesh stiffness, its peak-to-peak and the STE peak-to-peak
+    (stiffness files)."""
+    top = torques[-1]
+    modes = read_dataset(results / PATTERNS["modes"].format(case=name, torque=top))
+    top_speed = max(float(_block_speeds(b).max()) for b in blocks)
+    out = ["<h3>Gears and meshes</h3>"]
+    for mesh in meshes:
+        ste = read_dataset(results / PATTERNS["ste"].format(case=name, mesh=mesh, torque=top))
+        kind = str(ste.attrs.get("gear_kind", ""))
+        out.append(f"<h4>Mesh {html.escape(mesh)} ({html.escape(kind)})</h4>")
+        if "gear" in ste.coords:
+            names = tuple(str(v) for v in ste["gear"].values)
+            values = {k: ste[k].values for k in ste.data_vars if ste[k].dims in ((), ("gear",))}
+            gear_rows, pair_rows = summary_rows(summary_from_variables(kind, names, values))
+            out.append("<div class='grid'><div>" + _table(["quantity", *names], gear_rows)
+                       + "</div><div>" + _table(["quantity", "value"], pair_rows, left=2)
+                       + "</div></div>")
+        else:
+            out.append('<p class="warn">no gear summary in the ste file (the gears do not make '
+                       "a pair the analytic model accepts; see the ste log)</p>")
+        per_rpm = float(modes["mesh_frequency_per_rpm"].sel(mesh=mesh))
+        out.append(f"<p>Mesh frequency fe = {per_rpm:.6g} Hz per input rpm ({per_rpm * 1e3:.5g} "
+                   f"Hz at 1000 rpm, {per_rpm * top_speed:.5g} Hz at the sweep's top speed "
+                   f"{top_speed:g} rpm).</p>")
+        rows = []
+        for torque in torques:
+            k = read_dataset(results / PATTERNS["stiffness"].format(case=name, mesh=mesh,
+                                                                   torque=torque))
+            driver = float(k["normal_load"]) * float(k["measuring_radius"])
+            rows.append([torque, f"{driver:.5g}", f"{float(k['mean_mesh_stiffness']):.5g}",
+                         f"{float(k['mesh_stiffness_peak_to_peak']):.4g}",
+                         f"{1e6 * float(k['ste_peak_to_peak']):.4g}",
+                         f"{1e6 * float(k['mean_ste']):.4g}"])
+        out.append(_table(["input torque [N·m]", "driver torque [N·m]",
+                           "mean mesh stiffness [N/m]", "stiffness peak-to-peak [N/m]",
+                           "STE peak-to-peak [µm]", "mean STE [µm]"], rows))
     return "\n".join(out)
 
 
