@@ -21,18 +21,26 @@ _TRAIN = ("stages/model.py", "study/train.py", "study/train_spec.py", "study/lay
           "study/damping.py", "config/errors.py", "fem", "modal", "gears/geometry.py",
           "gears/spec.py", "excitation/face.py", "signal/fourier.py")
 
+#: the gear and mesh summary (:mod:`pipeline.gears.summary`: the analytic model's geometry,
+#: not its tooth contact) that the ste stage writes and the report reads back
+_GEAR_SUMMARY = ("gears/summary.py", "gears/geometry.py", "gears/mesh_geometry.py",
+                 "gears/profile.py", "gears/bevel.py", "gears/spec.py", "gears/errors.py")
+#: what every ste run needs for it: the summary and the gears as the analytic model reads them
+_SUMMARY = (*_GEAR_SUMMARY, "study/pair.py")
+
 #: Modules (files or sub-packages of ``pipeline``) each stage's result depends on;
 #: ``tests/test_provenance.py`` checks that every ``pipeline`` module these files import is
 #: listed. No stage imports the configuration checks (:mod:`pipeline.study.checks`): they run
 #: when the workflow loads the study, before any job. The ``ste`` stage depends on its
 #: excitation method's modules only: an edit to the analytic tooth contact model does not
 #: rerun synthetic or tabulated meshes. Every method's run converts its slice with
-#: ``study/ste_inputs.py`` (the measuring geometry, the synthetic and table excitations);
-#: only the analytic method's branch of it calls ``study/pair.py``.
+#: ``study/ste_inputs.py`` (the measuring geometry, the synthetic and table excitations) and
+#: ``study/pair.py`` (the gears as the analytic model reads them), and writes the gear and
+#: mesh summary (:data:`_SUMMARY`: the model's geometry, not its tooth contact).
 STAGE_MODULES: dict[str, tuple[str, ...]] = {
-    "ste:synthetic": ("stages/ste.py", "study/ste_inputs.py", *_WRITE, "gears/geometry.py",
+    "ste:synthetic": ("stages/ste.py", "study/ste_inputs.py", *_WRITE, *_SUMMARY,
                       "excitation/synthetic.py", "excitation/lines.py", "signal/fourier.py"),
-    "ste:table": ("stages/ste.py", "study/ste_inputs.py", *_WRITE, "gears/geometry.py",
+    "ste:table": ("stages/ste.py", "study/ste_inputs.py", *_WRITE, *_SUMMARY,
                   "excitation/table.py", "excitation/cubic.py", "excitation/lines.py",
                   "signal/fourier.py"),
     "ste:analytic": ("stages/ste.py", "study/ste_inputs.py", *_WRITE, "gears",
@@ -49,7 +57,7 @@ STAGE_MODULES: dict[str, tuple[str, ...]] = {
                 "signal/lines.py", "signal/line_spectra.py", "signal/spectra_file.py", *_WRITE),
     "report": ("stages/report.py", "plots", "signal/lines.py", "signal/line_spectra.py",
                "signal/spectra_file.py",
-               "paths.py", "study/speeds.py", *_WRITE),
+               "paths.py", "study/speeds.py", *_GEAR_SUMMARY, *_WRITE),
     "ste_figure": ("stages/ste_figure.py", "plots/ste.py", *_WRITE),
 }
 
