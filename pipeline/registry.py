@@ -310,6 +310,54 @@ RESULTS: dict[str, ResultName] = {
                          "unstable, or a time integration that did not become periodic; "
                          "amplitudes not valid)"),
     "stability_reason": ResultName("1", "why a speed was flagged"),
+    # --- findings stage (pipeline.stages.findings) -------------------------------------------
+    "finding": ResultName("1", "rank of the finding (0 = the largest line of the study)"),
+    "finding_case": ResultName("1", "case of the line"),
+    "finding_torque": ResultName("N*m", "input torque of the line's peak"),
+    "finding_speed": ResultName("rpm", "input speed of the line's peak"),
+    "finding_block": ResultName("1", "speed block of the line's peak"),
+    "finding_bearing": ResultName("1", "bearing of the line"),
+    "finding_component": ResultName("1", "load component of the line (Fx Fy Fz in N, Mx My Mz "
+                                    "in N*m)"),
+    "finding_order_label": ResultName("1", "order label of the line (ASCII, as exported)"),
+    "finding_frequency": ResultName("Hz", "frequency of the line at its peak"),
+    "finding_level": ResultName("N or N*m", "peak amplitude |X| of the line (dynamic, above "
+                                "the noise floor)"),
+    "finding_level_db": ResultName("dB", "level 20 log10(|X|/sqrt(2) / 1 N or 1 N*m) of the "
+                                   "line"),
+    "finding_mode": ResultName("1", "mode of largest in-phase share of the line (mean-system "
+                               "mode index, as in the modes file)"),
+    "finding_mode_label": ResultName("1", "label of the dominant mode"),
+    "finding_mode_frequency": ResultName("Hz", "natural frequency of the dominant mode (mean "
+                                         "system)"),
+    "finding_mode_mesh_energy_ratio": ResultName("1", "mesh energy ratio rho of the dominant "
+                                                 "mode (the line's mesh; the largest over the "
+                                                 "meshes for a combination line)"),
+    "finding_mode_damping_ratio": ResultName("1", "modal damping ratio zeta of the dominant "
+                                             "mode"),
+    "finding_mode_share": ResultName("1", "share Re(c_j conj(Y))/|Y|^2 of the dominant mode "
+                                     "in the line"),
+    "finding_residual_share": ResultName("1", "share of the static residual (truncated modes) "
+                                         "in the line"),
+    "finding_critical": ResultName("1", "1: a critical crossing (a critical-speed row of the "
+                                   "line's mesh, harmonic and dominant mode within one speed "
+                                   "step)"),
+    "finding_critical_row": ResultName("1", "row of the modes file's critical-speed table "
+                                       "(critical index; -1: none)"),
+    "finding_critical_speed": ResultName("rpm", "critical speed of that row (NaN: none)"),
+    "finding_closure": ResultName("1", "|Y - sum of modal contributions - residual| / |Y| of "
+                                  "the rerun line"),
+    "finding_rerun_deviation": ResultName("1", "|Y_rerun - Y_file| / |Y_file| of the line"),
+    "overall": ResultName("1", "row of the overall dynamic levels (case, bearing, "
+                          "component)"),
+    "overall_case": ResultName("1", "case"),
+    "overall_bearing": ResultName("1", "bearing"),
+    "overall_component": ResultName("1", "load component"),
+    "overall_rms": ResultName("N or N*m", "largest RMS over speed and torque of the dynamic "
+                              "lines above the noise floor (mean excluded)"),
+    "overall_level_db": ResultName("dB", "level 20 log10(RMS / 1 N or 1 N*m) of overall_rms"),
+    "overall_speed": ResultName("rpm", "input speed of the largest RMS"),
+    "overall_torque": ResultName("N*m", "input torque of the largest RMS"),
     # --- spectra stage (pipeline.signal.line_spectra) and its export -------------------
     "order_label": ResultName("1", "order label of the line (fe1 = first mesh, ...)"),
     "cycle_fraction": ResultName("1", "fraction of the reconstruction window (time/period)"),

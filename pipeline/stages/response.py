@@ -208,11 +208,55 @@ def _spread(lines: np.ndarray, periods: int) -> np.ndarray:
     return out
 
 
-def compute_response(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset) -> xr.Dataset:
-    """The ``response`` stage for one config slice (see
-    :func:`pipeline.study.slices.response_slice`) and its model-stage and basis-stage results."""
+@dataclasses.dataclass(frozen=True, eq=False)
+class ResponseSetup:
+    """What the solve of one speed block is made of (:func:`response_setup`).
 
-    started = time.perf_counter()
+    model, built : the drive train (``built`` the :class:`~pipeline.stages.model.BuiltModel`)
+    matrices : its assembled matrices with the basis file's physical damping
+    meshes : the :class:`~pipeline.dynamics.model.MeshExcitation` of every mesh row
+    names : mesh names; block : the speed block; speeds : its input speeds (n_speed,) [rpm]
+    fe : mesh frequencies (n_speed, n_mesh) [Hz]
+    shaft_speeds : Ω_s per shaft (n_speed,) [rad/s] the gyroscopic terms see
+    outputs : the output operators (the total bearing load ``bearings``)
+    load : the static load F (n_dof,) [N, N·m]
+    basis : the modal reduction of the mean system up to the block's limit
+    options : the solver options
+    """
+
+    model: object
+    built: object
+    matrices: object
+    meshes: list
+    names: list
+    block: object
+    speeds: np.ndarray
+    fe: np.ndarray
+    shaft_speeds: dict
+    outputs: list
+    load: np.ndarray
+    basis: object
+    options: object
+
+    def solve(self, index: np.ndarray):
+        """The :data:`SOLVERS` solve of ``options.method`` at the speeds ``index`` of the block
+        (no stability check: the stage runs it once over the whole block)."""
+        gyro = {k: v[index] for k, v in self.shaft_speeds.items()}
+        return SOLVERS[self.options.method](self.matrices, self.meshes, self.fe[index],
+                                            self.outputs, self.options, self.basis,
+                                            shaft_speeds=gyro, static_load=self.load,
+                                            stability="none")
+
+
+#: the periodic-response solver of each ``solver.method``
+SOLVERS = {"harmonic_balance": solve_harmonic_balance, "newmark": solve_newmark,
+           "spectral_iteration": solve_spectral}
+
+
+def response_setup(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset) -> ResponseSetup:
+    """The drive train, excitations, outputs, static load and modal basis of the block of a
+    ``response`` slice (:func:`pipeline.study.slices.response_slice`), from the model-stage
+    and basis-stage results: everything :func:`compute_response` solves with."""
     names = model_ds["mesh"].values.tolist()
     built = damped_drive_train(model_ds, basis_ds)
     model = built.model
@@ -232,7 +276,7 @@ def compute_response(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset) ->
     sense = built.drive_sense[model.nodes[built.input_node].shaft]
     omega_in = sense * 2.0 * np.pi * speeds / 60.0
     # the speeds the gyroscopic terms see (zero without solver.gyroscopic), also for the
-    # stability check below
+    # stability check
     shaft_speeds = options.spin({s: ratio[s] * omega_in for s in ratio})
     bk, bc = static.bearing_load_operators(model)
     # the total bearing load only: its elastic part K_B X is derived on read
@@ -248,26 +292,31 @@ def compute_response(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset) ->
     # keeps the same modes up to the sweep's), with the projected physical damping
     basis = modal_reduction(matrices, max_frequency=max_frequency, damping_ratio=None,
                         eigen=stored_modes(basis_ds, max_frequency))
+    return ResponseSetup(model, built, matrices, meshes, names, block, speeds, fe,
+                         shaft_speeds, outputs, load, basis, options)
+
+
+def compute_response(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset) -> xr.Dataset:
+    """The ``response`` stage for one config slice (see
+    :func:`pipeline.study.slices.response_slice`) and its model-stage and basis-stage results."""
+
+    started = time.perf_counter()
+    setup = response_setup(piece, model_ds, basis_ds)
+    model, matrices, meshes, names = setup.model, setup.matrices, setup.meshes, setup.names
+    block, speeds, fe, basis, options = (setup.block, setup.speeds, setup.fe, setup.basis,
+                                         setup.options)
+    shaft_speeds = setup.shaft_speeds
     LOG.info("block %s: %d speeds %.6g–%.6g rpm, fe = %s Hz at the top, %d modes up to %.6g Hz,"
              " %s (%s), %d harmonics", block.name, speeds.size, speeds.min(), speeds.max(),
              np.array2string(fe[-1], precision=6), basis.n_modes,
              basis.frequencies.max() if basis.n_modes else 0.0,
              options.method, options.reduction, options.harmonics)
 
-    solvers = {"harmonic_balance": solve_harmonic_balance, "newmark": solve_newmark,
-               "spectral_iteration": solve_spectral}
-
-    def solve(chunk):
-        gyro = {k: v[chunk] for k, v in shaft_speeds.items()}
-        # the stability check runs once over the whole block, below
-        return solvers[options.method](matrices, meshes, fe[chunk], outputs, options, basis,
-                                       shaft_speeds=gyro, static_load=load, stability="none")
-
     chunks = [np.arange(i, min(i + SPEEDS_PER_CHUNK, speeds.size))
               for i in range(0, speeds.size, SPEEDS_PER_CHUNK)]
     parts = []
     for chunk in chunks:
-        parts.append(solve(chunk))
+        parts.append(setup.solve(chunk))  # stability: once over the block, below
         LOG.info("block %s: %d/%d speeds done (%.1f s)", block.name, chunk[-1] + 1, speeds.size,
                  time.perf_counter() - started)
     # parametric stability of every speed (Floquet monodromy of the reduced modal system, with
