@@ -43,6 +43,7 @@ include: "rules/basis.smk"
 include: "rules/modes.smk"
 include: "rules/response.smk"
 include: "rules/spectra.smk"
+include: "rules/findings.smk"
 include: "rules/report.smk"
 
 

@@ -507,3 +507,5 @@ properties:
         default: [Fx, Fy, Fz]
         description: "Bearing-load components shown."
       harmonics: {type: integer, minimum: 1, default: 3, description: "Mesh harmonics shown, 1."}
+      findings: {type: integer, minimum: 1, default: 10, description: "Number of worst lines listed in the findings (the findings section at the top of the report, results/report/findings.nc and .csv): the peaks over speed and torque of each case, bearing, component and order, ranked by level, 1."}
+      noise_floor: {type: number, minimum: 0, exclusiveMaximum: 1, default: 1.0e-6, description: "Noise floor relative to the largest dynamic line of the same signal (a bearing's force or moment vector at one case, torque and speed); lines below it are round-off, left out of the findings and their overall levels, 1."}

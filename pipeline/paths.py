@@ -18,6 +18,9 @@ input torque label, :func:`pipeline.study.cases.format_torque`) and ``{block}`` 
     results/{case}/spectra/T{torque}/{block}.nc
     results/{case}/export/T{torque}/{block}/         CSV, NetCDF, Nastran loads (export.speeds_rpm)
     results/report/index.html                        the report of the whole study
+    results/report/findings.nc                       the worst lines and what drives them
+    results/report/findings.csv                      the same findings as a table
+    results/report/findings_bearings.csv             overall dynamic level per bearing
     results/{case}/stiffness/{mesh}/ste_stiffness.png  STE, stiffness, load sharing, Harris map
     results/{case}/logs/{stage}/...                  one log per job
 """
@@ -40,6 +43,9 @@ PATTERNS = {
     "spectra": "results/{case}/spectra/T{torque}/{block}.nc",
     "export": "results/{case}/export/T{torque}/{block}",
     "report": "results/report/index.html",
+    "findings": "results/report/findings.nc",
+    "findings_csv": "results/report/findings.csv",
+    "findings_bearings_csv": "results/report/findings_bearings.csv",
 }
 
 

@@ -51,6 +51,11 @@ STAGE_MODULES: dict[str, tuple[str, ...]] = {
                "signal/spectra_file.py",
                "paths.py", "study/speeds.py", *_WRITE),
     "ste_figure": ("stages/ste_figure.py", "plots/ste.py", *_WRITE),
+    # the findings rerun a speed of a block with the response stage's own set-up and solve
+    "findings": ("stages/findings.py", "signal/floor.py", "signal/lines.py",
+                 "signal/line_spectra.py", "signal/spectra_file.py", "paths.py",
+                 "stages/response.py", "stages/basis.py", "study/speeds.py", "study/solver.py",
+                 "dynamics", *_TRAIN, *_WRITE),
 }
 
 

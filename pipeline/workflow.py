@@ -22,6 +22,7 @@ from pipeline.provenance import code_fingerprint
 from pipeline.study.cases import Case, Study, prepare_study
 from pipeline.study.slices import (
     basis_slice,
+    findings_slice,
     model_slice,
     modes_slice,
     response_slice,
@@ -116,13 +117,14 @@ def all_targets(study: Study) -> list[str]:
         targets.append(PATTERNS["model_figure"].format(case=case.name))
         targets += [PATTERNS["ste_figure"].format(case=case.name, mesh=mesh)
                     for mesh in case.meshes]
-    targets.append(PATTERNS["report"])
+    targets += [PATTERNS["report"], PATTERNS["findings"]]
     return targets
 
 
 def report_inputs(study: Study) -> list[str]:
     """Every file the report reads: figures, modes, spectra and the response files that hold
-    the spectra's lines (:mod:`pipeline.signal.spectra_file`) of every case."""
+    the spectra's lines (:mod:`pipeline.signal.spectra_file`) of every case, and the
+    findings."""
     files = []
     for case in study.cases.values():
         files.append(PATTERNS["model_figure"].format(case=case.name))
@@ -134,7 +136,28 @@ def report_inputs(study: Study) -> list[str]:
             for b in case.speed_blocks:
                 files += [PATTERNS[kind].format(case=case.name, torque=torque, block=b.name)
                           for kind in ("spectra", "response")]
+    files.append(PATTERNS["findings"])
     return files
+
+
+def findings_inputs(study: Study) -> list[str]:
+    """Every file the findings stage reads: per case and torque the model, basis and modes
+    files (the rerun of a finding's speed, the mode labels and critical speeds) and per block
+    the spectra and response files."""
+    files = []
+    for case in study.cases.values():
+        for torque in case.torque_labels:
+            files += [PATTERNS[kind].format(case=case.name, torque=torque)
+                      for kind in ("model", "basis", "modes")]
+            for b in case.speed_blocks:
+                files += [PATTERNS[kind].format(case=case.name, torque=torque, block=b.name)
+                          for kind in ("spectra", "response")]
+    return files
+
+
+def findings_json(study: Study) -> str:
+    """Canonical JSON of the findings stage's slice (:func:`findings_slice`)."""
+    return canonical_json(findings_slice(study.cases.values()))
 
 
 def report_study(study: Study) -> str:

@@ -5,7 +5,7 @@ The steady-state solvers leave round-off at every lattice line a signal does not
 of a mesh without runout). Drawn, labelled or ranked as data, those lines mislead. A line X_n
 of a signal is *above the floor* when
 
-    |X_n| ≥ r · max_{n' dynamic} |X_{n'}|,   r = ``report.noise_floor`` (default 1e-6) [1],
+    |X_n| ≥ r · max_{n' dynamic} |X_{n'}|,   r = ``report.noise_floor`` [1],
 
 the maximum taken over the signal's *dynamic* lines (f > 0; the 0 Hz mean is the static load,
 not part of the dynamic part, and is never "above the floor" here) at the same case, torque and
@@ -22,13 +22,10 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["DEFAULT_NOISE_FLOOR", "above_floor", "bearing_load_above_floor"]
-
-#: default relative noise floor ``report.noise_floor`` [1]
-DEFAULT_NOISE_FLOOR = 1e-6
+__all__ = ["above_floor", "bearing_load_above_floor"]
 
 
-def above_floor(lines: np.ndarray, dynamic: np.ndarray, rel: float = DEFAULT_NOISE_FLOOR,
+def above_floor(lines: np.ndarray, dynamic: np.ndarray, rel: float,
                 axis: tuple[int, ...] = ()) -> np.ndarray:
     """Lines above the noise floor (module docstring): bool of the shape of ``lines``.
 
@@ -57,7 +54,7 @@ def above_floor(lines: np.ndarray, dynamic: np.ndarray, rel: float = DEFAULT_NOI
 
 
 def bearing_load_above_floor(loads: np.ndarray, components: list[str], dynamic: np.ndarray,
-                             rel: float = DEFAULT_NOISE_FLOOR) -> np.ndarray:
+                             rel: float) -> np.ndarray:
     """:func:`above_floor` of bearing loads (..., component, line) [N or N·m] whose
     ``components`` (names such as ``Fx``, ``My``) are split into the force signal (F…) and the
     moment signal (M…) of each bearing: each component's floor is relative to the largest

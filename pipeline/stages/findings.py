@@ -1,11 +1,12 @@
 """Stage ``findings``: the worst bearing-load lines of the whole study and the modes that make
 them so (``results/report/findings.nc``, ``findings.csv``, ``findings_bearings.csv``).
 
-Ranking (docs/report.md §1). Every signal (case, torque, speed, bearing, component of
-``report.components``) contributes its dynamic lines (0 Hz mean excluded) above the noise
-floor ``report.noise_floor`` (:mod:`pipeline.signal.floor`: relative to the largest dynamic
-line of the bearing's force or moment vector at that speed). For each (case, bearing,
-component, order label) its peak magnitude over every speed, torque and speed block is taken;
+Ranking (docs/report.md §1). Every signal (case, torque, speed, bearing, force component
+Fx Fy Fz: moments in N·m do not rank against forces) contributes its dynamic lines (0 Hz
+mean excluded) above the noise floor ``report.noise_floor`` (:mod:`pipeline.signal.floor`:
+relative to the largest dynamic line of the bearing's force vector at that speed). For each
+(case, bearing, component, order label) its peak magnitude over every speed, torque and speed
+block is taken;
 those peaks are ranked by magnitude and the first ``report.findings`` are the findings. Each
 finding carries its case, torque [N·m], speed [rpm], bearing, component, order label (ASCII,
 as the export writes it), frequency [Hz], level |X| [N or N·m] and 20 log10(|X|/√2 / 1 N)
@@ -22,7 +23,7 @@ as the export writes it), frequency [Hz], level |X| [N or N·m] and 20 log10(|X|
   within one speed step (the largest spacing of the block's speeds around the finding's speed)
   of the finding's speed.
 
-Per case, bearing and component the overall dynamic level, the RMS over the dynamic lines
+Per case, bearing and component (all six) the overall dynamic level, the RMS over the dynamic lines
 above the floor √(Σ_n |X_n|²/2), is given at its maximum over speed and torque, with where.
 
 Command line (what the Snakemake rule runs)::
@@ -62,6 +63,10 @@ from pipeline.signal.spectra_file import read_spectra
 from pipeline.stages.response import response_setup
 
 LOG = logging.getLogger("pipeline.stages.findings")
+
+#: the components the findings rank: the forces, in N (moments, in N·m, are not comparable
+#: with them; their overall levels are in the bearings table)
+RANKED = ("Fx", "Fy", "Fz")
 
 __all__ = ["Peak", "compute_findings", "csv_tables", "line_peaks", "main"]
 
@@ -113,11 +118,13 @@ def _files(results: Path, case: str, torque: str, block: str) -> dict[str, Path]
     return {k: results / PATTERNS[k].format(**where) for k in ("spectra", "response")}
 
 
-def line_peaks(spectra: xr.Dataset, case: str, torque: str, block: str, components: list[str],
+def line_peaks(spectra: xr.Dataset, case: str, torque: str, block: str,
                rel: float) -> tuple[list[Peak], dict]:
-    """Peaks of one block's spectra (merged lines restored): for each (bearing, component,
-    label) the largest dynamic line above the floor, and per (bearing, component) the largest
-    overall dynamic RMS (value, speed) over the block."""
+    """Peaks of one block's spectra (merged lines restored): for each (bearing, force
+    component :data:`RANKED`, label) the largest dynamic line above the floor, and per
+    (bearing, component) of all six the largest overall dynamic RMS (value, speed) over the
+    block."""
+    components = list(registry.COMPONENTS)
     loads = spectra["bearing_load"].transpose("speed", "bearing", "component", "line")
     loads = loads.sel(component=components).values
     labels = [ascii_label(str(v)) for v in spectra["order_label"].values]
@@ -129,7 +136,7 @@ def line_peaks(spectra: xr.Dataset, case: str, torque: str, block: str, componen
     bearings = [str(b) for b in spectra["bearing"].values]
     peaks = []
     for b, bearing in enumerate(bearings):
-        for c, component in enumerate(components):
+        for c, component in enumerate(RANKED):
             for n in np.flatnonzero(keep[:, b, c].any(axis=0)):
                 s = int(np.argmax(mag[:, b, c, n]))
                 peaks.append(Peak(case, bearing, component, labels[n], float(mag[s, b, c, n]),
@@ -231,7 +238,6 @@ def compute_findings(piece: dict, results: str | Path) -> xr.Dataset:
     result files under ``results`` (module docstring)."""
     results = Path(results)
     rel = float(piece["noise_floor"])
-    components = list(piece["components"])
     peaks, overall, spectra_of = [], {}, {}
     for case in piece["cases"]:
         for torque in case["torques"]:
@@ -239,8 +245,7 @@ def compute_findings(piece: dict, results: str | Path) -> xr.Dataset:
                 files = _files(results, case["name"], torque, block)
                 spectra = read_spectra(files["spectra"], files["response"])
                 spectra_of[(case["name"], torque, block)] = spectra
-                found, levels = line_peaks(spectra, case["name"], torque, block, components,
-                                           rel)
+                found, levels = line_peaks(spectra, case["name"], torque, block, rel)
                 peaks += found
                 for (bearing, comp), (value, speed) in levels.items():
                     key = (case["name"], bearing, comp)
@@ -334,7 +339,8 @@ def findings_dataset(rows: list[dict], overall: dict, rel: float) -> xr.Dataset:
         "overall_component": np.array([k[2] for k in keys], dtype=str),
         "overall_rms": np.array([overall[k][0] for k in keys], float),
         "overall_speed": np.array([overall[k][1] for k in keys], float),
-        "overall_torque": np.array([float(overall[k][2]) for k in keys], float),
+        "overall_torque": np.array([float(overall[k][2]) if overall[k][0] > 0 else np.nan
+                                    for k in keys], float),
     }
     with np.errstate(divide="ignore"):
         o_vals["overall_level_db"] = 20.0 * np.log10(o_vals["overall_rms"])

@@ -326,6 +326,61 @@ def comparison_section(cases: list[dict], results: Path) -> str:
     return "\n".join(out)
 
 
+def findings_section(results: Path) -> str:
+    """The findings (``results/report/findings.nc``, :mod:`pipeline.stages.findings`): the
+    worst dynamic lines of the study with their dominant mode and critical crossing, and the
+    overall dynamic level of each bearing."""
+    path = results / PATTERNS["findings"]
+    if not path.is_file():
+        return f'<p class="warn">missing findings {html.escape(str(path))}</p>'
+    ds = read_dataset(path)
+
+    def text(name: str, i: int, fmt: str = "{:.4g}") -> str:
+        v = ds[name].values[i]
+        return str(v) if isinstance(v, str) else "—" if not np.isfinite(v) else fmt.format(v)
+
+    rows = [[str(i + 1), *(text(n, i) for n in ("finding_case", "finding_bearing",
+                                                 "finding_component", "finding_order_label")),
+             text("finding_speed", i, "{:.0f}"), text("finding_torque", i, "{:g}"),
+             text("finding_frequency", i, "{:.1f}"), text("finding_level", i),
+             text("finding_level_db", i, "{:.1f}"),
+             f"{int(ds['finding_mode'].values[i])} {text('finding_mode_label', i)}",
+             text("finding_mode_frequency", i, "{:.1f}"),
+             text("finding_mode_mesh_energy_ratio", i, "{:.3f}"),
+             text("finding_mode_damping_ratio", i, "{:.3f}"),
+             text("finding_mode_share", i, "{:.2f}"),
+             (f"yes ({text('finding_critical_speed', i, '{:.0f}')} rpm)"
+              if ds["finding_critical"].values[i] else "no")]
+            for i in range(ds.sizes["finding"])]
+    worst = {}
+    for i in range(ds.sizes["overall"]):
+        key = (text("overall_case", i), text("overall_bearing", i))
+        if key not in worst or ds["overall_rms"].values[i] > ds["overall_rms"].values[worst[key]]:
+            worst[key] = i
+    overall = [[*key, text("overall_component", i), text("overall_rms", i),
+                text("overall_level_db", i, "{:.1f}"), text("overall_speed", i, "{:.0f}"),
+                text("overall_torque", i, "{:g}")] for key, i in worst.items()]
+    floor = float(ds.attrs["noise_floor"])
+    return "\n".join([
+        '<h2 id="findings">Findings</h2>',
+        f"<p>The worst dynamic bearing-load lines of the study (0 Hz mean excluded; lines below "
+        f"{floor:g} of the largest dynamic line of the same bearing force or moment left out): "
+        "the peak over speed and torque of each case, bearing, component and order, ranked by "
+        "level (dB re 1 N, RMS). Dominant mode: the mode of largest in-phase share of the line "
+        "(modal participation at the peak); critical: a crossing of the critical-speed table "
+        "(same mesh, harmonic and mode) within one speed step. Table: "
+        "results/report/findings.csv.</p>",
+        _table(["#", "case", "bearing", "comp.", "order", "speed [rpm]", "torque [N·m]",
+                "frequency [Hz]", "level [N]", "level [dB]", "dominant mode",
+                "mode frequency [Hz]", "ρ", "ζ", "share", "critical"], rows, left=5),
+        "<h3>Overall dynamic level per bearing</h3>",
+        "<p>RMS of the dynamic lines above the floor, at its maximum over speed and torque "
+        "(the component of largest RMS; every component in "
+        "results/report/findings_bearings.csv).</p>",
+        _table(["case", "bearing", "component", "RMS [N]", "level [dB]", "speed [rpm]",
+                "torque [N·m]"], overall, left=3)])
+
+
 def build_report(study: dict, results: str | Path) -> str:
     """The whole HTML page of a study (see :func:`pipeline.workflow.report_study`);
     ``results`` is the folder that holds ``results/``."""
@@ -334,7 +389,7 @@ def build_report(study: dict, results: str | Path) -> str:
     nav = "".join(f'<a href="#case-{c["name"]}">{html.escape(c["name"])}</a>' for c in cases)
     if len(cases) > 1:
         nav += '<a href="#comparison">comparison</a>'
-    body = [case_section(case, results) for case in cases]
+    body = [findings_section(results)] + [case_section(case, results) for case in cases]
     body.append(comparison_section(cases, results))
     title = html.escape(study["name"])
     return (f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>{title} — "

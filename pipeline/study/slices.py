@@ -161,6 +161,19 @@ def spectra_slice(case: Case, torque_label: str, block: str) -> dict:
             "export": copy.deepcopy(case.config["export"])}
 
 
+def findings_slice(cases) -> dict:
+    """Config slice of the ``findings`` stage of a study's ``cases`` (:class:`Case`, any
+    order): ``report.findings`` and ``report.noise_floor`` (of the first case by name: the
+    study's report keys), and the cases, torque labels and speed blocks whose files it reads;
+    every other key reaches it through the result files (the response slice of a block is in
+    its response file's provenance), so another ``report`` key reruns the report alone."""
+    ordered = sorted(cases, key=lambda c: c.name)
+    report = ordered[0].config["report"]
+    return {"findings": int(report["findings"]), "noise_floor": float(report["noise_floor"]),
+            "cases": [{"name": c.name, "torques": list(c.torque_labels),
+                       "blocks": [b.name for b in c.speed_blocks]} for c in ordered]}
+
+
 def table_file(case: Case, mesh: str) -> list[str]:
     """The STE table file of a mesh (as a one-element list), or ``[]`` for other methods."""
     excitation = case.config["meshes"][mesh]["excitation"]

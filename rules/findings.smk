@@ -1,0 +1,22 @@
+# Stage findings: the worst bearing-load lines of the study and the modes that drive them,
+# results/report/findings.nc and .csv, and the overall dynamic level per bearing
+# (pipeline/stages/findings.py).
+rule findings:
+    input:
+        wf.findings_inputs(STUDY),
+    output:
+        findings=wf.PATTERNS["findings"],
+        csv=wf.PATTERNS["findings_csv"],
+        bearings=wf.PATTERNS["findings_bearings_csv"],
+    log:
+        "results/logs/findings.log",
+    conda:
+        "../envs/pipeline.yaml"
+    params:
+        slice=wf.findings_json(STUDY),
+        code=wf.code("findings"),
+    shell:
+        f"{PYTHON} -m pipeline.stages.findings"
+        " --slice {params.slice:q} --results . --code {params.code}"
+        " --output {output.findings:q} --csv {output.csv:q}"
+        " --bearings-csv {output.bearings:q} 2> {log:q}"
