@@ -27,12 +27,17 @@ pytestmark = pytest.mark.workflow
 
 
 def _after_response(case: str, torques) -> set[str]:
-    """What a new response file of ``case`` at ``torques`` brings: its spectra and export
-    and the report."""
+    """What a new response file of ``case`` at ``torques`` brings: its spectra and export,
+    the findings and the report."""
     out = {f"results/{case}/spectra/T{t}/nominal.nc" for t in torques}
     out |= {f"results/{case}/export/T{t}/nominal" for t in torques}
-    out.add("results/report/index.html")
+    out |= REPORT
     return out
+
+
+#: the study-wide outputs: the report and the findings (results/report/)
+REPORT = {"results/report/index.html", "results/report/findings.nc",
+          "results/report/findings.csv", "results/report/findings_bearings.csv"}
 
 
 def planned(folder: Path, study: str = "study.yaml") -> set[str]:
@@ -163,6 +168,18 @@ def test_report_only_edit_plans_only_the_report(copy_of_run):
     assert planned(copy_of_run) == {"results/report/index.html"}
 
 
+def test_findings_keys_plan_only_findings_and_report(copy_of_run):
+    """Kind: invariant of the data flow (issue #14). ``report.noise_floor`` and
+    ``report.findings`` are the findings stage's keys: editing them plans the findings and the
+    report (which shows them), nothing else; the other report keys plan the report alone
+    (test_report_only_edit_plans_only_the_report)."""
+    study = yaml.safe_load((copy_of_run / "study.yaml").read_text())
+    study.setdefault("report", {})["noise_floor"] = 1e-4
+    study["report"]["findings"] = 5
+    write_yaml(study, copy_of_run / "study.yaml")
+    assert planned(copy_of_run) == REPORT
+
+
 def test_time_histories_edit_plans_only_spectra_and_report(copy_of_run):
     """Kind: invariant of the data flow (issue #13 item 4). ``spectra.time_histories_rpm``
     changes what the spectra files store: the spectra (and the export they write) and the
@@ -181,10 +198,9 @@ def test_adding_a_case_plans_only_that_case(copy_of_run):
     study["cases"]["added"] = dict(study["cases"]["optimal"])
     write_yaml(study, copy_of_run / "study.yaml")
     paths = planned(copy_of_run)
-    assert "results/report/index.html" in paths
-    assert {p for p in paths if p != "results/report/index.html"}
-    assert all(p.startswith("results/added/") for p in paths
-               if p != "results/report/index.html"), sorted(paths)
+    assert REPORT <= paths
+    assert paths - REPORT
+    assert all(p.startswith("results/added/") for p in paths - REPORT), sorted(paths)
 
 
 def test_logs_are_written(small_run):
