@@ -1,4 +1,5 @@
-"""Modal participation of a steady-state response line: which mode makes a line large.
+"""Modal participation of a steady-state response line: which mode makes a line large
+(docs/report.md §3).
 
 At one line of angular frequency ω > 0 the harmonic balance (docs/solvers.md §2,
 :mod:`pipeline.dynamics.harmonic_balance`) gives the displacement lines X of the mean system

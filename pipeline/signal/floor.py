@@ -1,4 +1,5 @@
-"""Noise floor of line spectra: which lines of a signal are data, which are round-off.
+"""Noise floor of line spectra: which lines of a signal are data, which are round-off
+(docs/report.md §1).
 
 The steady-state solvers leave round-off at every lattice line a signal does not carry
 (1e-10 … 1e-19 of its real lines: an axial force of a bearing that carries none, a sideband

@@ -1,7 +1,7 @@
 """Stage ``findings``: the worst bearing-load lines of the whole study and the modes that make
 them so (``results/report/findings.nc``, ``findings.csv``, ``findings_bearings.csv``).
 
-Ranking (docs/report.md §1). Every signal (case, torque, speed, bearing, force component
+Ranking (docs/report.md §2). Every signal (case, torque, speed, bearing, force component
 Fx Fy Fz: moments in N·m do not rank against forces) contributes its dynamic lines (0 Hz
 mean excluded) above the noise floor ``report.noise_floor`` (:mod:`pipeline.signal.floor`:
 relative to the largest dynamic line of the bearing's force vector at that speed). For each
