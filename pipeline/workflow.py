@@ -123,7 +123,8 @@ def all_targets(study: Study) -> list[str]:
 
 def report_inputs(study: Study) -> list[str]:
     """Every file the report reads: figures, modes, spectra and the response files that hold
-    the spectra's lines (:mod:`pipeline.signal.spectra_file`) of every case, and the
+    the spectra's lines (:mod:`pipeline.signal.spectra_file`) of every case, the ste and
+    stiffness files of every mesh and torque (the gear and mesh summary), and the
     findings."""
     files = []
     for case in study.cases.values():
@@ -133,6 +134,8 @@ def report_inputs(study: Study) -> list[str]:
                                                      torque=case.torque_labels[-1]))
         for torque in case.torque_labels:
             files.append(PATTERNS["modes"].format(case=case.name, torque=torque))
+            files += [PATTERNS[kind].format(case=case.name, mesh=m, torque=torque)
+                      for m in case.meshes for kind in ("ste", "stiffness")]
             for b in case.speed_blocks:
                 files += [PATTERNS[kind].format(case=case.name, torque=torque, block=b.name)
                           for kind in ("spectra", "response")]
