@@ -97,8 +97,9 @@ def test_tabulated_case_uses_the_table(small_run):
 
 
 def test_speed_change_reruns_only_the_response(copy_of_run):
-    """A new speed in a block reruns that block's response jobs (and the modes stage, whose
-    critical-speed window follows the sweep), never ste, stiffness or model."""
+    """A new speed in a block reruns that block's response jobs (and, since the block's new
+    top speed extends the sweep, the modes stage, whose Campbell range and critical-speed
+    window follow the sweep's ends), never ste, stiffness or model."""
     study = yaml.safe_load((copy_of_run / "study.yaml").read_text())
     study["operating"]["speeds_rpm"][0]["stop"] = 6200.0
     write_yaml(study, copy_of_run / "study.yaml")
@@ -147,9 +148,10 @@ def test_bearing_stiffness_edit_reruns_from_the_model(copy_of_run):
 
 def test_added_speed_block_reruns_no_existing_response(copy_of_run):
     """Kind: invariant of the data flow (issue #12). A new speed block within the basis band
-    (the sweep's top speed rounded up to 1000 rpm) plans its own response, spectra and export,
-    the modes (their Campbell range and critical-speed window follow the sweep) and the
-    report, but no existing response job and no model or basis."""
+    (the sweep's top speed rounded up to 1000 rpm) beyond the sweep's top speed plans its own
+    response, spectra and export, the modes (their Campbell range and critical-speed window
+    follow the sweep's ends) and the report, but no existing response job and no model or
+    basis."""
     study = yaml.safe_load((copy_of_run / "study.yaml").read_text())
     study["operating"]["speeds_rpm"].append({"name": "extra", "start": 6150.0, "stop": 6250.0,
                                              "num": 2})
@@ -157,6 +159,21 @@ def test_added_speed_block_reruns_no_existing_response(copy_of_run):
     paths = planned(copy_of_run)
     assert _stages(paths) == {"modes", "response", "spectra", "export", "report"}
     assert all(p.endswith("extra.nc") for p in paths if "/response/" in p)
+
+
+def test_block_inside_the_sweep_reruns_no_modes(copy_of_run):
+    """Kind: invariant of the data flow (issue #13 item 3). The modes stage sees only the
+    sweep's lowest and highest speed: a block added inside the sweep plans its own response,
+    spectra and export and the report, but no modes, no existing response and nothing
+    upstream."""
+    study = yaml.safe_load((copy_of_run / "study.yaml").read_text())
+    block = study["operating"]["speeds_rpm"][0]
+    study["operating"]["speeds_rpm"].append({"name": "inner", "start": block["start"] + 10.0,
+                                             "stop": block["stop"] - 10.0, "num": 3})
+    write_yaml(study, copy_of_run / "study.yaml")
+    paths = planned(copy_of_run)
+    assert _stages(paths) == {"response", "spectra", "export", "report"}
+    assert all(p.endswith("inner.nc") for p in paths if "/response/" in p)
 
 
 def test_report_only_edit_plans_only_the_report(copy_of_run):

@@ -44,7 +44,6 @@ from pipeline.modal.analysis import modal_analysis
 from pipeline.modal.eigen import band_top
 from pipeline.modal.figures import mode_shape_figure, save_figure
 from pipeline.stages.basis import damped_drive_train, stored_modes
-from pipeline.study.speeds import speed_block
 
 LOG = logging.getLogger("pipeline.stages.modes")
 
@@ -52,18 +51,12 @@ LOG = logging.getLogger("pipeline.stages.modes")
 CAMPBELL_POINTS = 41
 
 
-def sweep_speeds(blocks: list[dict]) -> np.ndarray:
-    """Every input speed [rpm] of the sweep's blocks."""
-    return np.concatenate([np.asarray(speed_block(b).speeds_rpm) for b in blocks])
-
-
 def campbell_speeds(piece: dict) -> np.ndarray:
     """Campbell input speeds [rpm]: as configured, or 0 … 1.2 × the top sweep speed."""
     given = piece["modal"].get("campbell_speeds_rpm")
     if given:
         return np.asarray(sorted(given), dtype=float)
-    top = sweep_speeds(piece["speeds_rpm"]).max()
-    return np.linspace(0.0, 1.2 * top, CAMPBELL_POINTS)
+    return np.linspace(0.0, 1.2 * piece["sweep_rpm"][1], CAMPBELL_POINTS)
 
 
 def compute_modes(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset,
@@ -80,14 +73,14 @@ def compute_modes(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset,
     per_rpm = mesh_frequency_per_rpm(built.model, ratios_file,
                                      [teeth[m.name] for m in built.model.meshes])
     modal = piece["modal"]
-    sweep = sweep_speeds(piece["speeds_rpm"])
+    low, high = (float(v) for v in piece["sweep_rpm"])
     limit = modal.get("max_frequency")
     count = modal.get("num_modes")
     if limit is None and count is None:
-        limit = band_top(piece["harmonics"], per_rpm, sweep.max())
+        limit = band_top(piece["harmonics"], per_rpm, high)
     # tracked modes: those a line of the table can cross with ρ ≥ modal.track_energy_ratio
     # (or the lowest modal.track_modes), on a basis of estimated truncation error ≤ 1e-5
-    needed = 1.05 * modal["harmonics"] * float(per_rpm.max()) * float(sweep.max())
+    needed = 1.05 * modal["harmonics"] * float(per_rpm.max()) * high
     result = modal_analysis(matrices, built.model, built.input_node, frequency_limit=limit,
                             count=count, speeds_rpm=campbell_speeds(piece), driver_teeth=teeth,
                             harmonics=range(1, modal["harmonics"] + 1),
@@ -97,7 +90,7 @@ def compute_modes(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset,
                             basis=stored_modes(basis_ds, limit, count),
                             track_energy_ratio=modal["track_energy_ratio"],
                             track_modes=modal.get("track_modes"),
-                            sweep_rpm=(float(sweep.min()), float(sweep.max())))
+                            sweep_rpm=(low, high))
     basis, indicators, diagram = result.basis, result.indicators, result.campbell
     LOG.info("%d modes up to %.6g Hz (%s), rigid: %s", basis.n_modes, basis.frequencies.max(),
              basis.method, basis.rigid_report)
@@ -107,9 +100,9 @@ def compute_modes(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset,
              modal["track_energy_ratio"], modal.get("track_modes"),
              float(np.nanmax(diagram.frequencies)), diagram.basis_modes, needed)
     criticals = [c for c in result.criticals
-                 if sweep.min() <= c.input_speed_rpm <= sweep.max()]
+                 if low <= c.input_speed_rpm <= high]
     LOG.info("%d critical crossings within the sweep %.6g–%.6g rpm", len(criticals),
-             sweep.min(), sweep.max())
+             low, high)
     if figure is not None:
         critical_mode_figure(basis, matrices, built.model, indicators, criticals, figure)
     return modes_dataset(basis, indicators, diagram, criticals, matrices, per_rpm,

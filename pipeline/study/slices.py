@@ -129,13 +129,15 @@ def basis_slice(case: Case, torque_label: str) -> dict:
 
 
 def modes_slice(case: Case, torque_label: str) -> dict:
-    """Config slice of the ``modes`` stage: the modal settings, the sweep's speed blocks (for
-    the default frequency limit, the Campbell range and the critical-speed window) and the
+    """Config slice of the ``modes`` stage: the modal settings, the sweep's lowest and highest
+    input speed [rpm] (the default frequency limit, the Campbell range and the critical-speed
+    window: a speed block added or refined inside the sweep reruns nothing here) and the
     number of mesh harmonics of the response; the model comes from the model file alone, so
     an edit of the train reruns this stage only through a changed model file."""
+    speeds = [v for b in case.speed_blocks for v in b.speeds_rpm]
     return {"case": case.name, "torque": torque_label,
             "modal": copy.deepcopy(case.config["modal"]),
-            "speeds_rpm": copy.deepcopy(case.config["operating"]["speeds_rpm"]),
+            "sweep_rpm": [float(min(speeds)), float(max(speeds))],
             "harmonics": case.config["solver"]["harmonics"]}
 
 
