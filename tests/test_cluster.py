@@ -175,8 +175,9 @@ def test_local_cluster_run_equals_the_local_run(tmp_path):
         run_snakemake([*targets, "--configfile", "study.yaml", *profile], cwd=folder)
         runs[name] = folder
     jobs = sorted((runs["cluster"] / ".snakemake/local-cluster").iterdir())
-    # 12 jobs in 7 submissions: the ste and stiffness jobs and the figures in one each.
-    assert len(jobs) == 7
+    # 13 jobs in 8 submissions: the ste and stiffness jobs and the figures in one each (the
+    # findings job included).
+    assert len(jobs) == 8
     assert all((job / "exit").read_text() == "0\n" for job in jobs)
     assert len({(job / "pid").read_text() for job in jobs}) == len(jobs)
     local, cluster = _result_files(runs["local"]), _result_files(runs["cluster"])

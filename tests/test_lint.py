@@ -27,7 +27,7 @@ from support import REPO, run_snakemake, small_study, write_yaml
 pytestmark = pytest.mark.workflow
 
 RULES = ("ste", "stiffness", "ste_figure", "model", "model_figure", "basis", "modes",
-         "response", "spectra", "report")
+         "response", "spectra", "findings", "report")
 
 CONDA_STAND_IN = """#!/bin/sh
 # Stand-in for conda: answers only what Snakemake asks before a dry run.

@@ -43,6 +43,9 @@ set-resources:
   spectra:
     mem_mb: 2000
     runtime: 30
+  findings:                    # one job: re-solves the speed of each finding (10 by default)
+    mem_mb: 2000
+    runtime: 30
   report:
     mem_mb: 2000
     runtime: 30
