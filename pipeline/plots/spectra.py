@@ -7,6 +7,12 @@ overlays of several cases on one axes; torque × speed maps. Unstable speeds (``
 are never drawn as data: spectra and histories show an "UNSTABLE" notice, tracks and maps
 shade or hatch them. Figures are sized for print (≈ 17 cm wide, 9 pt text).
 
+Noise floor (docs/report.md §1): given ``noise_floor`` r, a figure leaves out every line below
+r times the largest dynamic line of its bearing's force or moment vector at the same speed
+(:func:`pipeline.signal.floor.bearing_load_above_floor`): such lines are not drawn (absent:
+blank in tracks and maps), not labelled and not counted in RMS values. Critical speeds on the
+order tracks are labelled with their mode and mesh order (:func:`critical_marks`).
+
 The report draws them; :mod:`pipeline.stages.spectra_figure` draws them for one file.
 """
 
@@ -19,10 +25,17 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
+from pipeline.signal.dynamics_curves import dynamic_rms
+from pipeline.signal.floor import bearing_load_above_floor
 from pipeline.signal.line_spectra import time_history
+from pipeline.signal.lines import order_label
 
 __all__ = [
+    "CriticalMark",
+    "above_floor_of",
     "campbell_map_figure",
+    "critical_marks",
+    "order_cuts_figure",
     "order_track_figure",
     "overlay_figure",
     "spectrum_figure",
@@ -42,6 +55,57 @@ def _unit(component: str) -> str:
 
 def _speed_index(spectra: xr.Dataset, speed: float) -> int:
     return int(np.argmin(np.abs(np.asarray(spectra["speed"].values, float) - speed)))
+
+
+#: a critical speed on the order tracks: (speed [rpm], label "mode j label, h·fe_m")
+CriticalMark = tuple[float, str]
+
+
+def critical_marks(modes: xr.Dataset, meshes: Sequence[str],
+                   speed_range: tuple[float, float] | None = None) -> list[CriticalMark]:
+    """Every row of the modes file's critical-speed table (``critical_speed`` [rpm],
+    ``critical_mode``, ``critical_label``, ``critical_mesh``, ``critical_harmonic``) within
+    ``speed_range`` [rpm] (all when None) as (speed, "mode j label, h·fe_m"), the order in the
+    notation of the order labels (:func:`pipeline.signal.lines.order_label`, fe_m of mesh m
+    in the order of ``meshes``)."""
+    if modes.sizes.get("critical", 0) == 0:
+        return []
+    out = []
+    for i in range(modes.sizes["critical"]):
+        speed = float(modes["critical_speed"].values[i])
+        if speed_range is not None and not speed_range[0] <= speed <= speed_range[1]:
+            continue
+        orders = [0] * len(meshes)
+        mesh = str(modes["critical_mesh"].values[i])
+        if mesh in meshes:
+            orders[list(meshes).index(mesh)] = int(modes["critical_harmonic"].values[i])
+            order = order_label(orders)
+        else:
+            order = f"{int(modes['critical_harmonic'].values[i])}·fe({mesh})"
+        out.append((speed, f"mode {int(modes['critical_mode'].values[i])} "
+                           f"{modes['critical_label'].values[i]}, {order}"))
+    return sorted(out)
+
+
+def above_floor_of(spectra: xr.Dataset, bearing: str, noise_floor: float | None) -> np.ndarray:
+    """Lines of ``bearing`` that are data: bool (speed, component, line) in the order of
+    ``spectra["component"]`` — above the noise floor ``noise_floor`` of the bearing's force or
+    moment vector at each speed (:func:`pipeline.signal.floor.bearing_load_above_floor`), or,
+    when None, every finite non-zero dynamic line (no floor)."""
+    loads = spectra["bearing_load"].sel(bearing=bearing).transpose(
+        "speed", "component", "line").values
+    dynamic = np.array([str(v) != "mean" for v in spectra["order_label"].values])
+    comps = [str(c) for c in spectra["component"].values]
+    return bearing_load_above_floor(loads, comps, dynamic, float(noise_floor or 0.0))
+
+
+def _component_index(spectra: xr.Dataset, component: str) -> int:
+    return [str(c) for c in spectra["component"].values].index(component)
+
+
+def _floor_text(noise_floor: float | None) -> str:
+    return "" if noise_floor is None else f"; lines below {noise_floor:g} of the bearing's " \
+        "largest dynamic line left out"
 
 
 def _unstable_note(ax, speed: float) -> None:
@@ -66,10 +130,12 @@ def _shade_unstable(ax, spectra: xr.Dataset) -> None:
 def spectrum_figure(
     spectra: xr.Dataset, speed: float, bearing: str, *,
     components: Sequence[str] | None = None, n_labels: int = 5, dynamic_range: float = 80.0,
+    noise_floor: float | None = None,
 ) -> Figure:
     """Magnitude (stems, log scale) and phase of each component of ``bearing`` at ``speed``
     [rpm]; the ``n_labels`` largest dynamic lines carry their order labels. Lines more than
-    ``dynamic_range`` dB below the largest dynamic line of the component are not drawn."""
+    ``dynamic_range`` dB below the largest dynamic line of the component are not drawn, nor
+    lines below ``noise_floor`` (module docstring)."""
     with matplotlib.rc_context(STYLE):
         comps = list(components or [str(c) for c in spectra["component"].values])
         s = _speed_index(spectra, speed)
@@ -78,6 +144,8 @@ def spectrum_figure(
         axes = fig.subplots(len(comps), 2, sharex=True, squeeze=False)
         f = sp["frequency"].values
         labels = [str(v) for v in sp["order_label"].values]
+        data = above_floor_of(spectra, bearing, noise_floor)[s] if noise_floor is not None \
+            else None
         for row, comp in zip(axes, comps, strict=True):
             a_m, a_p = row
             mag = sp["bearing_load_magnitude"].sel(component=comp).values
@@ -90,6 +158,8 @@ def spectrum_figure(
             dynamic = np.where(np.array(labels) != "mean", np.nan_to_num(mag), 0.0)
             floor = dynamic.max() * 10.0 ** (-dynamic_range / 20.0)
             shown = (mag > floor) & (mag > 0)
+            if data is not None:
+                shown &= data[_component_index(spectra, comp)]
             if not shown.any():
                 a_m.text(0.5, 0.5, "no load: this bearing carries no such component",
                          ha="center", va="center", transform=a_m.transAxes, fontsize=8)
@@ -100,7 +170,8 @@ def spectrum_figure(
             a_p.stem(f[shown], ph[shown], basefmt=" ")
             a_p.set_ylim(-180, 180)
             a_p.set_yticks([-180, -90, 0, 90, 180])
-            dyn = [i for i in np.argsort(-np.nan_to_num(mag)) if labels[i] != "mean"]
+            dyn = [i for i in np.argsort(-np.nan_to_num(mag)) if labels[i] != "mean"
+                   and shown[i]]
             for rank, i in enumerate(dyn[:n_labels]):
                 a_m.annotate(labels[i], (f[i], mag[i]), textcoords="offset points",
                              xytext=(6, 2 - 9 * (rank % 2)), ha="left", fontsize=7)
@@ -179,48 +250,99 @@ def time_history_overlay_figure(
         return fig
 
 
+def _draw_tracks(ax, spectra: xr.Dataset, bearing: str, component: str,
+                 labels: Sequence[str] | None, criticals: Sequence[CriticalMark], level: bool,
+                 n_tracks: int, noise_floor: float | None) -> None:
+    """Order tracks of one component on ``ax`` (see :func:`order_track_figure`)."""
+    q = "level" if level else "magnitude"
+    var = spectra[f"bearing_load_{q}"].sel(bearing=bearing, component=component).values
+    lab = [str(v) for v in spectra["order_label"].values]
+    data = above_floor_of(spectra, bearing, noise_floor)[:, _component_index(spectra, component)]
+    if labels is None:
+        mag = spectra["bearing_load_magnitude"].sel(bearing=bearing, component=component).values
+        peak = np.max(np.where(data, np.nan_to_num(mag), -np.inf), axis=0)
+        labels = [lab[i] for i in np.argsort(-peak) if lab[i] != "mean"
+                  and np.isfinite(peak[i])][:n_tracks]
+    sp = spectra["speed"].values
+    for name in labels:
+        j = lab.index(name)
+        ax.plot(sp, np.where(data[:, j], var[:, j], np.nan), marker="o", ms=3, label=name)
+    if not labels:
+        ax.text(0.5, 0.5, "no line above the noise floor", ha="center", va="center",
+                transform=ax.transAxes, fontsize=8)
+    _shade_unstable(ax, spectra)
+    for i, (v, text) in enumerate(criticals):
+        ax.axvline(v, color="k", ls="--", lw=0.8, label="critical speed" if i == 0 else None)
+        if text:
+            ax.annotate(text, (v, 1.0), xycoords=("data", "axes fraction"), rotation=90,
+                        ha="right", va="top", fontsize=6, xytext=(-1, -2),
+                        textcoords="offset points")
+    unit = f"dB re 1 {_unit(component)} RMS" if level else _unit(component)
+    ax.set(xlabel="input shaft speed [rpm]", ylabel=f"{component} [{unit}]")
+    ax.grid(alpha=0.3)
+    ax.legend(ncol=3, frameon=False, fontsize=7)
+
+
+def _marks(critical_speeds: Sequence[float],
+           criticals: Sequence[CriticalMark]) -> list[CriticalMark]:
+    return [*((float(v), "") for v in critical_speeds), *criticals]
+
+
 def order_track_figure(
     spectra: xr.Dataset, bearing: str, component: str, *,
     labels: Sequence[str] | None = None, critical_speeds: Sequence[float] = (),
-    level: bool = True, n_tracks: int = 6,
+    level: bool = True, n_tracks: int = 6, criticals: Sequence[CriticalMark] = (),
+    noise_floor: float | None = None,
 ) -> Figure:
     """Level [dB] (or magnitude) of order labels vs speed; unstable speeds shaded; vertical
-    dashed lines at ``critical_speeds`` [rpm]. Default labels: the ``n_tracks`` largest
-    dynamic orders."""
+    dashed lines at ``critical_speeds`` [rpm] (unlabelled) and at ``criticals`` (speed [rpm],
+    label; :func:`critical_marks`), labelled. Default labels: the ``n_tracks`` largest dynamic
+    orders above ``noise_floor``; points below it are left blank (module docstring)."""
     with matplotlib.rc_context(STYLE):
-        q = "level" if level else "magnitude"
-        var = spectra[f"bearing_load_{q}"].sel(bearing=bearing, component=component)
-        lab = [str(v) for v in spectra["order_label"].values]
-        if labels is None:
-            mag = spectra["bearing_load_magnitude"].sel(bearing=bearing, component=component)
-            peak = np.nanmax(np.nan_to_num(mag.values, nan=-np.inf), axis=0)
-            labels = [lab[i] for i in np.argsort(-peak) if lab[i] != "mean"][:n_tracks]
         fig = Figure(figsize=(WIDTH, 3.4))
         ax = fig.subplots()
-        sp = spectra["speed"].values
-        for name in labels:
-            ax.plot(sp, var.values[:, lab.index(name)], marker="o", ms=3, label=name)
-        _shade_unstable(ax, spectra)
-        for i, v in enumerate(critical_speeds):
-            ax.axvline(v, color="k", ls="--", lw=0.8, label="critical speed" if i == 0 else None)
-        unit = f"dB re 1 {_unit(component)} RMS" if level else _unit(component)
-        ax.set(xlabel="input shaft speed [rpm]", ylabel=f"{component} [{unit}]",
-               title=f"Order tracks, bearing {bearing} {component}")
-        ax.grid(alpha=0.3)
-        ax.legend(ncol=3, frameon=False)
+        _draw_tracks(ax, spectra, bearing, component, labels,
+                     _marks(critical_speeds, criticals), level, n_tracks, noise_floor)
+        ax.set_title(f"Order tracks, bearing {bearing} {component}")
+        fig.tight_layout()
+        return fig
+
+
+def order_cuts_figure(
+    spectra: xr.Dataset, bearing: str, components: Sequence[str], *,
+    criticals: Sequence[CriticalMark] = (), n_tracks: int = 5,
+    noise_floor: float | None = None,
+) -> Figure:
+    """Order cuts of ``bearing``: one panel per component of ``components``, the level
+    [dB re 1 N or 1 N·m RMS] of its ``n_tracks`` largest orders above ``noise_floor`` over
+    speed, with every critical speed of ``criticals`` dashed and labelled with its mode and
+    mesh order (:func:`critical_marks`); unstable speeds shaded."""
+    with matplotlib.rc_context(STYLE):
+        comps = list(components)
+        fig = Figure(figsize=(WIDTH, 2.6 * len(comps) + 0.5))
+        axes = fig.subplots(len(comps), 1, sharex=True, squeeze=False)[:, 0]
+        for ax, comp in zip(axes, comps, strict=True):
+            _draw_tracks(ax, spectra, bearing, comp, None, criticals, True, n_tracks,
+                         noise_floor)
+        fig.suptitle(f"Order cuts, bearing {bearing}{_floor_text(noise_floor)}")
         fig.tight_layout()
         return fig
 
 
 def campbell_map_figure(spectra: xr.Dataset, bearing: str, component: str, *,
-                        dynamic_range: float = 60.0) -> Figure:
-    """Line level [dB re 1 N or 1 N·m RMS] as colour over speed [rpm] × frequency [Hz]
-    (the mean line left out; unstable speeds hatched)."""
+                        dynamic_range: float = 60.0, noise_floor: float | None = None,
+                        title: str = "Line levels") -> Figure:
+    """Line level [dB re 1 N or 1 N·m RMS] as colour over speed [rpm] × frequency [Hz]: the
+    waterfall of the bearing's lines (the mean line left out, and the lines below
+    ``noise_floor``: module docstring; unstable speeds marked)."""
     with matplotlib.rc_context(STYLE):
         lvl = spectra["bearing_load_level"].sel(bearing=bearing, component=component).values
         f = spectra["frequency"].values
         sp = np.broadcast_to(spectra["speed"].values[:, None], f.shape)
         ok = (f > 0) & np.isfinite(lvl)
+        if noise_floor is not None:
+            ok &= above_floor_of(spectra, bearing, noise_floor)[
+                :, _component_index(spectra, component)]
         fig = Figure(figsize=(WIDTH, 4.0))
         ax = fig.subplots()
         vmax = float(np.max(lvl[ok])) if ok.any() else 0.0
@@ -234,7 +356,7 @@ def campbell_map_figure(spectra: xr.Dataset, bearing: str, component: str, *,
                        color="firebrick", label="unstable (no valid spectrum)")
             ax.legend(frameon=False)
         ax.set(xlabel="input shaft speed [rpm]", ylabel="frequency [Hz]",
-               title=f"Line levels, bearing {bearing} {component}")
+               title=f"{title}, bearing {bearing} {component}")
         fig.tight_layout()
         return fig
 
@@ -242,11 +364,12 @@ def campbell_map_figure(spectra: xr.Dataset, bearing: str, component: str, *,
 def overlay_figure(
     sets: Mapping[str, xr.Dataset], bearing: str, component: str, *,
     speed: float | None = None, label: str | None = None,
-    critical_speeds: Sequence[float] = (), n_labels: int = 4,
+    critical_speeds: Sequence[float] = (), n_labels: int = 4, noise_floor: float | None = None,
 ) -> Figure:
     """Several cases on one axes: the line spectra at ``speed`` [rpm] (markers, log scale),
     with the ``n_labels`` largest lines of each case labelled (the paper's figures 15–17), or,
-    when ``speed`` is None, the track of order ``label`` vs speed [dB]."""
+    when ``speed`` is None, the track of order ``label`` vs speed [dB]. Lines below
+    ``noise_floor`` (of each case's own bearing vector) are left out (module docstring)."""
     with matplotlib.rc_context(STYLE):
         fig = Figure(figsize=(WIDTH, 3.4))
         ax = fig.subplots()
@@ -259,6 +382,10 @@ def overlay_figure(
                     ax.plot([], [], " ", label=f"{name}: UNSTABLE at {float(sp['speed']):g} rpm")
                     continue
                 mag = sp["bearing_load_magnitude"].sel(bearing=bearing, component=component)
+                if noise_floor is not None:
+                    data = above_floor_of(ds, bearing, noise_floor)[
+                        s, _component_index(ds, component)]
+                    mag = mag.where(data)
                 fr = sp["frequency"].values
                 # side-by-side stems: offset of 0.5 % of the band per case (display only)
                 fx = fr + 0.005 * np.nanmax(fr) * (i - (len(sets) - 1) / 2)
@@ -267,7 +394,7 @@ def overlay_figure(
                         ls="none")
                 labels = [str(v) for v in sp["order_label"].values]
                 top = [j for j in np.argsort(-np.nan_to_num(mag.values))
-                       if labels[j] != "mean"][:n_labels]
+                       if labels[j] != "mean" and np.nan_to_num(mag.values[j]) > 0][:n_labels]
                 for j in top:
                     ax.annotate(labels[j], (fx[j], mag.values[j]),
                                 textcoords="offset points", xytext=(0, 3), ha="center",
@@ -275,7 +402,11 @@ def overlay_figure(
             else:
                 lab = [str(v) for v in ds["order_label"].values]
                 var = ds["bearing_load_level"].sel(bearing=bearing, component=component)
-                ax.plot(ds["speed"].values, var.values[:, lab.index(label)],
+                track = var.values[:, lab.index(label)]
+                if noise_floor is not None:
+                    track = np.where(above_floor_of(ds, bearing, noise_floor)[
+                        :, _component_index(ds, component), lab.index(label)], track, np.nan)
+                ax.plot(ds["speed"].values, track,
                         marker=markers[i % 8], ms=3, color=f"C{i}", label=name)
                 bad = ~np.asarray(ds["stable"].values).astype(bool)
                 ax.plot(ds["speed"].values[bad], np.full(bad.sum(), np.nan))
@@ -298,10 +429,12 @@ def overlay_figure(
 
 def torque_speed_map_figure(
     sets: Mapping[float, xr.Dataset], bearing: str, component: str, *,
-    label: str | None = None,
+    label: str | None = None, noise_floor: float | None = None,
 ) -> Figure:
-    """Map over torque [N·m] × speed [rpm] of the level of order ``label`` [dB], or of the
-    RMS load when ``label`` is None; unstable points hatched (left blank)."""
+    """Map over torque [N·m] × speed [rpm] of the level of order ``label`` [dB], or, when
+    ``label`` is None, of the RMS of the dynamic part of the load, 20 log10(x_dyn,RMS / 1 N)
+    (:func:`pipeline.signal.dynamics_curves.dynamic_rms`: the 0 Hz mean, the static load, left
+    out, and the lines below ``noise_floor``); unstable points hatched (left blank)."""
     with matplotlib.rc_context(STYLE):
         torques = sorted(sets)
         speeds = np.asarray(sets[torques[0]]["speed"].values, float)
@@ -313,8 +446,11 @@ def torque_speed_map_figure(
                 if not bool(ds["stable"].values[s]):
                     continue
                 if label is None:
-                    rms = float(ds["bearing_load_rms"].sel(bearing=bearing,
-                                                           component=component)[s])
+                    c = _component_index(ds, component)
+                    lines = ds["bearing_load"].sel(bearing=bearing).transpose(
+                        "speed", "component", "line").values[s, c]
+                    rms = float(dynamic_rms(lines, ds["frequency"].values[s],
+                                            above_floor_of(ds, bearing, noise_floor)[s, c]))
                     Z[i, j] = 20 * np.log10(rms) if rms > 0 else np.nan
                 else:
                     lab = [str(x) for x in ds["order_label"].values]
@@ -326,7 +462,7 @@ def torque_speed_map_figure(
         mesh = ax.pcolormesh(speeds, np.asarray(torques, float), Z, shading="nearest",
                              cmap="magma")
         bar = fig.colorbar(mesh, ax=ax)
-        what = "RMS load" if label is None else f"order {label}"
+        what = "RMS of the dynamic load" if label is None else f"order {label}"
         bar.set_label(f"{what} [dB re 1 {_unit(component)} RMS]")
         ax.set(xlabel="input shaft speed [rpm]", ylabel="input torque [N·m]",
                title=f"{what}, bearing {bearing} {component} (grey: unstable, no spectrum)")
