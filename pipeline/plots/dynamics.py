@@ -75,8 +75,8 @@ def mesh_dynamics_figure(sets: Mapping[str, xr.Dataset], mesh: str) -> Figure:
             ax.grid(alpha=0.3)
         axes[0].legend(frameon=False, ncol=4)
         axes[-1].set_xlabel("input shaft speed [rpm]")
-        fig.suptitle(f"Mesh {mesh}: dynamic factor, dynamic mesh force and dynamic "
-                     "transmission error (0 Hz mean excluded from the RMS)")
+        fig.suptitle(f"Mesh {mesh}: dynamic factor, dynamic mesh force and DTE "
+                     "(RMS: 0 Hz mean excluded)")
         fig.tight_layout()
         return fig
 
@@ -89,7 +89,7 @@ def level_difference_figure(
     the case ``reference`` (:func:`pipeline.signal.dynamics_curves.level_difference_db`) at
     ``bearing`` ``component``: top, the ``n_lines`` largest dynamic orders of the reference
     at ``speed`` [rpm] (lines matched by order label; a line below ``noise_floor`` in either
-    case is absent: no bar); bottom, the RMS of the dynamic part over speed (lines above the
+    case is absent: no bar, a cross at 0); bottom, the RMS of the dynamic part over speed (lines above the
     floor)."""
     if reference not in sets:
         raise KeyError(f"reference case {reference!r} is not among {list(sets)}")
@@ -124,8 +124,10 @@ def level_difference_figure(
                                                         data_ref[s_ref, c_ref, j])))
                 else:
                     dl.append(np.nan)
-            a_lines.bar(np.arange(len(top)) + (k - (len(others) - 1) / 2) * width, dl,
-                        width=width, color=f"C{k + 1}", label=name)
+            xs = np.arange(len(top)) + (k - (len(others) - 1) / 2) * width
+            a_lines.bar(xs, dl, width=width, color=f"C{k + 1}", label=name)
+            absent = np.isnan(dl)
+            a_lines.plot(xs[absent], np.zeros(absent.sum()), "x", color=f"C{k + 1}", ms=5)
             speeds = np.asarray(ref["speed"].values, float)
             idx = [_speed_index(ds, v) for v in speeds]
             rms = dynamic_rms(x[idx, c], ds["frequency"].values[idx], data[idx, c])

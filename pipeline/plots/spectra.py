@@ -280,7 +280,8 @@ def _draw_tracks(ax, spectra: xr.Dataset, bearing: str, component: str,
     unit = f"dB re 1 {_unit(component)} RMS" if level else _unit(component)
     ax.set(xlabel="input shaft speed [rpm]", ylabel=f"{component} [{unit}]")
     ax.grid(alpha=0.3)
-    ax.legend(ncol=3, frameon=False, fontsize=7)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(ncol=3, frameon=False, fontsize=7)
 
 
 def _marks(critical_speeds: Sequence[float],

@@ -9,6 +9,16 @@ speed map when several torques are swept; then the comparison of the cases (spec
 time histories overlaid, the paper's figures 12–17). Figures are embedded as PNG data, so
 the page reads offline and can be mailed as one file.
 
+Gear-dynamics curves and honest plots (docs/report.md §5): per mesh the dynamic factor K_v,
+the dynamic mesh force and the dynamic transmission error over speed per torque
+(:func:`mesh_dynamics_section`), the dominant lines at the reference speed
+(:func:`dominant_lines_section`), order cuts of every bearing and component with every
+critical speed labelled by mode and order (:func:`order_cuts_section`), a waterfall of each
+bearing (:func:`waterfall_section`), the torque × speed map of the RMS of the dynamic part
+(0 Hz mean excluded), and the cases' level differences in dB against a reference case
+(:func:`difference_section`). Lines below ``report.noise_floor`` (:mod:`pipeline.signal.floor`)
+are absent from every figure, label and table.
+
 Command line (what the Snakemake rule runs)::
 
     python -m pipeline.stages.report --study JSON --results results
@@ -38,9 +48,11 @@ from pipeline.cli import configure_logging  # noqa: E402
 from pipeline.gears.summary import summary_from_variables, summary_rows  # noqa: E402
 from pipeline.io import read_dataset  # noqa: E402
 from pipeline.paths import PATTERNS  # noqa: E402
+from pipeline.plots import dynamics as dynamics_plots  # noqa: E402
 from pipeline.plots import modes as mode_plots  # noqa: E402
 from pipeline.plots import spectra as spectra_plots  # noqa: E402
 from pipeline.signal import spectra_file  # noqa: E402
+from pipeline.signal.lines import level_db  # noqa: E402
 from pipeline.study.speeds import speed_block  # noqa: E402
 
 LOG = logging.getLogger("pipeline.stages.report")
@@ -185,7 +197,7 @@ def case_section(case: dict, results: Path) -> str:
                      str(modes["critical_whirl"].values[i])])
     out.append(_table(["mode", "mesh", "h", "speed [rpm]", "frequency [Hz]", "ρ", "ζ", "whirl"],
                       rows, left=2) if rows else "<p>No crossing within the sweep.</p>")
-    criticals = [float(v) for v in modes["critical_speed"].values[:5]] if rows else []
+    floor = float(cfg["report"]["noise_floor"])
     spectra = {b["name"]: read_spectra(results, name, top, b["name"]) for b in blocks}
     last = spectra[blocks[-1]["name"]]
     unstable = [s for ds in spectra.values() for s, ok in zip(ds["speed"].values,
@@ -195,39 +207,170 @@ def case_section(case: dict, results: Path) -> str:
         out.append(f'<p class="warn">Parametrically unstable speeds (no steady state shown): '
                    f'{", ".join(f"{s:g}" for s in unstable)} rpm</p>')
     out.append(validity_section(name, torques, blocks, results))
+    out.append(mesh_dynamics_section(name, list(meshes), torques, blocks, results))
     bearings = list(cfg["bearings"]) if cfg["report"]["bearings"] == "all" else \
         list(cfg["report"]["bearings"])
     components = cfg["report"]["components"]
     out.append(f"<h3>Bearing-load spectra at {ref:g} rpm (T = {top} N·m)</h3><div class='grid'>")
     for bearing in bearings:
         out.append(_safe(lambda b=bearing: _figure(_png(spectra_plots.spectrum_figure(
-            last, ref, b, components=components)), f"Bearing {b}: magnitude and phase of the "
-            f"load lines at {ref:g} rpm, labelled in mesh orders (fe) and shaft orders "
-            "(f_shaft: sidebands)")))
+            last, ref, b, components=components, noise_floor=floor)), f"Bearing {b}: "
+            f"magnitude [N] and phase [deg] of the load lines at {ref:g} rpm, labelled in mesh "
+            f"orders (fe) and shaft orders (f_shaft: sidebands); {_floor_note(floor)}")))
     out.append("</div>")
+    out.append(dominant_lines_section(last, ref, bearings, components, floor))
     out.append(_safe(lambda: _figure(_png(spectra_plots.time_history_figure(
         last, ref, bearings=bearings[: min(4, len(bearings))], components=components)),
         f"Reconstructed load histories over one common period at {ref:g} rpm")))
     out.append("<h3>Sweep maps</h3><div class='grid'>")
     sweep_sets = _joined_blocks(spectra)
-    for block, ds in sweep_sets.items():
-        for bearing in bearings:
-            comp = main_component(ds, bearing, components)
-            out.append(_safe(lambda b=bearing, d=ds, k=block, c=comp: _figure(_png(
-                spectra_plots.order_track_figure(d, b, c, critical_speeds=criticals)),
-                f"Bearing {b}, {c} (its largest component), {k}: order tracks (level re 1 N) "
-                f"over speed, critical speeds dashed")))
+    order_meshes = [str(m) for m in last["mesh"].values]
+    marks = spectra_plots.critical_marks(modes, order_meshes, sweep)
+    out.append(order_cuts_section(sweep_sets, bearings, components, marks, floor))
+    out.append(waterfall_section(sweep_sets, bearings, components, floor))
     focus = "B5" if "B5" in bearings else bearings[0]
     focus_comp = main_component(last, focus, components)
-    out.append(_safe(lambda: _figure(_png(spectra_plots.campbell_map_figure(
-        last, focus, focus_comp)), f"Bearing {focus} {focus_comp}: line levels over speed "
-        "and frequency")))
     if len(torques) > 1:
         by_torque = {float(t): read_spectra(results, name, t, blocks[-1]["name"])
                      for t in torques}
         out.append(_safe(lambda: _figure(_png(spectra_plots.torque_speed_map_figure(
-            by_torque, focus, focus_comp)), f"Bearing {focus} {focus_comp}: RMS load over "
-            "torque and speed")))
+            by_torque, focus, focus_comp, noise_floor=floor)), f"Bearing {focus} "
+            f"{focus_comp}: RMS of the dynamic load (0 Hz mean excluded) over torque [N·m] "
+            f"and speed [rpm], in dB re 1 {_unit(focus_comp)}; {_floor_note(floor)}")))
+    out.append("</div>")
+    return "\n".join(out)
+
+
+def _unit(component: str) -> str:
+    return "N·m" if component.startswith("M") else "N"
+
+
+def _floor_note(floor: float) -> str:
+    return (f"noise floor {floor:g}: lines below {floor:g} of the largest dynamic line of the "
+            "bearing's force or moment vector at the same speed are absent (not drawn, not "
+            "labelled)")
+
+
+def dominant_lines_section(spectra: xr.Dataset, speed: float, bearings: list[str],
+                           components: list[str], floor: float, n_lines: int = 3) -> str:
+    """Table of the ``n_lines`` largest dynamic lines of each bearing and component at the
+    speed of ``spectra`` nearest ``speed`` [rpm]: order, frequency [Hz], peak amplitude |X|
+    [N or N·m] and level [dB re 1 N or 1 N·m RMS]; lines below the noise floor ``floor``
+    (:func:`pipeline.plots.spectra.above_floor_of`) are left out, and a component with none
+    above it has no row."""
+    s = int(np.argmin(np.abs(np.asarray(spectra["speed"].values, float) - speed)))
+    at = float(spectra["speed"].values[s])
+    if not bool(spectra["stable"].values[s]):
+        return f'<p class="warn">Dominant lines: unstable at {at:g} rpm (no steady state)</p>'
+    labels = [str(v) for v in spectra["order_label"].values]
+    freq = np.asarray(spectra["frequency"].transpose("speed", "line").values[s], float)
+    comps = [str(c) for c in spectra["component"].values]
+    rows = []
+    for bearing in bearings:
+        data = spectra_plots.above_floor_of(spectra, bearing, floor)[s]
+        lines = spectra["bearing_load"].sel(bearing=bearing).transpose(
+            "speed", "component", "line").values[s]
+        for comp in components:
+            c = comps.index(comp)
+            mag = np.where(data[c], np.abs(lines[c]), 0.0)
+            for rank, j in enumerate([j for j in np.argsort(-mag) if mag[j] > 0][:n_lines]):
+                rows.append([bearing, comp, rank + 1, labels[j], f"{freq[j]:.1f}",
+                             f"{mag[j]:.4g}", f"{float(level_db(mag[j], freq[j])):.1f}"])
+    return "\n".join([
+        f"<h3>Dominant lines at {at:g} rpm</h3>",
+        f"<p>The {n_lines} largest dynamic lines (0 Hz mean excluded) of each bearing and "
+        f"component: peak amplitude |X| [N or N·m] and level [dB re 1 N or 1 N·m RMS]; "
+        f"{_floor_note(floor)}, and a component with no line above the floor has no row.</p>",
+        _table(["bearing", "comp.", "rank", "order", "frequency [Hz]", "|X|", "level [dB]"],
+               rows, left=2) if rows else "<p>No line above the noise floor.</p>"])
+
+
+def order_cuts_section(sweep_sets: dict, bearings: list[str], components: list[str],
+                       marks: list, floor: float) -> str:
+    """Order cuts (level of the largest orders over speed) of every bearing of ``bearings``,
+    one panel per component of ``components``, with every critical speed of ``marks``
+    ((speed [rpm], label): :func:`pipeline.plots.spectra.critical_marks`) dashed and
+    labelled with its mode and order; lines below the noise floor ``floor`` absent."""
+    named = "; ".join(f"{v:.0f} rpm: {text}" for v, text in marks) or "none within the sweep"
+    out = ["<h3>Order cuts</h3>",
+           f"<p>Critical speeds (dashed, labelled with the mode and the mesh order that "
+           f"crosses it): {html.escape(named)}.</p>", "<div class='grid'>"]
+    for block, ds in sweep_sets.items():
+        for bearing in bearings:
+            out.append(_safe(lambda b=bearing, d=ds, k=block: _figure(_png(
+                spectra_plots.order_cuts_figure(d, b, components, criticals=marks,
+                                                noise_floor=floor)),
+                f"Bearing {b}, {', '.join(components)}, {k}: order cuts, level [dB re 1 N RMS] "
+                f"of the largest orders over speed [rpm]; critical speeds dashed and labelled "
+                f"(mode, order); unstable speeds shaded; {_floor_note(floor)}")))
+    out.append("</div>")
+    return "\n".join(out)
+
+
+def waterfall_section(sweep_sets: dict, bearings: list[str], components: list[str],
+                      floor: float) -> str:
+    """Waterfall of every bearing of ``bearings`` over the whole sweep: the level of each line
+    of its largest component (of ``components``) as colour over speed × frequency; lines below
+    the noise floor ``floor`` absent."""
+    out = ["<h3>Waterfalls</h3><div class='grid'>"]
+    for block, ds in sweep_sets.items():
+        for bearing in bearings:
+            comp = main_component(ds, bearing, components)
+            out.append(_safe(lambda b=bearing, d=ds, k=block, c=comp: _figure(_png(
+                spectra_plots.campbell_map_figure(d, b, c, noise_floor=floor,
+                                                  title="Waterfall")),
+                f"Bearing {b} {c} (its largest component), {k}: waterfall, level of every "
+                f"dynamic line [dB re 1 {_unit(c)} RMS] as colour over speed [rpm] and "
+                f"frequency [Hz]; {_floor_note(floor)}")))
+    out.append("</div>")
+    return "\n".join(out)
+
+
+def mesh_dynamics_section(name: str, meshes: list[str], torques: list[str],
+                          blocks: list[dict], results: Path) -> str:
+    """Gear-dynamics curves of each mesh over the sweep, one curve per torque of
+    ``torques``: the dynamic factor K_v = max_t F(t)/W, the RMS of the dynamic mesh force and
+    of the dynamic transmission error (:func:`pipeline.plots.dynamics.mesh_dynamics_figure`)."""
+    sets = {}
+    for torque in torques:
+        joined = _joined_blocks({b["name"]: read_spectra(results, name, torque, b["name"])
+                                 for b in blocks})
+        sets[torque] = next(iter(joined.values())) if len(joined) == 1 else None
+    out = ["<h3>Dynamic factor, dynamic mesh force and dynamic transmission error</h3>",
+           "<p>K_v = max over one common period of the total mesh force F(t) (static + dynamic "
+           "lines of the response file) / the static mesh force W (its 0 Hz line); 1 = no "
+           "fluctuation. RMS of the dynamic part: √(Σ_{f>0} |X|²/2), the 0 Hz mean "
+           "excluded.</p>"]
+    if any(v is None for v in sets.values()):
+        return "\n".join(out + ['<p class="warn">speed blocks with different lines: mesh '
+                                 "curves not joined over the sweep</p>"])
+    out.append("<div class='grid'>")
+    for mesh in meshes:
+        out.append(_safe(lambda m=mesh: _figure(_png(dynamics_plots.mesh_dynamics_figure(
+            sets, m)), f"Mesh {m}: dynamic factor K_v [1], RMS of the dynamic mesh force [N] "
+            f"and of the dynamic transmission error [µm] over speed [rpm], one curve per "
+            "input torque [N·m]; unstable speeds shaded")))
+    out.append("</div>")
+    return "\n".join(out)
+
+
+def difference_section(sets: dict, reference: str, bearing: str, components: list[str],
+                       speed: float, floor: float) -> str:
+    """Level differences of every case of ``sets`` (name → spectra) against the case
+    ``reference``, at ``bearing`` for each component of ``components``: ΔL = 20 log10(|X| /
+    |X_ref|) [dB] of the reference's largest orders at ``speed`` [rpm] and of the dynamic RMS
+    over speed (:func:`pipeline.plots.dynamics.level_difference_figure`)."""
+    if reference not in sets:
+        return f'<p class="warn">reference case {html.escape(reference)} has no spectra</p>'
+    out = [f"<h3>Differences against {html.escape(reference)} [dB]</h3><div class='grid'>"]
+    for component in components:
+        out.append(_safe(lambda c=component: _figure(_png(
+            dynamics_plots.level_difference_figure(sets, reference, bearing, c, speed,
+                                                   noise_floor=floor)),
+            f"Bearing {bearing} {c}: level difference ΔL = 20 log10(|X|/|X_ref|) [dB] of each "
+            f"case against {reference}, of the reference's largest orders at {speed:g} rpm "
+            f"(top; a cross instead of a bar: absent in either case) and of the RMS of the dynamic part over speed "
+            f"[rpm] (bottom); {_floor_note(floor)}")))
     out.append("</div>")
     return "\n".join(out)
 
@@ -341,8 +484,9 @@ def _block_text(block: dict) -> str:
     return f"{block['name']}: {s.min():g}–{s.max():g} ({s.size} speeds)"
 
 
-def comparison_section(cases: list[dict], results: Path) -> str:
-    """Cases overlaid: spectra and time histories of the report's first bearing."""
+def comparison_section(cases: list[dict], results: Path, reference: str | None = None) -> str:
+    """Cases overlaid: spectra and time histories of the report's first bearing, and their
+    differences in dB against the case ``reference`` (the first case when None)."""
     if len(cases) < 2:
         return ""
     first = cases[0]["config"]
@@ -358,17 +502,21 @@ def comparison_section(cases: list[dict], results: Path) -> str:
     bearings = list(first["bearings"]) if first["report"]["bearings"] == "all" else \
         list(first["report"]["bearings"])
     focus = "B5" if "B5" in bearings else bearings[0]
+    floor = float(first["report"]["noise_floor"])
     out = [f'<h2 id="comparison">Case comparison (T = {top} N·m, {ref:g} rpm)</h2>',
            "<div class='grid'>"]
     for component in first["report"]["components"]:
         out.append(_safe(lambda c=component: _figure(_png(spectra_plots.overlay_figure(
-            sets, focus, c, speed=ref)), f"Bearing {focus} {c}: spectra of the cases overlaid "
-            "(the paper's figures 15–17)")))
+            sets, focus, c, speed=ref, noise_floor=floor)), f"Bearing {focus} {c}: spectra "
+            f"of the cases overlaid, |X| [{_unit(c)}] over frequency [Hz] (the paper's "
+            f"figures 15–17); {_floor_note(floor)}")))
         out.append(_safe(lambda c=component: _figure(_png(
             spectra_plots.time_history_overlay_figure(sets, ref, focus, c)),
             f"Bearing {focus} {c}: load histories of the cases over one common period (the "
             "paper's figures 12–13)")))
     out.append("</div>")
+    out.append(difference_section(sets, reference or cases[0]["name"], focus,
+                                  list(first["report"]["components"]), ref, floor))
     return "\n".join(out)
 
 
