@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import base64
 import re
+from html import escape as html_escape
 import shutil
 import subprocess
 
@@ -107,3 +108,100 @@ def test_gears_and_meshes_section(small_run, page):
                 k = read_dataset(small_run / f"results/{case}/stiffness/{mesh}/T{label}.nc")
                 assert f">{1e6 * float(k['ste_peak_to_peak']):.4g}</td>" in section
     assert "centre distance a_w [mm]" in text and "mean cone distance R_m [mm]" in text
+
+
+def _case_sections(page: str, cases) -> dict[str, str]:
+    text = re.sub(r'src="data:[^"]*"', "", page)
+    return {case: text.split(f'id="case-{case}"', 1)[1].split('id="case-', 1)[0]
+            .split('id="comparison"', 1)[0] for case in cases}
+
+
+def test_dominant_lines_table_leaves_out_lines_below_the_floor(small_run, page):
+    """Second method (exact): the dominant-line table of every case at the reference speed
+    holds, per bearing and component, the 3 largest dynamic lines above the noise floor (the
+    findings file's, report.noise_floor) recomputed here from the result files with pipeline.signal.floor (|X| to 4 digits), and no
+    other row: no row below the floor, none for a component whose lines are all round-off."""
+    import numpy as np
+
+    from pipeline.io import read_dataset
+    from pipeline.signal.floor import bearing_load_above_floor
+    from pipeline.stages.report import read_spectra
+
+    study = yaml.safe_load((small_run / "study.yaml").read_text())
+    floor = float(read_dataset(small_run / "results/report/findings.nc").attrs["noise_floor"])
+    top = format_torque(study["operating"]["torques"][-1])
+    components = study["report"]["components"]
+    checked_empty = 0
+    for case, section in _case_sections(page, study["cases"]).items():
+        table = section.split("<h3>Dominant lines at 6000 rpm</h3>", 1)[1].split("</table>")[0]
+        rows = [re.findall(r"<td[^>]*>([^<]*)</td>", r) for r in table.split("<tr>")[2:]]
+        got = {(r[0], r[1], r[3], r[5]) for r in rows}
+        ds = read_spectra(small_run, case, top, "nominal")
+        s = int(np.argmin(np.abs(ds["speed"].values - 6000.0)))
+        labels = [str(v) for v in ds["order_label"].values]
+        comps = [str(c) for c in ds["component"].values]
+        expect = set()
+        for bearing in study["bearings"]:
+            loads = ds["bearing_load"].sel(bearing=bearing).transpose(
+                "speed", "component", "line").values[s]
+            above = bearing_load_above_floor(loads, comps, np.array(labels) != "mean", floor)
+            for comp in components:
+                c = comps.index(comp)
+                mag = np.where(above[c], np.abs(loads[c]), 0.0)
+                best = [j for j in np.argsort(-mag) if mag[j] > 0][:3]
+                checked_empty += not best
+                expect |= {(bearing, comp, labels[j], f"{mag[j]:.4g}") for j in best}
+        assert got == expect, case
+        assert rows and all(len(r) == 7 for r in rows)
+    assert checked_empty > 0  # some component of the small study carries only round-off
+
+
+def test_critical_speeds_labelled_with_mode_and_order(small_run, page):
+    """Closed form (exact strings): every row of the modes file's critical-speed table within
+    the sweep (5900–6100 rpm) is named on the order cuts of its case as "<speed> rpm: mode j
+    <label>, h·fe_m" (fe_m numbered in the spectra's mesh order); the small study has one."""
+    from pipeline.io import read_dataset
+    from pipeline.signal.lines import order_label
+
+    study = yaml.safe_load((small_run / "study.yaml").read_text())
+    top = format_torque(study["operating"]["torques"][-1])
+    named = 0
+    for case, section in _case_sections(page, study["cases"]).items():
+        modes = read_dataset(small_run / f"results/{case}/modes/T{top}.nc")
+        meshes = [str(m) for m in read_dataset(
+            small_run / f"results/{case}/spectra/T{top}/nominal.nc")["mesh"].values]
+        paragraph = section.split("<p>Critical speeds (dashed", 1)[1].split("</p>", 1)[0]
+        for i in range(modes.sizes.get("critical", 0)):
+            speed = float(modes["critical_speed"][i])
+            if not 5900.0 <= speed <= 6100.0:
+                continue
+            orders = [0] * len(meshes)
+            orders[meshes.index(str(modes["critical_mesh"].values[i]))] = int(
+                modes["critical_harmonic"][i])
+            text = (f"{speed:.0f} rpm: mode {int(modes['critical_mode'][i])} "
+                    f"{modes['critical_label'].values[i]}, {order_label(orders)}")
+            assert html_escape(text) in paragraph, (case, text, paragraph)
+            named += 1
+    assert named >= 1
+
+
+def test_gear_dynamics_sections_and_captions(small_run, page):
+    """End to end: every case has its mesh-dynamics curves (one figure per mesh), order cuts
+    and waterfalls of every bearing, the RMS map of the dynamic part, and the comparison its
+    dB differences against the first case (the default reference); every new figure's
+    caption names the noise floor or the units."""
+    study = yaml.safe_load((small_run / "study.yaml").read_text())
+    first = sorted(study["cases"])[0]
+    n = len(study["cases"])
+    text = re.sub(r'src="data:[^"]*"', "", page)
+    assert text.count("<h3>Dynamic factor, dynamic mesh force and dynamic transmission "
+                      "error</h3>") == n
+    assert len(re.findall(r'alt="Mesh \w+: dynamic factor K_v \[1\]', text)) == \
+        n * len(study["meshes"])
+    for kind in ("order cuts", "waterfall"):
+        assert len(re.findall(rf'alt="Bearing \w+[^"]*: {kind}, [^"]*noise floor', text)) == \
+            n * len(study["bearings"])
+    assert text.count("RMS of the dynamic load (0 Hz mean excluded)") == 2 * n  # alt, caption
+    assert f"<h3>Differences against {first} [dB]</h3>" in text
+    assert len(re.findall(r'alt="Bearing \w+ F\w: level difference', text)) == \
+        len(study["report"]["components"])

@@ -89,8 +89,8 @@ def level_difference_figure(
     the case ``reference`` (:func:`pipeline.signal.dynamics_curves.level_difference_db`) at
     ``bearing`` ``component``: top, the ``n_lines`` largest dynamic orders of the reference
     at ``speed`` [rpm] (lines matched by order label; a line below ``noise_floor`` in either
-    case is absent: no bar, a cross at 0); bottom, the RMS of the dynamic part over speed (lines above the
-    floor)."""
+    case is absent: no bar, a cross at 0); bottom, the RMS of the dynamic part over speed
+    (lines above the floor)."""
     if reference not in sets:
         raise KeyError(f"reference case {reference!r} is not among {list(sets)}")
     with matplotlib.rc_context(STYLE):
