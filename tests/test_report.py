@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import base64
 import re
-from html import escape as html_escape
 import shutil
 import subprocess
+from html import escape as html_escape
 
 import pytest
 import yaml
@@ -118,9 +118,10 @@ def _case_sections(page: str, cases) -> dict[str, str]:
 
 def test_dominant_lines_table_leaves_out_lines_below_the_floor(small_run, page):
     """Second method (exact): the dominant-line table of every case at the reference speed
-    holds, per bearing and component, the 3 largest dynamic lines above the noise floor (the
-    findings file's, report.noise_floor) recomputed here from the result files with pipeline.signal.floor (|X| to 4 digits), and no
-    other row: no row below the floor, none for a component whose lines are all round-off."""
+    holds, per bearing and component, the 3 largest dynamic lines above the noise floor
+    (the findings file's, report.noise_floor) recomputed here from the result files with
+    pipeline.signal.floor (|X| to 4 digits), and no other row: no row below the floor, none for
+    a component whose lines are all round-off."""
     import numpy as np
 
     from pipeline.io import read_dataset

@@ -369,8 +369,8 @@ def difference_section(sets: dict, reference: str, bearing: str, components: lis
                                                    noise_floor=floor)),
             f"Bearing {bearing} {c}: level difference ΔL = 20 log10(|X|/|X_ref|) [dB] of each "
             f"case against {reference}, of the reference's largest orders at {speed:g} rpm "
-            f"(top; a cross instead of a bar: absent in either case) and of the RMS of the dynamic part over speed "
-            f"[rpm] (bottom); {_floor_note(floor)}")))
+            "(top; a cross instead of a bar: absent in either case) and of the RMS of the "
+            f"dynamic part over speed [rpm] (bottom); {_floor_note(floor)}")))
     out.append("</div>")
     return "\n".join(out)
 
