@@ -33,8 +33,8 @@ __all__ = ["level_difference_figure", "mesh_curves", "mesh_dynamics_figure"]
 def mesh_curves(spectra: xr.Dataset, mesh: str) -> dict[str, np.ndarray]:
     """Curves of ``mesh`` over the speeds of ``spectra``: ``speed`` [rpm], ``kv`` the dynamic
     factor K_v = max_t F(t)/W [1] and ``static`` W [N]
-    (:func:`pipeline.signal.dynamics_curves.dynamic_factor`, speed by speed, so blocks joined
-    into one sweep need not share one lattice), ``force_rms`` the RMS of the dynamic mesh
+    (:func:`pipeline.signal.dynamics_curves.dynamic_factor`, over all speeds at once, or speed
+    by speed when blocks of different lattices are joined into one sweep), ``force_rms`` the RMS of the dynamic mesh
     force [N] and ``dte_rms`` of the dynamic transmission error [m]
     (:func:`~pipeline.signal.dynamics_curves.dynamic_rms`, the 0 Hz mean left out); NaN at
     unstable speeds."""
@@ -44,11 +44,15 @@ def mesh_curves(spectra: xr.Dataset, mesh: str) -> dict[str, np.ndarray]:
     force = np.asarray(spectra["mesh_force"].transpose("speed", "mesh", "line").values)
     dte = np.asarray(spectra["dynamic_transmission_error"].transpose(
         "speed", "mesh", "line").values)
-    kv = np.full(freq.shape[0], np.nan)
-    static = np.full(freq.shape[0], np.nan)
-    for s in range(freq.shape[0]):
-        got = dynamic_factor(freq[s:s + 1], fe[s:s + 1], force[s:s + 1, m:m + 1])
-        kv[s], static[s] = got.factor[0, 0], got.static[0, 0]
+    try:                                  # one lattice over the speeds: one product
+        got = dynamic_factor(freq, fe, force[:, m:m + 1])
+        kv, static = got.factor[:, 0], got.static[:, 0]
+    except ValueError:                    # blocks of other lattices joined: speed by speed
+        kv = np.full(freq.shape[0], np.nan)
+        static = np.full(freq.shape[0], np.nan)
+        for s in range(freq.shape[0]):
+            got = dynamic_factor(freq[s:s + 1], fe[s:s + 1], force[s:s + 1, m:m + 1])
+            kv[s], static[s] = got.factor[0, 0], got.static[0, 0]
     return {"speed": np.asarray(spectra["speed"].values, float), "kv": kv, "static": static,
             "force_rms": dynamic_rms(force[:, m], freq), "dte_rms": dynamic_rms(dte[:, m], freq)}
 
