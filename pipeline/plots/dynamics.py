@@ -34,8 +34,8 @@ def mesh_curves(spectra: xr.Dataset, mesh: str) -> dict[str, np.ndarray]:
     """Curves of ``mesh`` over the speeds of ``spectra``: ``speed`` [rpm], ``kv`` the dynamic
     factor K_v = max_t F(t)/W [1] and ``static`` W [N]
     (:func:`pipeline.signal.dynamics_curves.dynamic_factor`, over all speeds at once, or speed
-    by speed when blocks of different lattices are joined into one sweep), ``force_rms`` the RMS of the dynamic mesh
-    force [N] and ``dte_rms`` of the dynamic transmission error [m]
+    by speed when blocks of different lattices are joined into one sweep), ``force_rms`` the
+    RMS of the dynamic mesh force [N] and ``dte_rms`` of the dynamic transmission error [m]
     (:func:`~pipeline.signal.dynamics_curves.dynamic_rms`, the 0 Hz mean left out); NaN at
     unstable speeds."""
     m = [str(v) for v in spectra["mesh"].values].index(mesh)
