@@ -493,16 +493,39 @@ properties:
     type: object
     additionalProperties: false
     default: {}
-    description: "What the report shows."
+    description: "What the report shows (pipeline/stages/report_view.py); an edit of any key but findings and noise_floor reruns the report alone."
     properties:
+      speeds_rpm:
+        oneOf:
+          - {type: string, enum: [worst]}
+          - {type: array, minItems: 1, items: {type: number, minimum: 0}}
+        default: worst
+        description: "Input speeds of the spectra, time histories and case comparison, rpm (a list, or worst: the speed of the case's worst finding, of the study's when the case has none among the findings); a listed speed must lie within a speed block of every case shown and selects the nearest computed speed, which the report names."
+      torques:
+        oneOf:
+          - {type: string, enum: [all]}
+          - {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
+        default: all
+        description: "Input torques shown, N·m (values of operating.torques, as their result labels read, or all): a list sets both the spectra and the torque × speed maps; all maps every torque and shows the spectra, order tracks and speed × frequency maps at the torque of the case's worst finding."
+      cases:
+        oneOf:
+          - {type: string, enum: [all]}
+          - {type: array, minItems: 1, items: {$ref: "#/$defs/name"}}
+        default: all
+        description: "Cases shown and compared, in this order (names, or all: by name); a study-wide key, the same in every case."
+      reference_case:
+        type: string
+        default: ""
+        description: "Case the others are compared against (empty: the first of cases); one of the cases shown; a study-wide key."
       bearings:
         oneOf:
           - {type: string, enum: [all]}
-          - {type: array, items: {$ref: "#/$defs/name"}}
+          - {type: array, minItems: 1, items: {$ref: "#/$defs/name"}}
         default: all
-        description: "Bearings shown (names, or all)."
+        description: "Bearings shown in the spectra, maps and comparison (names, or all)."
       components:
         type: array
+        minItems: 1
         items: {type: string, enum: [Fx, Fy, Fz, Mx, My, Mz]}
         default: [Fx, Fy, Fz]
         description: "Bearing-load components shown."

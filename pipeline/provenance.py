@@ -55,8 +55,8 @@ STAGE_MODULES: dict[str, tuple[str, ...]] = {
     "spectra": ("stages/spectra.py", "stages/export.py", "exchange/nastran.py",
                 "exchange/load_lines.py",
                 "signal/lines.py", "signal/line_spectra.py", "signal/spectra_file.py", *_WRITE),
-    "report": ("stages/report.py", "plots", "signal/lines.py", "signal/line_spectra.py",
-               "signal/spectra_file.py",
+    "report": ("stages/report.py", "stages/report_view.py", "plots", "signal/lines.py",
+               "signal/line_spectra.py", "signal/spectra_file.py",
                "paths.py", "study/speeds.py", *_GEAR_SUMMARY, *_WRITE),
     "ste_figure": ("stages/ste_figure.py", "plots/ste.py", *_WRITE),
     # the findings rerun a speed of a block with the response stage's own set-up and solve

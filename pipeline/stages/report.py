@@ -3,10 +3,13 @@
 For each case: the study summary (components, torques, speed blocks, solver settings,
 provenance), the STE and stiffness figures of every mesh, the drive-train figure, the
 Campbell diagram and mesh energy ratios, the critical-speed table, bearing-load spectra and
-time histories of the bearings chosen in ``report.bearings`` at the reference speed, order
-tracks over speed with the critical speeds marked, a speed × frequency map, and a torque ×
-speed map when several torques are swept; then the comparison of the cases (spectra and
-time histories overlaid, the paper's figures 12–17). Figures are embedded as PNG data, so
+time histories of the bearings chosen in ``report.bearings`` at the speeds and torques of
+``report.speeds_rpm`` and ``report.torques`` (default: the worst finding's), order tracks over
+speed with the critical speeds marked, speed × frequency maps, and torque × speed maps when
+several torques are shown; then the comparison of the cases against ``report.reference_case``
+(spectra and time histories overlaid, the paper's figures 12–17). What is shown, and every
+substitution (a nearest computed speed), is chosen once by
+:func:`pipeline.stages.report_view.select_view`. Figures are embedded as PNG data, so
 the page reads offline and can be mailed as one file.
 
 Command line (what the Snakemake rule runs)::
@@ -41,6 +44,12 @@ from pipeline.paths import PATTERNS  # noqa: E402
 from pipeline.plots import modes as mode_plots  # noqa: E402
 from pipeline.plots import spectra as spectra_plots  # noqa: E402
 from pipeline.signal import spectra_file  # noqa: E402
+from pipeline.stages.report_view import (  # noqa: E402
+    CaseView,
+    ReportView,
+    select_view,
+    worst_findings,
+)
 from pipeline.study.speeds import speed_block  # noqa: E402
 
 LOG = logging.getLogger("pipeline.stages.report")
@@ -118,20 +127,14 @@ def main_component(spectra, bearing: str, components: list[str]) -> str:
     return components[int(np.argmax(peaks))]
 
 
-def reference_speed(blocks: list[dict]) -> float:
-    """Reference input speed [rpm] of the spectra: the middle speed of the last block."""
-    speeds = speed_block(blocks[-1]).speeds_rpm
-    return float(speeds[len(speeds) // 2])
-
-
-def case_section(case: dict, results: Path) -> str:
-    """HTML of one case."""
+def case_section(case: dict, results: Path, view: CaseView) -> str:
+    """HTML of one case; ``view`` chooses its spectra points, map torques, bearings and
+    components (:mod:`pipeline.stages.report_view`)."""
     name = case["name"]
     cfg = case["config"]
     torques = case["torques"]
     top = torques[-1]
     blocks = cfg["operating"]["speeds_rpm"]
-    ref = reference_speed(blocks)
     out = [f'<h2 id="case-{name}">Case {html.escape(name)}</h2>']
     meshes = cfg["meshes"]
     summary = [
@@ -186,48 +189,57 @@ def case_section(case: dict, results: Path) -> str:
     out.append(_table(["mode", "mesh", "h", "speed [rpm]", "frequency [Hz]", "ρ", "ζ", "whirl"],
                       rows, left=2) if rows else "<p>No crossing within the sweep.</p>")
     criticals = [float(v) for v in modes["critical_speed"].values[:5]] if rows else []
-    spectra = {b["name"]: read_spectra(results, name, top, b["name"]) for b in blocks}
-    last = spectra[blocks[-1]["name"]]
-    unstable = [s for ds in spectra.values() for s, ok in zip(ds["speed"].values,
-                                                             ds["stable"].values, strict=True)
-                if not ok]
+    spectra_of = {t: {b["name"]: read_spectra(results, name, t, b["name"]) for b in blocks}
+                  for t in view.point_torques}
+    unstable = sorted({float(s) for sets in spectra_of.values() for ds in sets.values()
+                       for s, ok in zip(ds["speed"].values, ds["stable"].values, strict=True)
+                       if not ok})
     if unstable:
         out.append(f'<p class="warn">Parametrically unstable speeds (no steady state shown): '
                    f'{", ".join(f"{s:g}" for s in unstable)} rpm</p>')
     out.append(validity_section(name, torques, blocks, results))
-    bearings = list(cfg["bearings"]) if cfg["report"]["bearings"] == "all" else \
-        list(cfg["report"]["bearings"])
-    components = cfg["report"]["components"]
-    out.append(f"<h3>Bearing-load spectra at {ref:g} rpm (T = {top} N·m)</h3><div class='grid'>")
-    for bearing in bearings:
-        out.append(_safe(lambda b=bearing: _figure(_png(spectra_plots.spectrum_figure(
-            last, ref, b, components=components)), f"Bearing {b}: magnitude and phase of the "
-            f"load lines at {ref:g} rpm, labelled in mesh orders (fe) and shaft orders "
-            "(f_shaft: sidebands)")))
-    out.append("</div>")
-    out.append(_safe(lambda: _figure(_png(spectra_plots.time_history_figure(
-        last, ref, bearings=bearings[: min(4, len(bearings))], components=components)),
-        f"Reconstructed load histories over one common period at {ref:g} rpm")))
-    out.append("<h3>Sweep maps</h3><div class='grid'>")
-    sweep_sets = _joined_blocks(spectra)
-    for block, ds in sweep_sets.items():
+    bearings = list(view.bearings)
+    components = list(view.components)
+    for point in view.points:
+        ref, last = point.speed_rpm, spectra_of[point.torque][point.block]
+        out.append(f"<h3>Bearing-load spectra at {ref:g} rpm (T = {point.torque} N·m)</h3>"
+                   "<div class='grid'>")
         for bearing in bearings:
-            comp = main_component(ds, bearing, components)
-            out.append(_safe(lambda b=bearing, d=ds, k=block, c=comp: _figure(_png(
-                spectra_plots.order_track_figure(d, b, c, critical_speeds=criticals)),
-                f"Bearing {b}, {c} (its largest component), {k}: order tracks (level re 1 N) "
-                f"over speed, critical speeds dashed")))
-    focus = "B5" if "B5" in bearings else bearings[0]
-    focus_comp = main_component(last, focus, components)
-    out.append(_safe(lambda: _figure(_png(spectra_plots.campbell_map_figure(
-        last, focus, focus_comp)), f"Bearing {focus} {focus_comp}: line levels over speed "
-        "and frequency")))
-    if len(torques) > 1:
-        by_torque = {float(t): read_spectra(results, name, t, blocks[-1]["name"])
-                     for t in torques}
-        out.append(_safe(lambda: _figure(_png(spectra_plots.torque_speed_map_figure(
-            by_torque, focus, focus_comp)), f"Bearing {focus} {focus_comp}: RMS load over "
-            "torque and speed")))
+            out.append(_safe(lambda b=bearing, d=last, r=ref: _figure(_png(
+                spectra_plots.spectrum_figure(d, r, b, components=components)),
+                f"Bearing {b}: magnitude and phase of the load lines at {r:g} rpm, labelled in "
+                "mesh orders (fe) and shaft orders (f_shaft: sidebands)")))
+        out.append("</div>")
+        out.append(_safe(lambda d=last, r=ref: _figure(_png(spectra_plots.time_history_figure(
+            d, r, bearings=bearings[: min(4, len(bearings))], components=components)),
+            f"Reconstructed load histories over one common period at {r:g} rpm")))
+    out.append("<h3>Sweep maps</h3><div class='grid'>")
+    for torque in view.point_torques:
+        for block, ds in _joined_blocks(spectra_of[torque]).items():
+            for bearing in bearings:
+                comp = main_component(ds, bearing, components)
+                out.append(_safe(lambda b=bearing, d=ds, k=block, c=comp, t=torque: _figure(_png(
+                    spectra_plots.order_track_figure(d, b, c, critical_speeds=criticals)),
+                    f"Bearing {b}, {c} (its largest component), {k}, T = {t} N·m: order tracks "
+                    "(level re 1 N) over speed, critical speeds dashed")))
+    firsts: dict[str, object] = {}
+    for point in view.points:
+        firsts.setdefault(point.torque, point)
+    for point in firsts.values():
+        last = spectra_of[point.torque][point.block]
+        for bearing in bearings:
+            comp = main_component(last, bearing, components)
+            out.append(_safe(lambda b=bearing, d=last, c=comp, t=point.torque: _figure(_png(
+                spectra_plots.campbell_map_figure(d, b, c)), f"Bearing {b} {c}: line levels "
+                f"over speed and frequency (T = {t} N·m)")))
+    if len(view.map_torques) > 1:
+        block = view.points[0].block
+        by_torque = {float(t): read_spectra(results, name, t, block) for t in view.map_torques}
+        for bearing in bearings:
+            comp = main_component(by_torque[max(by_torque)], bearing, components)
+            out.append(_safe(lambda b=bearing, c=comp: _figure(_png(
+                spectra_plots.torque_speed_map_figure(by_torque, b, c)), f"Bearing {b} {c}: "
+                f"RMS load over torque and speed (block {block})")))
     out.append("</div>")
     return "\n".join(out)
 
@@ -341,34 +353,52 @@ def _block_text(block: dict) -> str:
     return f"{block['name']}: {s.min():g}–{s.max():g} ({s.size} speeds)"
 
 
-def comparison_section(cases: list[dict], results: Path) -> str:
-    """Cases overlaid: spectra and time histories of the report's first bearing."""
-    if len(cases) < 2:
+def comparison_section(results: Path, view: ReportView) -> str:
+    """Cases overlaid, the reference case first, at the view's comparison points
+    (:mod:`pipeline.stages.report_view`): spectra and time histories of its bearings and
+    components."""
+    if not view.comparisons:
         return ""
-    first = cases[0]["config"]
-    blocks = first["operating"]["speeds_rpm"]
-    ref = reference_speed(blocks)
-    top = cases[0]["torques"][-1]
-    sets = {}
-    for case in cases:
-        path = results / PATTERNS["spectra"].format(case=case["name"], torque=top,
-                                                    block=blocks[-1]["name"])
-        if path.is_file():
-            sets[case["name"]] = read_spectra(results, case["name"], top, blocks[-1]["name"])
-    bearings = list(first["bearings"]) if first["report"]["bearings"] == "all" else \
-        list(first["report"]["bearings"])
-    focus = "B5" if "B5" in bearings else bearings[0]
-    out = [f'<h2 id="comparison">Case comparison (T = {top} N·m, {ref:g} rpm)</h2>',
-           "<div class='grid'>"]
-    for component in first["report"]["components"]:
-        out.append(_safe(lambda c=component: _figure(_png(spectra_plots.overlay_figure(
-            sets, focus, c, speed=ref)), f"Bearing {focus} {c}: spectra of the cases overlaid "
-            "(the paper's figures 15–17)")))
-        out.append(_safe(lambda c=component: _figure(_png(
-            spectra_plots.time_history_overlay_figure(sets, ref, focus, c)),
-            f"Bearing {focus} {c}: load histories of the cases over one common period (the "
-            "paper's figures 12–13)")))
-    out.append("</div>")
+    out = [f'<h2 id="comparison">Case comparison (reference: case '
+           f"{html.escape(view.reference_case)})</h2>"]
+    for comparison in view.comparisons:
+        ref, top = comparison.reference.speed_rpm, comparison.reference.torque
+        sets = {}
+        for name, point in comparison.points:
+            path = results / PATTERNS["spectra"].format(case=name, torque=point.torque,
+                                                        block=point.block)
+            if path.is_file():
+                sets[name] = read_spectra(results, name, point.torque, point.block)
+        out += [f"<h3>T = {html.escape(top)} N·m, {ref:g} rpm</h3>", "<div class='grid'>"]
+        for focus in view.comparison_bearings:
+            for component in view.comparison_components:
+                out.append(_safe(lambda c=component, b=focus, d=sets, r=ref: _figure(_png(
+                    spectra_plots.overlay_figure(d, b, c, speed=r)), f"Bearing {b} {c}: "
+                    "spectra of the cases overlaid (the paper's figures 15–17)")))
+                out.append(_safe(lambda c=component, b=focus, d=sets, r=ref: _figure(_png(
+                    spectra_plots.time_history_overlay_figure(d, r, b, c)),
+                    f"Bearing {b} {c}: load histories of the cases over one common period (the "
+                    "paper's figures 12–13)")))
+        out.append("</div>")
+    return "\n".join(out)
+
+
+def view_section(view: ReportView) -> str:
+    """What the report shows (``report.*``, :mod:`pipeline.stages.report_view`) and every
+    substitution made: a speed or torque shown instead of the one asked for."""
+    rows = [[c.name, "; ".join(f"{p.speed_rpm:g} rpm at {p.torque} N·m ({p.block})"
+                               for p in c.points), ", ".join(c.map_torques),
+             ", ".join(c.bearings), ", ".join(c.components)] for c in view.cases]
+    out = ['<h2 id="view">What the report shows</h2>',
+           f"<p>Cases shown: {html.escape(', '.join(c.name for c in view.cases))}; reference "
+           f"case of the comparison: {html.escape(view.reference_case)} (report.cases, "
+           "report.reference_case, report.speeds_rpm, report.torques, report.bearings, "
+           "report.components).</p>",
+           _table(["case", "spectra at", "torque × speed maps [N·m]", "bearings", "components"],
+                  rows, left=5)]
+    if view.notes:
+        out.append('<p class="warn">' + "<br>".join(html.escape(n) for n in view.notes)
+                   + "</p>")
     return "\n".join(out)
 
 
@@ -432,16 +462,21 @@ def build_report(study: dict, results: str | Path) -> str:
     ``results`` is the folder that holds ``results/``."""
     results = Path(results)
     cases = study["cases"]
-    nav = "".join(f'<a href="#case-{c["name"]}">{html.escape(c["name"])}</a>' for c in cases)
-    if len(cases) > 1:
+    path = results / PATTERNS["findings"]
+    view = select_view(cases, worst_findings(read_dataset(path)) if path.is_file() else ())
+    by_name = {c["name"]: c for c in cases}
+    shown = [by_name[c.name] for c in view.cases]
+    nav = "".join(f'<a href="#case-{c["name"]}">{html.escape(c["name"])}</a>' for c in shown)
+    if view.comparisons:
         nav += '<a href="#comparison">comparison</a>'
-    body = [findings_section(results)] + [case_section(case, results) for case in cases]
-    body.append(comparison_section(cases, results))
+    body = [findings_section(results), view_section(view)]
+    body += [case_section(by_name[v.name], results, v) for v in view.cases]
+    body.append(comparison_section(results, view))
     title = html.escape(study["name"])
     return (f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>{title} — "
             f"gearbox-noise report</title><style>{CSS}</style></head><body><header><h1>"
             f"{title}</h1><p>{html.escape(study['description'])}</p><p>gearbox-noise "
-            f"{__version__} · cases: {', '.join(c['name'] for c in cases)}</p></header>"
+            f"{__version__} · cases: {', '.join(c['name'] for c in shown)}</p></header>"
             f"<nav>{nav}</nav><main>{''.join(body)}</main></body></html>")
 
 

@@ -16,7 +16,7 @@ from pathlib import Path
 from pipeline.canonical import number_label
 from pipeline.config.errors import ConfigError
 from pipeline.config.load import BASE_CASE, load_schema, merge_case, validate_schema
-from pipeline.study.checks import check_case
+from pipeline.study.checks import check_case, check_report_study
 from pipeline.study.speeds import SpeedBlock, speed_block
 
 
@@ -117,6 +117,8 @@ def prepare_study(
         if check:
             check_case(merged, base_dir, case=name)
         cases[name] = Case(name=name, config=merged, base_dir=base_dir)
+    if check:
+        check_report_study({name: case.config for name, case in cases.items()})
     return Study(cases=cases, base_dir=base_dir)
 
 

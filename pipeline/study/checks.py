@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from pipeline.canonical import number_label
 from pipeline.config.errors import ConfigError
 from pipeline.config.load import resolve_path
 from pipeline.excitation import table as ste_table
@@ -38,6 +39,7 @@ from pipeline.study.layout import (
     unit_vector,
 )
 from pipeline.study.pair import analytic_excitation
+from pipeline.study.speeds import speed_block
 from pipeline.study.ste_inputs import synthetic_excitation, table_excitation
 from pipeline.study.train import build_drive_train
 from pipeline.study.train_spec import train_spec
@@ -334,10 +336,69 @@ def _check_excitation(cfg, name: str, mesh: Mapping, base_dir: Path, case: str |
 
 
 def _check_report(cfg: Mapping, case: str | None) -> None:
-    bearings = cfg["report"]["bearings"]
-    if bearings != "all":
-        for i, name in enumerate(bearings):
+    """The report keys of one case (pipeline.stages.report_view): bearings that exist, torques
+    among ``operating.torques`` (by result label), speeds within a speed block (start to stop
+    within 0.005 rpm), no entry twice."""
+    report = cfg["report"]
+    for key in ("bearings", "components", "torques", "speeds_rpm"):
+        values = report[key]
+        if isinstance(values, list):
+            for i, value in enumerate(values):
+                if value in values[:i]:
+                    raise ConfigError(f"report.{key}[{i}]", value, "listed twice", case)
+    if report["bearings"] != "all":
+        for i, name in enumerate(report["bearings"]):
             _check_ref(cfg, "bearings", name, f"report.bearings[{i}]", case)
+    if report["torques"] != "all":
+        labels = [number_label(float(t)) for t in cfg["operating"]["torques"]]
+        for i, torque in enumerate(report["torques"]):
+            if number_label(float(torque)) not in labels:
+                raise ConfigError(f"report.torques[{i}]", torque,
+                                  f"not an input torque of the case; operating.torques: {labels}"
+                                  " N·m", case)
+    if report["speeds_rpm"] != "worst":
+        ranges = [(float(np.min(b.speeds_rpm)), float(np.max(b.speeds_rpm)))
+                  for b in map(speed_block, cfg["operating"]["speeds_rpm"])]
+        for i, speed in enumerate(report["speeds_rpm"]):
+            if not any(lo - 0.005 <= speed <= hi + 0.005 for lo, hi in ranges):
+                shown = ", ".join(f"{lo:g}–{hi:g}" for lo, hi in ranges)
+                raise ConfigError(f"report.speeds_rpm[{i}]", speed,
+                                  f"outside every speed block of the case ({shown} rpm)", case)
+
+
+def check_report_study(cases: Mapping[str, Mapping]) -> None:
+    """The study-wide report keys over the merged configs of every case (name → config):
+    ``report.cases`` and ``report.reference_case`` the same in every case, naming cases that
+    exist, no case twice, the reference among the cases shown.
+
+    Raises
+    ------
+    ConfigError
+        On the first problem found.
+    """
+    names = list(cases)
+    first = sorted(names)[0]
+    for key in ("cases", "reference_case"):
+        value = cases[first]["report"][key]
+        for name in names:
+            if cases[name]["report"][key] != value:
+                raise ConfigError(f"report.{key}", cases[name]["report"][key],
+                                  f"a study-wide key: differs from case '{first}' ({value!r}); "
+                                  "set it in the base study, not in cases", name)
+    report = cases[first]["report"]
+    shown = names if report["cases"] == "all" else list(report["cases"])
+    if report["cases"] != "all":
+        for i, name in enumerate(shown):
+            if name not in cases:
+                raise ConfigError(f"report.cases[{i}]", name,
+                                  f"no case of that name; known cases: {sorted(cases)}")
+            if name in shown[:i]:
+                raise ConfigError(f"report.cases[{i}]", name, "listed twice")
+    reference = report["reference_case"]
+    if reference and reference not in shown:
+        known = "no case of that name" if reference not in cases else "not among report.cases"
+        raise ConfigError("report.reference_case", reference,
+                          f"{known}; cases shown: {sorted(shown)}")
 
 
 def _check_ste_settings(cfg: Mapping, base_dir: Path, case: str | None) -> None:
