@@ -89,6 +89,10 @@ def _asymmetric_bearing(c):
     c["bearings"]["B1"]["stiffness"] = {"matrix": matrix}
 
 
+def _case_reference(c):
+    c["cases"]["optimal"]["report"] = {"reference_case": "optimal"}
+
+
 BAD = [
     ("unknown-top-key", _set("meshs", {}), "<root>", "unknown key(s) ['meshs']"),
     ("negative-stiffness", _set("meshes.spur.excitation.mean_stiffness", -1.0),
@@ -138,6 +142,25 @@ BAD = [
      "mesh 'spur'"),
     ("axially-free-shaft", _set("bearings.B7.stiffness.axial", 0.0), "bearings",
      "zero-energy mode"),
+    ("report-unknown-bearing", _set("report.bearings", ["B1", "B9"]), "report.bearings[1]",
+     "no bearing of that name"),
+    ("report-unknown-case", _set("report.cases", ["optimal", "nominal"]), "report.cases[1]",
+     "no case of that name"),
+    ("report-case-twice", _set("report.cases", ["optimal", "optimal"]), "report.cases[1]",
+     "listed twice"),
+    ("report-reference-not-shown", lambda c: c["report"].update(
+        cases=["optimal", "realistic"], reference_case="designed"), "report.reference_case",
+     "not among report.cases"),
+    ("report-reference-unknown", _set("report.reference_case", "ideal"),
+     "report.reference_case", "no case of that name"),
+    ("report-reference-in-a-case", _case_reference, "report.reference_case",
+     "a study-wide key"),
+    ("report-speed-outside", _set("report.speeds_rpm", [6000.0, 3000.0]),
+     "report.speeds_rpm[1]", "outside every speed block of the case (4000–5680, 5700–6300 rpm)"),
+    ("report-torque-not-computed", _set("report.torques", [955.0, 600.0]), "report.torques[1]",
+     "not an input torque of the case"),
+    ("report-speeds-word", _set("report.speeds_rpm", "all"), "report.speeds_rpm",
+     "must be one of ['worst']"),
 ]
 
 

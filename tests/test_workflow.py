@@ -160,10 +160,18 @@ def test_added_speed_block_reruns_no_existing_response(copy_of_run):
 
 
 def test_report_only_edit_plans_only_the_report(copy_of_run):
-    """Kind: invariant of the data flow (issue #13 item 4). The report keys are the report's
-    alone: editing them plans the report and nothing else."""
+    """Kind: invariant of the data flow (issue #13 item 4, issue #14 item 5). The report keys
+    are the report's alone: editing them (the components, and every key that steers what the
+    spectra, maps and comparison show) plans the report and nothing else."""
     study = yaml.safe_load((copy_of_run / "study.yaml").read_text())
+    block = study["operating"]["speeds_rpm"][0]
     study.setdefault("report", {})["components"] = ["Fx", "Fy"]
+    write_yaml(study, copy_of_run / "study.yaml")
+    assert planned(copy_of_run) == {"results/report/index.html"}
+    study["report"].update(speeds_rpm=[float(block["start"])],
+                           torques=[float(study["operating"]["torques"][0])],
+                           cases=sorted(study["cases"])[::-1],
+                           reference_case=sorted(study["cases"])[-1], bearings=["B1"])
     write_yaml(study, copy_of_run / "study.yaml")
     assert planned(copy_of_run) == {"results/report/index.html"}
 

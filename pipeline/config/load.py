@@ -155,7 +155,9 @@ def validate_schema(cfg: dict, schema: dict | None = None, case: str | None = No
                 converted = True
         if not converted:
             error = _most_relevant(errors)
-            raise ConfigError(_path_text(error.path), error.instance, _schema_reason(error), case)
+            # absolute: best_match may pick an error of a oneOf branch, whose path is relative
+            raise ConfigError(_path_text(error.absolute_path), error.instance,
+                              _schema_reason(error), case)
     raise ConfigError("<root>", None, "schema validation did not settle", case)
 
 
