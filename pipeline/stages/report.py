@@ -47,6 +47,7 @@ from pipeline.signal import spectra_file  # noqa: E402
 from pipeline.stages.report_view import (  # noqa: E402
     CaseView,
     ReportView,
+    SpectraPoint,
     select_view,
     worst_findings,
 )
@@ -222,7 +223,7 @@ def case_section(case: dict, results: Path, view: CaseView) -> str:
                     spectra_plots.order_track_figure(d, b, c, critical_speeds=criticals)),
                     f"Bearing {b}, {c} (its largest component), {k}, T = {t} N·m: order tracks "
                     "(level re 1 N) over speed, critical speeds dashed")))
-    firsts: dict[str, object] = {}
+    firsts: dict[str, SpectraPoint] = {}
     for point in view.points:
         firsts.setdefault(point.torque, point)
     for point in firsts.values():
