@@ -4,6 +4,8 @@ rendering (Chromium from the system's packages, installed by .ci/run)."""
 from __future__ import annotations
 
 import base64
+import html.parser
+import json
 import re
 import shutil
 import subprocess
@@ -79,8 +81,12 @@ def test_histories_drawn_from_the_lines_when_none_is_stored(small_run, page):
         ds = read_dataset(path)
         assert "bearing_load_time" not in ds and "cycle_fraction" not in ds.dims
         assert "bearing_load_magnitude" not in ds
-    assert 'alt="Reconstructed load histories over one common period at 6000 rpm"' in page
-    assert len(re.findall(r'alt="Bearing \w+ F\w: load histories of the cases', page)) == 3
+    worst = read_dataset(small_run / "results/report/findings.nc")
+    speed = float(worst["finding_speed"].values[0])  # the default: the worst finding's speed
+    assert f'alt="Reconstructed load histories over one common period at {speed:g} rpm"' in page
+    bearings = len(yaml.safe_load((small_run / "study.yaml").read_text())["bearings"])
+    assert len(re.findall(r'alt="Bearing \w+ F\w: load histories of the cases', page)) == \
+        3 * bearings
 
 
 def test_gears_and_meshes_section(small_run, page):
@@ -130,15 +136,19 @@ def test_dominant_lines_table_leaves_out_lines_below_the_floor(small_run, page):
 
     study = yaml.safe_load((small_run / "study.yaml").read_text())
     floor = float(read_dataset(small_run / "results/report/findings.nc").attrs["noise_floor"])
-    top = format_torque(study["operating"]["torques"][-1])
     components = study["report"]["components"]
     checked_empty = 0
     for case, section in _case_sections(page, study["cases"]).items():
-        table = section.split("<h3>Dominant lines at 6000 rpm</h3>", 1)[1].split("</table>")[0]
+        # the spectra point the report chose (report.speeds_rpm, report.torques: by default
+        # the worst finding's speed and torque)
+        speed, top = re.search(r"<h3>Bearing-load spectra at ([0-9.]+) rpm \(T = ([0-9.]+) "
+                               r"N·m\)</h3>", section).groups()
+        table = section.split(f"<h3>Dominant lines at {speed} rpm</h3>", 1)[1].split(
+            "</table>")[0]
         rows = [re.findall(r"<td[^>]*>([^<]*)</td>", r) for r in table.split("<tr>")[2:]]
         got = {(r[0], r[1], r[3], r[5]) for r in rows}
         ds = read_spectra(small_run, case, top, "nominal")
-        s = int(np.argmin(np.abs(ds["speed"].values - 6000.0)))
+        s = int(np.argmin(np.abs(ds["speed"].values - float(speed))))
         labels = [str(v) for v in ds["order_label"].values]
         comps = [str(c) for c in ds["component"].values]
         expect = set()
@@ -188,8 +198,9 @@ def test_critical_speeds_labelled_with_mode_and_order(small_run, page):
 
 def test_gear_dynamics_sections_and_captions(small_run, page):
     """End to end: every case has its mesh-dynamics curves (one figure per mesh), order cuts
-    and waterfalls of every bearing, the RMS map of the dynamic part, and the comparison its
-    dB differences against the first case (the default reference); every new figure's
+    and waterfalls of every bearing, the RMS map of the dynamic part of every bearing, and the
+    comparison its dB differences against the first case (the default reference) at every
+    bearing; every new figure's
     caption names the noise floor or the units."""
     study = yaml.safe_load((small_run / "study.yaml").read_text())
     first = sorted(study["cases"])[0]
@@ -202,7 +213,106 @@ def test_gear_dynamics_sections_and_captions(small_run, page):
     for kind in ("order cuts", "waterfall"):
         assert len(re.findall(rf'alt="Bearing \w+[^"]*: {kind}, [^"]*noise floor', text)) == \
             n * len(study["bearings"])
-    assert text.count("RMS of the dynamic load (0 Hz mean excluded)") == 2 * n  # alt, caption
+    # one torque × speed map per bearing (report.bearings: all), alt text and caption each
+    assert text.count("RMS of the dynamic load (0 Hz mean excluded)") == \
+        2 * n * len(study["bearings"])
     assert f"<h3>Differences against {first} [dB]</h3>" in text
     assert len(re.findall(r'alt="Bearing \w+ F\w: level difference', text)) == \
-        len(study["report"]["components"])
+        len(study["report"]["components"]) * len(study["bearings"])
+
+
+class _Outline(html.parser.HTMLParser):
+    """Headings (h2, h3) and figure captions of a page, in order, with the case section each
+    lies in (the last ``<h2 id="case-NAME">`` before it, or the h2's id)."""
+
+    def __init__(self):
+        super().__init__()
+        self.items: list[tuple[str, str, str]] = []  # (section id, tag, text)
+        self.section, self._tag, self._text = "", None, []
+
+    def handle_starttag(self, tag, attrs):
+        if tag == "h2":
+            self.section = dict(attrs).get("id", "")
+        if tag in ("h2", "h3", "figcaption", "p"):
+            self._tag, self._text = tag, []
+
+    def handle_data(self, data):
+        if self._tag:
+            self._text.append(data)
+
+    def handle_endtag(self, tag):
+        if tag == self._tag:
+            self.items.append((self.section, tag, "".join(self._text)))
+            self._tag = None
+
+
+def _outline(page: str) -> list[tuple[str, str, str]]:
+    parser = _Outline()
+    parser.feed(page)
+    return parser.items
+
+
+def test_report_keys_steer_the_spectra_maps_and_comparison(small_run, tmp_path):
+    """End to end (the small study's result files, the report rebuilt in process with
+    report.speeds_rpm, torques, cases, reference_case, bearings and components set): the
+    parsed page shows exactly those cases, the nearest computed speed (6000 rpm for 5990,
+    named), the listed torque only, the listed bearings only, no torque × speed map (one
+    torque), and the comparison against the reference case."""
+    from pipeline.stages.report import build_report
+    from pipeline.study.cases import prepare_study
+    from pipeline.workflow import report_study
+
+    study = yaml.safe_load((small_run / "study.yaml").read_text())
+    study["report"].update(speeds_rpm=[5990.0], torques=[500.0], bearings=["B6", "B1"],
+                           components=["Fz"], cases=["tabulated", "optimal"],
+                           reference_case="optimal")
+    summary = json.loads(report_study(prepare_study(study, small_run)))
+    items = _outline(build_report(summary, small_run))
+    sections = [s for s, tag, _ in items if tag == "h2"]
+    assert sections == ["findings", "view", "case-tabulated", "case-optimal", "comparison"]
+    for case in ("tabulated", "optimal"):
+        heads = [t for s, tag, t in items if s == f"case-{case}" and tag == "h3"]
+        assert [t for t in heads if t.startswith("Bearing-load spectra")] == [
+            "Bearing-load spectra at 6000 rpm (T = 500 N·m)"]
+        captions = [t for s, tag, t in items if s == f"case-{case}" and tag == "figcaption"]
+        shown = {re.match(r"Bearing (\w+)", t).group(1) for t in captions
+                 if t.startswith("Bearing ")}
+        assert shown == {"B1", "B6"}
+        assert sum(t.startswith("Bearing B6: magnitude [N] and phase") for t in captions) == 1
+        assert "Reconstructed load histories over one common period at 6000 rpm" in captions
+        cuts = {t.split(",")[0] for t in captions if "order cuts" in t or "waterfall" in t}
+        assert {c.split()[1] for c in cuts} == {"B1", "B6"}
+        assert not any("over torque [N·m] and speed" in t for t in captions)
+    notes = " ".join(t for s, tag, t in items if s == "view" and tag == "p")
+    assert ("case optimal: report.speeds_rpm 5990 rpm is not a computed speed; shown at the "
+            "nearest computed speed 6000 rpm (block nominal)") in notes
+    comparison = [(tag, t) for s, tag, t in items if s == "comparison"]
+    assert comparison[0] == ("h2", "Case comparison (reference: case optimal)")
+    assert ("h3", "T = 500 N·m, 6000 rpm") in comparison
+    assert [t.split(",")[0] for tag, t in comparison if tag == "figcaption"
+            and "overlaid" in t] == ["Bearing B6 Fz: spectra of the cases overlaid",
+                                     "Bearing B1 Fz: spectra of the cases overlaid"]
+
+
+def test_default_view_maps_every_bearing_at_the_worst_finding(small_run, page):
+    """End to end, defaults: the spectra at the worst finding's speed and torque of each case
+    (its first row in findings.nc, or the study's first), the torque × speed map of every
+    bearing (two torques), every bearing in the comparison."""
+    from pipeline.io import read_dataset
+
+    study = yaml.safe_load((small_run / "study.yaml").read_text())
+    findings = read_dataset(small_run / "results/report/findings.nc")
+    cases = [str(c) for c in findings["finding_case"].values]
+    items = _outline(page)
+    for case in study["cases"]:
+        row = cases.index(case) if case in cases else 0
+        speed = float(findings["finding_speed"].values[row])
+        torque = format_torque(float(findings["finding_torque"].values[row]))
+        heads = [t for s, tag, t in items if s == f"case-{case}" and tag == "h3"]
+        assert [t for t in heads if t.startswith("Bearing-load spectra")] == [
+            f"Bearing-load spectra at {speed:g} rpm (T = {torque} N·m)"]
+        captions = [t for s, tag, t in items if s == f"case-{case}" and tag == "figcaption"]
+        maps = {t.split()[1] for t in captions if "over torque [N·m] and speed" in t}
+        assert maps == set(study["bearings"])
+    overlaid = {t.split()[1] for s, tag, t in items if s == "comparison" and "overlaid" in t}
+    assert overlaid == set(study["bearings"])
