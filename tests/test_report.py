@@ -69,6 +69,87 @@ def test_report_opens_in_headless_chromium(small_run, tmp_path):
     assert shot.is_file() and shot.stat().st_size > 50_000
 
 
+def _rendered(small_run, tmp_path) -> str:
+    """The report's DOM as headless Chromium renders it (``--dump-dom``)."""
+    browser = shutil.which("chromium") or shutil.which("chromium-browser")
+    if browser is None:
+        pytest.skip("chromium is not installed (.ci/run installs it from Debian's packages)")
+    result = subprocess.run(
+        [browser, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync",
+         f"--user-data-dir={tmp_path / 'profile'}", "--dump-dom",
+         (small_run / "results/report/index.html").as_uri()],
+        capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr[-2000:]
+    return re.sub(r'src="data:[^"]*"', "", result.stdout)
+
+
+def _rows(table_html: str) -> list[list[str]]:
+    return [re.findall(r"<td[^>]*>([^<]*)</td>", r) for r in table_html.split("<tr>")[2:]]
+
+
+def test_rendered_findings_match_the_result_files(small_run, tmp_path):
+    """Second method, in the rendered page (issue #14 item 7): Chromium's DOM of the report
+    opens with the findings, whose first row is the largest dynamic force line (Fx, Fy, Fz;
+    0 Hz mean excluded, lines below report.noise_floor of their bearing's force vector left
+    out) over every case, torque, block and speed of the result files, recomputed here from
+    the spectra and response files with pipeline.signal.floor (level to the table's 4
+    digits, and its case, bearing, component, order, speed and torque); and no row of a
+    findings or dominant-line table in the rendered page shows a line below the floor."""
+    import numpy as np
+
+    from pipeline.io import read_dataset
+    from pipeline.signal.floor import bearing_load_above_floor
+    from pipeline.stages.report import read_spectra
+
+    dom = _rendered(small_run, tmp_path)
+    assert dom.index('id="findings"') < dom.index('id="view"') < dom.index('id="case-')
+    study = yaml.safe_load((small_run / "study.yaml").read_text())
+    floor = float(read_dataset(small_run / "results/report/findings.nc").attrs["noise_floor"])
+    best, peaks = None, {}
+    for case in study["cases"]:
+        for torque in (format_torque(t) for t in study["operating"]["torques"]):
+            for block in (b["name"] for b in study["operating"]["speeds_rpm"]):
+                ds = read_spectra(small_run, case, torque, block)
+                labels = np.array([str(v) for v in ds["order_label"].values])
+                comps = [str(c) for c in ds["component"].values]
+                for bearing in ds["bearing"].values:
+                    loads = ds["bearing_load"].sel(bearing=bearing).transpose(
+                        "speed", "component", "line").values
+                    above = bearing_load_above_floor(loads, comps, labels != "mean", floor)
+                    mag = np.where(above, np.abs(loads), 0.0)
+                    for k, speed in enumerate(ds["speed"].values):
+                        peaks[(case, torque, float(speed), str(bearing))] = mag[k]
+                        for c in (comps.index(x) for x in ("Fx", "Fy", "Fz")):
+                            j = int(np.argmax(mag[k, c]))
+                            if best is None or mag[k, c, j] > best[0]:
+                                best = (mag[k, c, j], case, str(bearing), comps[c], labels[j],
+                                        float(speed), torque)
+    table = dom.split('id="findings"', 1)[1].split("</table>", 1)[0]
+    rows = _rows(table)
+    first = rows[0]
+    assert first[1:5] == [best[1], best[2], best[3], best[4]]
+    assert float(first[5]) == pytest.approx(best[5], abs=0.5)
+    assert first[6] == best[6]
+    assert first[8] == f"{best[0]:.4g}"
+    for row in rows:                     # every finding is a line above the floor
+        assert float(row[8]) > 0.0
+    checked = 0
+    for section in dom.split('id="case-')[1:]:
+        case = section.split('"', 1)[0]
+        for part in section.split("<h3>Bearing-load spectra at ")[1:]:
+            speed, torque = re.match(r"([0-9.]+) rpm \(T = ([0-9.]+) N·m\)", part).groups()
+            table = part.split("<h3>Dominant lines at", 1)[1].split("</table>", 1)[0]
+            for row in _rows(table):
+                bearing, comp, mag = row[0], row[1], float(row[5])
+                key = next(k for k in peaks if k[0] == case and k[1] == torque
+                           and abs(k[2] - float(speed)) < 0.5 and k[3] == bearing)
+                force = peaks[key][:3]   # Fx, Fy, Fz above the floor
+                assert mag >= floor * force.max() * (1 - 1e-3), (case, bearing, comp, row)
+                checked += 1
+    assert checked > 0
+
+
 def test_histories_drawn_from_the_lines_when_none_is_stored(small_run, page):
     """End to end: by default (spectra.time_histories_rpm = []) no spectra file stores a
     time history, and the report still draws the histories at its reference speed (rebuilt
