@@ -4,7 +4,7 @@
     python benchmarks/bench_sizes.py --results DIR   # measure an existing folder holding results/
 
 Without ``--results`` it writes the default study reduced to one case (``realistic``) and one
-torque (955 N*m), with the default speed blocks (30 speeds) and every other setting at its
+torque (955 N*m), with the default speed blocks (116 speeds) and every other setting at its
 default, into a temporary folder (or ``--folder``), runs the workflow there with Snakemake on
 2 cores, and measures its ``results/``. The figure per speed is the stage's bytes divided by
 the number of (case, torque, speed) points of the study: the per-speed stages (response,
@@ -12,8 +12,8 @@ spectra, export) scale with it, the per-(case, torque) stages (ste, stiffness, m
 modes and their figures) are shared by the speeds of a torque, the report by the study.
 Logs are not counted.
 
-Measured 2026-12-20 (kB per (case, torque, speed), 30 points): ste 2.6, stiffness 9.6, model
-16.5, basis 21.8, modes 27.3, response 54.7, spectra 8.7, export 23.6, report 91.1; total
+Measured 2026-12-20 when the default blocks held 30 speeds (kB per (case, torque, speed)):
+ste 2.6, stiffness 9.6, model 16.5, basis 21.8, modes 27.3, response 54.7, spectra 8.7, export 23.6, report 91.1; total
 255.7 (353.2 before the response file derived ``bearing_load_elastic`` on read, 98.5 kB, and
 the spectra file left its merged lines to the response file, 62.3 kB). The response is
 nearly all ``bearing_load`` (about 44 kB per speed: 85 complex lines × 8 bearings × 6

@@ -91,7 +91,7 @@ def part1(dop853: bool) -> None:
 
 def part2() -> None:
     from pipeline.config.load import DEFAULT_CONFIG_PATH, load_yaml
-    from pipeline.dynamics import harmonic_balance as hb
+    from pipeline.stages import response
     from pipeline.stages.basis import compute_basis
     from pipeline.stages.model import compute_model
     from pipeline.stages.response import compute_response
@@ -110,7 +110,7 @@ def part2() -> None:
     piece = response_slice(case, "955", case.speed_blocks[-1].name)
     piece["block"] = {**piece["block"], "num": 32}
     spent, solved = [], []
-    original, solver = stab.check_stability, hb.solve_harmonic_balance
+    original, solver = stab.check_stability, response.SOLVERS["harmonic_balance"]
 
     def timed(*args, **kwargs):
         start = time.perf_counter()
@@ -124,13 +124,14 @@ def part2() -> None:
         solved.append(time.perf_counter() - start)
         return out
 
-    stab.check_stability, hb.solve_harmonic_balance = timed, timed_solve
+    # the response stage calls its solvers through its SOLVERS table: patch that
+    stab.check_stability, response.SOLVERS["harmonic_balance"] = timed, timed_solve
     try:
         start = time.perf_counter()
         ds = compute_response(piece, model_ds, basis_ds)
         total = time.perf_counter() - start
     finally:
-        stab.check_stability, hb.solve_harmonic_balance = original, solver
+        stab.check_stability, response.SOLVERS["harmonic_balance"] = original, solver
     t_st, modes = spent[-1]
     n = ds.sizes["speed"]
     t_hb = sum(solved)
