@@ -12,15 +12,14 @@ spectra, export) scale with it, the per-(case, torque) stages (ste, stiffness, m
 modes and their figures) are shared by the speeds of a torque, the report by the study.
 Logs are not counted.
 
-Measured 2026-12-20 when the default blocks held 30 speeds (kB per (case, torque, speed)):
-ste 2.6, stiffness 9.6, model 16.5, basis 21.8, modes 27.3, response 54.7, spectra 8.7, export 23.6, report 91.1; total
-255.7 (353.2 before the response file derived ``bearing_load_elastic`` on read, 98.5 kB, and
-the spectra file left its merged lines to the response file, 62.3 kB). The response is
-nearly all ``bearing_load`` (about 44 kB per speed: 85 complex lines × 8 bearings × 6
-components, the 27 % exact zeros compressing to nearly nothing and the rest close to random
-doubles; lzma of its nonzero entries alone gives 41.7 kB), so no lossless setting takes it
-much lower.
-"""
+Measured 2026-12-20 when the default blocks held 30 speeds (kB per (case, torque, speed)): ste
+2.6, stiffness 9.6, model 16.5, basis 21.8, modes 27.3, response 54.7, spectra 8.7, export 23.6,
+report 91.1; total 255.7 (353.2 before the response file derived ``bearing_load_elastic`` on
+read, 98.5 kB, and the spectra file left its merged lines to the response file, 62.3 kB). The
+response is nearly all ``bearing_load`` (about 44 kB per speed: 85 complex lines × 8 bearings ×
+6 components, the 27 % exact zeros compressing to nearly nothing and the rest close to random
+doubles; lzma of its nonzero entries alone gives 41.7 kB), so no lossless setting takes it much
+lower. """
 
 from __future__ import annotations
 
