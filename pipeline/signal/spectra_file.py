@@ -29,8 +29,8 @@ from pipeline.io import read_dataset
 from pipeline.signal.line_spectra import SIGNALS, stored_spectra, with_derived
 from pipeline.signal.lines import group_coincident_lines, magnitude, merge_groups
 
-__all__ = ["DOMINANT", "LINES_ATTR", "merged_line_map", "read_spectra", "spectra_file",
-           "with_lines"]
+__all__ = ["DOMINANT", "LINES_ATTR", "merged_line_map", "read_line_dataset", "read_spectra",
+           "spectra_file", "with_lines"]
 
 #: dataset attribute of a spectra file listing the signals whose merged lines it leaves to
 #: its response file (space-separated names)
@@ -138,3 +138,16 @@ def read_spectra(path: str | Path, response: str | Path | xr.Dataset) -> xr.Data
     phases and levels (:func:`~pipeline.signal.line_spectra.with_derived`)."""
     resp = response if isinstance(response, xr.Dataset) else read_dataset(response)
     return with_derived(with_lines(read_dataset(path), resp))
+
+
+def read_line_dataset(path: str | Path, response: str | Path | None) -> xr.Dataset:
+    """The dataset at ``path`` with its lines: a response (or any file holding its lines) as
+    it is, a spectra file with the merged lines restored from ``response`` (:func:`with_lines`).
+    Raises ValueError naming the file when a spectra file comes without its response file."""
+    ds = read_dataset(path)
+    if LINES_ATTR not in ds.attrs:
+        return ds
+    if response is None:
+        raise ValueError(f"{path} is a spectra file whose lines are in its response file: "
+                         "pass it with --response")
+    return with_lines(ds, read_dataset(response))

@@ -51,8 +51,8 @@ from pipeline import __version__, registry
 from pipeline.canonical import number_label, speed_label
 from pipeline.exchange.load_lines import ROUNDOFF_RTOL, LoadLines, load_lines
 from pipeline.exchange.nastran import NastranIds, write_nastran
-from pipeline.io import read_dataset, write_dataset
-from pipeline.signal.spectra_file import LINES_ATTR, with_lines
+from pipeline.io import write_dataset
+from pipeline.signal.spectra_file import read_line_dataset
 
 __all__ = [
     "CSV_COLUMNS",
@@ -288,12 +288,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--code", default="", help="fingerprint of the stage's code")
     a = p.parse_args(argv)
     speeds = "all" if a.speeds == "all" else [float(v) for v in a.speeds.split(",") if v]
-    ds = read_dataset(a.dataset)
-    if LINES_ATTR in ds.attrs:
-        if a.response is None:
-            p.error(f"{a.dataset} is a spectra file whose lines are in its response file: "
-                    "pass it with --response")
-        ds = with_lines(ds, read_dataset(a.response))
+    try:
+        ds = read_line_dataset(a.dataset, a.response)
+    except ValueError as err:
+        p.error(str(err))
     files = export_case(ds, a.output, case=a.case, torque=a.torque,
                         block=a.block, speeds=speeds, formats=tuple(a.formats.split(",")),
                         code=a.code)

@@ -17,7 +17,6 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from pipeline.io import read_dataset
 from pipeline.plots.spectra import (
     campbell_map_figure,
     order_track_figure,
@@ -25,7 +24,7 @@ from pipeline.plots.spectra import (
     time_history_figure,
 )
 from pipeline.signal.line_spectra import as_spectra
-from pipeline.signal.spectra_file import LINES_ATTR, with_lines
+from pipeline.signal.spectra_file import read_line_dataset
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -39,12 +38,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--component", default="Fy")
     p.add_argument("--output", required=True, help="file stem; _spectrum.png etc. appended")
     a = p.parse_args(argv)
-    ds = read_dataset(a.dataset)
-    if LINES_ATTR in ds.attrs:
-        if a.response is None:
-            p.error(f"{a.dataset} is a spectra file whose lines are in its response file: "
-                    "pass it with --response")
-        ds = with_lines(ds, read_dataset(a.response))
+    try:
+        ds = read_line_dataset(a.dataset, a.response)
+    except ValueError as err:
+        p.error(str(err))
     spectra = as_spectra(ds)
     figs = {"spectrum": spectrum_figure(spectra, a.speed, a.bearing),
             "time": time_history_figure(spectra, a.speed),
