@@ -1,0 +1,8 @@
+# a report case listed twice
+expect:
+  path: report.cases[1]
+  reason: listed twice
+set:
+  report.cases:
+  - optimal
+  - optimal
