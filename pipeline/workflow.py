@@ -92,13 +92,18 @@ def use_default_study(config: dict, configfiles: list) -> None:
 def load_study(config: dict, base_dir: str | Path) -> Study:
     """Validate the study; on a :class:`~pipeline.config.errors.ConfigError` print it and stop.
 
-    Nothing is computed and no file is written before this returns.
+    Each :class:`~pipeline.config.errors.ConfigWarning` of the study is printed to standard
+    error ("Study configuration warning: ..."), and the study runs. Nothing is computed and no
+    file is written before this returns.
     """
     try:
-        return prepare_study(config, base_dir)
+        study = prepare_study(config, base_dir)
     except ConfigError as exc:
         print(f"\nStudy configuration error: {exc}\n", file=sys.stderr)
         raise SystemExit(1) from None
+    for warning in study.warnings:
+        print(f"Study configuration warning: {warning}", file=sys.stderr)
+    return study
 
 
 def all_targets(study: Study) -> list[str]:

@@ -1,12 +1,18 @@
-"""The error of a study configuration that cannot be run: key path, value and reason.
+"""The error and the warning of a study configuration: key path, value and reason.
 
-Every check of the configuration (schema, semantic checks, stages reading a slice) raises this
-one type, so the command line and the workflow report it as one line naming the key.
+Every check of the configuration (schema, plausibility, semantic checks, stages reading a slice)
+raises one type, :class:`ConfigError`, so the command line and the workflow report it as one
+line naming the key; an input that can be run but looks like a mistake (a unit, most often)
+gives a :class:`ConfigWarning` of the same form. :func:`nearest` names the allowed names
+closest to a misspelt one (the "did you mean" of the messages).
 """
 
 from __future__ import annotations
 
+import difflib
 import json
+from collections.abc import Iterable
+from dataclasses import dataclass
 from typing import Any
 
 
@@ -30,9 +36,52 @@ class ConfigError(ValueError):
         self.value = value
         self.reason = reason
         self.case = case
-        where = f" (case '{case}')" if case else ""
-        shown = _short_repr(value)
-        super().__init__(f"config key '{path}'{where} = {shown}: {reason}")
+        super().__init__(_message(path, value, reason, case))
+
+
+@dataclass(frozen=True)
+class ConfigWarning:
+    """A study configuration that runs but probably is not what the user meant.
+
+    Attributes
+    ----------
+    path : str
+        Dotted key path of the entry, for example ``gears.spur_pinion.face_width``.
+    value : Any
+        The value given.
+    reason : str
+        Why it looks wrong, with the value that would fit.
+    case : str, optional
+        Name of the case whose merged configuration holds the value (None: the base study).
+    """
+
+    path: str
+    value: Any
+    reason: str
+    case: str | None = None
+
+    def __str__(self) -> str:
+        return _message(self.path, self.value, self.reason, self.case)
+
+
+def nearest(name: str, choices: Iterable[str], n: int = 2) -> str:
+    """The "did you mean" phrase for a misspelt ``name``: the closest of ``choices``
+    (:func:`difflib.get_close_matches`, similarity ≥ 0.6, case-insensitive), or ``""``.
+
+    >>> nearest("face_widht", ["face_width", "module"])
+    "did you mean 'face_width'?"
+    """
+    choices = [str(c) for c in choices]
+    lowered = {c.lower(): c for c in choices}
+    found = difflib.get_close_matches(str(name).lower(), list(lowered), n=n, cutoff=0.6)
+    if not found:
+        return ""
+    return "did you mean " + " or ".join(f"'{lowered[f]}'" for f in found) + "?"
+
+
+def _message(path: str, value: Any, reason: str, case: str | None) -> str:
+    where = f" (case '{case}')" if case else ""
+    return f"config key '{path}'{where} = {_short_repr(value)}: {reason}"
 
 
 def _short_repr(value: Any, limit: int = 120) -> str:

@@ -11,6 +11,7 @@ downstream restates a default. The semantic checks and the typed specs are the s
 from __future__ import annotations
 
 import copy
+import math
 import re
 from collections import deque
 from collections.abc import Mapping
@@ -20,7 +21,8 @@ from typing import Any
 import jsonschema
 import yaml
 
-from pipeline.config.errors import ConfigError
+from pipeline.config.errors import ConfigError, nearest
+from pipeline.config.units import MISTAKES, number, unit_hint, unit_words, with_unit
 
 #: The JSON schema of a study (YAML form), beside the default study.
 SCHEMA_PATH = Path(__file__).resolve().parents[2] / "config" / "schema.yaml"
@@ -121,7 +123,8 @@ def validate_schema(cfg: dict, schema: dict | None = None, case: str | None = No
     """Validate a study (or one merged case) against the schema; fill defaults in place.
 
     Numbers that YAML 1.1 reads as strings (``1e8`` without a dot) are converted to numbers
-    where the schema asks for one.
+    where the schema asks for one. A NaN or infinite number (YAML ``.nan``, ``.inf``), which
+    JSON-schema bounds let through (every comparison with NaN is false), is refused first.
 
     Returns
     -------
@@ -131,9 +134,12 @@ def validate_schema(cfg: dict, schema: dict | None = None, case: str | None = No
     Raises
     ------
     ConfigError
-        The first (most specific) schema violation, with its key path.
+        The first (most specific) schema violation, with its key path; an unknown key names the
+        nearest allowed keys, a bound its unit (``x-unit`` of the schema) and, when the value
+        looks like another unit, the value that would fit (:func:`pipeline.config.units.unit_hint`).
     """
     schema = load_schema() if schema is None else schema
+    _check_finite(cfg, [], case)
     validator = _defaulting_validator(schema)
     for _ in range(1000):  # each pass converts at least one numeric string
         errors = sorted(validator.iter_errors(cfg), key=lambda e: (len(e.path), list(e.path)))
@@ -155,36 +161,150 @@ def validate_schema(cfg: dict, schema: dict | None = None, case: str | None = No
                 converted = True
         if not converted:
             error = _most_relevant(errors)
-            # absolute: best_match may pick an error of a oneOf branch, whose path is relative
-            raise ConfigError(_path_text(error.absolute_path), error.instance,
-                              _schema_reason(error), case)
+            path = list(error.absolute_path)  # absolute: best_match may pick a oneOf branch's
+            value = error.instance
+            if error.validator == "additionalProperties":
+                extra = _unknown_keys(error)
+                if extra:  # the unknown key itself is what the user got wrong
+                    path, value = [*path, extra[0]], error.instance[extra[0]]
+            raise ConfigError(_path_text(path), value, _schema_reason(error, schema), case)
     raise ConfigError("<root>", None, "schema validation did not settle", case)
 
 
+def _check_finite(node: Any, path: list, case: str | None) -> None:
+    """Refuse a NaN or an infinite number anywhere in the study (YAML ``.nan``, ``.inf``)."""
+    if isinstance(node, float) and not math.isfinite(node):
+        raise ConfigError(_path_text(path), node,
+                          "must be a finite number (YAML .nan and .inf are not values of a study)",
+                          case)
+    if isinstance(node, Mapping):
+        for key, value in node.items():
+            _check_finite(value, [*path, key], case)
+    elif isinstance(node, list):
+        for index, value in enumerate(node):
+            _check_finite(value, [*path, index], case)
+
+
 def _most_relevant(errors: list):
+    """The error to report: an unknown key first (a misspelt key also makes the key it meant
+    missing: the unknown key is the cause), else jsonschema's best match."""
+    unknown = [e for e in errors if e.validator == "additionalProperties" and _unknown_keys(e)]
+    if unknown:
+        return min(unknown, key=lambda e: len(e.absolute_path))
     best = jsonschema.exceptions.best_match(errors)
     return best if best is not None else errors[0]
 
 
-def _schema_reason(error) -> str:
+def _unknown_keys(error) -> list[str]:
+    allowed = set(error.schema.get("properties", {}))
+    given = error.instance if isinstance(error.instance, dict) else {}
+    return sorted(str(k) for k in set(given) - allowed)
+
+
+def schema_node(schema: dict, parts: list) -> tuple[dict, str | None]:
+    """The schema of the key at ``parts`` (``$ref`` resolved, its sibling keys kept) and its
+    unit (``x-unit``; an item of a list has the unit of its list). ``({}, None)`` when the
+    schema does not describe the key."""
+    defs = schema.get("$defs", {})
+    node, unit = _resolved(schema, defs), None
+    for part in parts:
+        unit = node.get("x-unit", unit) if isinstance(part, int) else None
+        branches = node.get("oneOf", [node])
+        child = None
+        for branch in (_resolved(b, defs) for b in branches):
+            if isinstance(part, int) and isinstance(branch.get("items"), dict):
+                child = branch["items"]
+            elif not isinstance(part, int) and part in branch.get("properties", {}):
+                child = branch["properties"][part]
+            elif not isinstance(part, int) and isinstance(branch.get("additionalProperties"),
+                                                          dict):
+                child = branch["additionalProperties"]
+            if child is not None:
+                break
+        if child is None:
+            return {}, None
+        node = _resolved(child, defs)
+    return node, node.get("x-unit", unit)
+
+
+def unit_of(schema: dict, parts: list) -> str | None:
+    """The unit of the key at ``parts``; of the two units of a bearing or coupling term
+    (``N/m or N·s/m``) the stiffness's or the damping's, by the path."""
+    unit = schema_node(schema, parts)[1]
+    if unit and " or " in unit:
+        stiffness, damping = unit.split(" or ", 1)
+        unit = damping if "damping" in parts else stiffness
+    return unit
+
+
+def _resolved(node: dict, defs: dict) -> dict:
+    while isinstance(node, dict) and "$ref" in node:
+        target = defs[node["$ref"].rsplit("/", 1)[-1]]
+        node = {**target, **{k: v for k, v in node.items() if k != "$ref"}}
+    return node
+
+
+_SIGNS = {"minimum": ">=", "exclusiveMinimum": ">", "maximum": "<=", "exclusiveMaximum": "<"}
+_UNIT_TEXT_RE = re.compile(r"^\s*([+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)\s*(\S.*?)\s*$")
+
+
+def _within(node: dict, value: float) -> bool:
+    """Whether ``value`` satisfies the numeric bounds of the schema ``node``."""
+    tests = {"minimum": value >= node.get("minimum", value),
+             "exclusiveMinimum": "exclusiveMinimum" not in node or value > node["exclusiveMinimum"],
+             "maximum": value <= node.get("maximum", value),
+             "exclusiveMaximum": "exclusiveMaximum" not in node or value < node["exclusiveMaximum"]}
+    return all(tests.values())
+
+
+def _schema_reason(error, schema: dict | None = None) -> str:
     validator = error.validator
+    parts = list(error.absolute_path)
+    unit = unit_of(schema, parts) if schema is not None else None
     if validator == "additionalProperties":
         allowed = sorted(error.schema.get("properties", {}))
-        given = error.instance if isinstance(error.instance, dict) else {}
-        extra = sorted(set(given) - set(allowed))
-        return f"unknown key(s) {extra}; allowed keys are {allowed}"
+        extra = _unknown_keys(error)
+        hints = [(key, nearest(key, allowed)) for key in extra]
+        if len(extra) == 1:
+            hint = f" — {hints[0][1]}" if hints[0][1] else ""
+            return f"unknown key '{extra[0]}'{hint} (allowed keys: {', '.join(allowed)})"
+        said = "; ".join(f"'{key}': {hint}" for key, hint in hints if hint)
+        return (f"unknown keys {extra}{f' — {said}' if said else ''} "
+                f"(allowed keys: {', '.join(allowed)})")
     if validator == "required":
         return error.message.replace("'", "`") + " (required key missing)"
     if validator == "enum":
-        return f"must be one of {error.validator_value}"
-    if validator in ("minimum", "exclusiveMinimum", "maximum", "exclusiveMaximum"):
-        sign = {"minimum": ">=", "exclusiveMinimum": ">", "maximum": "<=", "exclusiveMaximum": "<"}
-        return f"must be {sign[validator]} {error.validator_value}"
+        hint = nearest(error.instance, [str(v) for v in error.validator_value]) if isinstance(
+            error.instance, str) else ""
+        return f"{hint + ' ' if hint else ''}must be one of {error.validator_value}"
+    if validator in _SIGNS:
+        text = f"must be {_SIGNS[validator]} {with_unit(error.validator_value, unit)}"
+        hint = unit_hint(error.instance, unit, lambda v: _within(error.schema, v))
+        return f"{text} ({unit_words(unit)}: {hint})" if hint else text
     if validator == "pattern":
         return "must be a name: a letter, then letters, digits, '_' or '-'"
     if validator == "type":
-        return f"must be of type {error.validator_value}"
+        return _type_reason(error, unit)
     return error.message
+
+
+def _type_reason(error, unit: str | None) -> str:
+    """``must be of type number``; a number written with a unit (``"40 mm"``) gets the bare
+    number in the unit asked."""
+    text = f"must be of type {error.validator_value}"
+    wants_number = error.validator_value in ("number", "integer")
+    match = _UNIT_TEXT_RE.match(error.instance) if isinstance(error.instance, str) else None
+    if not (wants_number and unit and match):
+        return f"{text} (in {unit})" if wants_number and unit and unit != "1" else text
+    given, written = float(match.group(1)), match.group(2)
+    if written.replace(" ", "") == unit.replace(" ", ""):
+        return f"{text}: write {given:.4g} without the unit (the unit is {unit})"
+    for mistake in MISTAKES.get(unit, ()):
+        if written.replace(" ", "") == mistake.unit.replace(" ", ""):
+            converted = number(given * mistake.factor)
+            return (f"{text} in {unit}: {given:.4g} {written} is {converted} {unit}; "
+                    f"write {converted}")
+    return f"{text} in {unit}, without a unit"
 
 
 # --------------------------------------------------------------------------------------------

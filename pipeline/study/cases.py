@@ -2,8 +2,10 @@
 
 :func:`prepare_study` turns a raw study mapping into a :class:`Study`: the base study is
 validated against the schema (defaults filled in once, :mod:`pipeline.config.load`), each
-entry of ``cases`` is deep-merged onto it and validated again, and every case passes the
-semantic checks of :mod:`pipeline.study.checks` before any job runs.
+entry of ``cases`` is deep-merged onto it and validated again, its physical quantities pass
+the plausibility ranges of :mod:`pipeline.study.plausibility` (a unit mistake is refused or
+warned about by its own key) and then the semantic checks of :mod:`pipeline.study.checks`,
+before any job runs.
 """
 
 from __future__ import annotations
@@ -14,9 +16,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from pipeline.canonical import number_label
-from pipeline.config.errors import ConfigError
+from pipeline.config.errors import ConfigError, ConfigWarning
 from pipeline.config.load import BASE_CASE, load_schema, merge_case, validate_schema
 from pipeline.study.checks import check_case, check_report_study
+from pipeline.study.plausibility import check_plausibility
 from pipeline.study.speeds import SpeedBlock, speed_block
 
 
@@ -71,10 +74,13 @@ class Case:
 
 @dataclass(frozen=True)
 class Study:
-    """A validated study: its cases by name (one case ``base`` without ``cases``)."""
+    """A validated study: its cases by name (one case ``base`` without ``cases``) and the
+    warnings of its plausibility checks (a case's warning only where its value differs from
+    the base study's)."""
 
     cases: dict[str, Case] = field(default_factory=dict)
     base_dir: Path = Path(".")
+    warnings: tuple[ConfigWarning, ...] = ()
 
     def case(self, name: str) -> Case:
         return self.cases[name]
@@ -103,6 +109,8 @@ def prepare_study(
     """
     schema = load_schema() if schema is None else schema
     base = validate_schema(copy.deepcopy(dict(raw)), schema)
+    warnings = list(check_plausibility({k: v for k, v in base.items() if k != "cases"}))
+    seen = {(w.path, repr(w.value)) for w in warnings}
     base_dir = Path(base_dir).resolve()
     overrides = base.pop("cases", {}) or {}
     cases: dict[str, Case] = {}
@@ -114,12 +122,16 @@ def prepare_study(
         merged = merge_case(base, override)
         merged = validate_schema(merged, schema, case=name)
         merged.pop("cases", None)
+        for warning in check_plausibility(merged, case=name):
+            if (warning.path, repr(warning.value)) not in seen:
+                seen.add((warning.path, repr(warning.value)))
+                warnings.append(warning)
         if check:
             check_case(merged, base_dir, case=name)
         cases[name] = Case(name=name, config=merged, base_dir=base_dir)
     if check:
         check_report_study({name: case.config for name, case in cases.items()})
-    return Study(cases=cases, base_dir=base_dir)
+    return Study(cases=cases, base_dir=base_dir, warnings=tuple(warnings))
 
 
 # --------------------------------------------------------------------------------------------

@@ -1,6 +1,6 @@
 # a top-level key misspelt
 expect:
-  path: <root>
-  reason: unknown key(s) ['meshs']
+  path: meshs
+  reason: ["unknown key 'meshs'", "did you mean 'meshes'?"]
 set:
   meshs: {}
