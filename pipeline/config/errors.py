@@ -66,16 +66,18 @@ class ConfigWarning:
 
 def nearest(name: str, choices: Iterable[str], n: int = 2) -> str:
     """The "did you mean" phrase for a misspelt ``name``: the closest of ``choices``
-    (:func:`difflib.get_close_matches`, similarity ≥ 0.6, case-insensitive), or ``""``.
+    (:class:`difflib.SequenceMatcher` ratio ≥ 0.6, case-insensitive; a second one only when
+    about as close, ratio within 0.05 of the best), or ``""`` when none is close.
 
     >>> nearest("face_widht", ["face_width", "module"])
     "did you mean 'face_width'?"
     """
-    choices = [str(c) for c in choices]
-    lowered = {c.lower(): c for c in choices}
+    lowered = {str(c).lower(): str(c) for c in choices}
     found = difflib.get_close_matches(str(name).lower(), list(lowered), n=n, cutoff=0.6)
     if not found:
         return ""
+    ratio = [difflib.SequenceMatcher(None, str(name).lower(), f).ratio() for f in found]
+    found = [f for f, r in zip(found, ratio, strict=True) if r >= ratio[0] - 0.05]
     return "did you mean " + " or ".join(f"'{lowered[f]}'" for f in found) + "?"
 
 

@@ -58,7 +58,7 @@ class Plausible:
 #: The plausibility rules (SI units; angles in degrees, speeds in rpm).
 RANGES: tuple[Plausible, ...] = (
     Plausible("gears.*.module", "a gear module", "m", (2e-4, 0.05), (5e-5, 0.1)),
-    Plausible("gears.*.face_width", "a gear face width", "m", (2e-3, 0.5), (1e-4, 2.0)),
+    Plausible("gears.*.face_width", "a gear face width", "m", (1e-3, 0.5), (1e-4, 2.0)),
     Plausible("gears.*.bore_diameter", "a gear bore diameter", "m", (2e-3, 2.0), (1e-4, 10.0),
               zero_means_none=True),
     Plausible("gears.*.pressure_angle_deg", "a pressure angle", "deg", (12.0, 30.0), (5.0, 35.0)),

@@ -1,0 +1,6 @@
+# a solver method with a hyphen
+expect:
+  path: "solver.method"
+  reason: ["did you mean 'harmonic_balance'?"]
+set:
+  solver.method: harmonic-balance
