@@ -15,8 +15,10 @@ from support import default_config, linear_table, run_snakemake, write_yaml
 
 
 def test_default_study_is_valid():
-    """The default study passes every check and has the paper's two cases."""
+    """The default study passes every check, with no plausibility warning, and has the paper's
+    two cases (and the designed one)."""
     study = prepare_study(default_config(), DEFAULT_CONFIG_PATH.parent)
+    assert study.warnings == ()
     assert sorted(study.cases) == ["designed", "optimal", "realistic"]
     for case in study.cases.values():
         assert len(case.config["bearings"]) == 8
