@@ -167,8 +167,27 @@ def validate_schema(cfg: dict, schema: dict | None = None, case: str | None = No
                 extra = _unknown_keys(error)
                 if extra:  # the unknown key itself is what the user got wrong
                     path, value = [*path, extra[0]], error.instance[extra[0]]
-            raise ConfigError(_path_text(path), value, _schema_reason(error, schema), case)
+            reason = _schema_reason(error, schema)
+            if error.validator == "required":
+                reason += _new_entry_hint(cfg, schema, path)
+            raise ConfigError(_path_text(path), value, reason, case)
     raise ConfigError("<root>", None, "schema validation did not settle", case)
+
+
+def _new_entry_hint(cfg: dict, schema: dict, path: list) -> str:
+    """For an entry of a name map (gears, meshes, bearings, ...) missing a required key: when
+    its name is close to another entry's, most likely a case meant to override that entry and
+    misspelt its name (``"; 'spurr' is a new mesh entry: did you mean 'spur'?"``)."""
+    if not path or not isinstance(path[-1], str):
+        return ""
+    parent = cfg
+    for part in path[:-1]:
+        parent = parent[part]
+    extra = schema_node(schema, path[:-1])[0].get("additionalProperties")
+    if not (isinstance(parent, Mapping) and isinstance(extra, dict) and extra):
+        return ""
+    hint = nearest(path[-1], [k for k in parent if k != path[-1]])
+    return f"; '{path[-1]}' is a new entry of {_path_text(path[:-1])}: {hint}" if hint else ""
 
 
 def _check_finite(node: Any, path: list, case: str | None) -> None:

@@ -1,4 +1,5 @@
-"""Reference table of the study keys, generated from ``config/schema.yaml``.
+"""Reference table of the study keys, generated from ``config/schema.yaml`` (bounds in each
+key's unit, ``x-unit``).
 
 ``config/README.md`` holds this table between the markers ``<!-- keys:start -->`` and
 ``<!-- keys:end -->``; ``python -m pipeline.config.schema_doc`` rewrites it in place and the tests
@@ -25,11 +26,15 @@ def _resolve(node: dict, defs: dict) -> dict:
 
 
 def _bounds(node: dict) -> str:
+    """The bounds of a key, in its unit (``x-unit``; none for a ratio or a term of two units:
+    its description says which), as the range messages of :mod:`pipeline.config.load` say."""
+    unit = node.get("x-unit")
+    unit = "" if unit in (None, "1", "SI") or " or " in unit else f" {unit}"
     parts = []
     for key, sign in (("minimum", "≥"), ("exclusiveMinimum", ">"), ("maximum", "≤"),
                       ("exclusiveMaximum", "<")):
         if key in node:
-            parts.append(f"{sign} {node[key]:g}")
+            parts.append(f"{sign} {node[key]:g}{unit}")
     if "enum" in node:
         parts.append(" \\| ".join(f"`{v}`" for v in node["enum"]))
     if "minItems" in node and node.get("maxItems") == node["minItems"]:
