@@ -93,12 +93,15 @@ def load_study(config: dict, base_dir: str | Path) -> Study:
     """Validate the study; on a :class:`~pipeline.config.errors.ConfigError` print it and stop.
 
     Each :class:`~pipeline.config.errors.ConfigWarning` of the study is printed to standard
-    error ("Study configuration warning: ..."), and the study runs. Nothing is computed and no
+    error ("Study configuration warning: ..."), and the study runs; the warnings found before
+    an error are printed before it. Nothing is computed and no
     file is written before this returns.
     """
     try:
         study = prepare_study(config, base_dir)
     except ConfigError as exc:
+        for warning in exc.warnings:  # found before the error, possibly its cause
+            print(f"Study configuration warning: {warning}", file=sys.stderr)
         print(f"\nStudy configuration error: {exc}\n", file=sys.stderr)
         raise SystemExit(1) from None
     for warning in study.warnings:

@@ -146,3 +146,17 @@ def test_load_study_prints_each_warning(capsys):
     assert len(study.warnings) == 2
     assert err == [f"Study configuration warning: {w}" for w in study.warnings]
     assert "'operating.torques[1]' = 0.75: unusual for an input torque" in err[1]
+
+
+def test_warnings_found_before_an_error_are_printed_with_it(capsys):
+    """A warning may be the cause of a later error: load_study prints it before the error."""
+    cfg = default_config()
+    cfg["bearings"]["B1"]["stiffness"]["radial"] = 2e5
+    cfg["gears"]["spur_pinion"]["material"] = "steal"
+    with pytest.raises(SystemExit):
+        wf.load_study(cfg, DEFAULT_CONFIG_PATH.parent)
+    err = [line for line in capsys.readouterr().err.splitlines() if line]
+    assert err[0].startswith("Study configuration warning: config key "
+                             "'bearings.B1.stiffness.radial'")
+    assert err[1].startswith("Study configuration error: config key "
+                             "'gears.spur_pinion.material'")

@@ -29,6 +29,14 @@ class ConfigError(ValueError):
         Why it is refused.
     case : str, optional
         Name of the case whose merged configuration failed.
+
+    Attributes
+    ----------
+    warnings : tuple of ConfigWarning
+        The warnings found before the error (set by
+        :func:`pipeline.study.cases.prepare_study`): a value that only looked unusual may be
+        the cause of the error (a shaft diameter in centimetres, refused as a rigid-body mode of
+        the bearings), so they are printed with it.
     """
 
     def __init__(self, path: str, value: Any, reason: str, case: str | None = None):
@@ -36,6 +44,7 @@ class ConfigError(ValueError):
         self.value = value
         self.reason = reason
         self.case = case
+        self.warnings: tuple[ConfigWarning, ...] = ()
         super().__init__(_message(path, value, reason, case))
 
 

@@ -110,12 +110,23 @@ def prepare_study(
     schema = load_schema() if schema is None else schema
     base = validate_schema(copy.deepcopy(dict(raw)), schema)
     warnings = list(check_plausibility({k: v for k, v in base.items() if k != "cases"}))
-    seen = {(w.path, repr(w.value)) for w in warnings}
     base_dir = Path(base_dir).resolve()
     overrides = base.pop("cases", {}) or {}
-    cases: dict[str, Case] = {}
     if not overrides:
         overrides = {BASE_CASE: {}}
+    try:
+        cases = _build_cases(base, overrides, schema, base_dir, check, warnings)
+    except ConfigError as exc:
+        exc.warnings = tuple(warnings)  # printed with the error: they may be its cause
+        raise
+    return Study(cases=cases, base_dir=base_dir, warnings=tuple(warnings))
+
+
+def _build_cases(base: dict, overrides: Mapping, schema: dict, base_dir: Path, check: bool,
+                 warnings: list[ConfigWarning]) -> dict[str, Case]:
+    """Merge, validate and check every case; append their new warnings to ``warnings``."""
+    seen = {(w.path, repr(w.value)) for w in warnings}
+    cases: dict[str, Case] = {}
     for name, override in overrides.items():
         if "cases" in override:
             raise ConfigError(f"cases.{name}.cases", override["cases"], "cases cannot be nested")
@@ -131,7 +142,7 @@ def prepare_study(
         cases[name] = Case(name=name, config=merged, base_dir=base_dir)
     if check:
         check_report_study({name: case.config for name, case in cases.items()})
-    return Study(cases=cases, base_dir=base_dir, warnings=tuple(warnings))
+    return cases
 
 
 # --------------------------------------------------------------------------------------------
