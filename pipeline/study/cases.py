@@ -100,12 +100,19 @@ def prepare_study(
     schema : dict, optional
         The JSON schema (default: ``config/schema.yaml``).
     check : bool
-        Run the semantic checks of :func:`check_case` (default True).
+        Run the semantic checks of :func:`check_case` (default True); the plausibility ranges
+        of :func:`~pipeline.study.plausibility.check_plausibility` run always.
+
+    Returns
+    -------
+    Study
+        The cases, and the warnings of the plausibility checks (``Study.warnings``).
 
     Raises
     ------
     ConfigError
-        On the first problem found, before anything is computed.
+        On the first problem found, before anything is computed; its ``warnings`` are the
+        warnings found before it.
     """
     schema = load_schema() if schema is None else schema
     base = validate_schema(copy.deepcopy(dict(raw)), schema)
