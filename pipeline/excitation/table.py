@@ -120,37 +120,46 @@ def read_ste_table(path: str | Path, pinion_teeth: int, angle_span: str = "mesh_
     Raises
     ------
     TableError
-        Missing file or columns, non-numbers or NaN, fewer than two torque levels, torque
-        levels out of order, angles not increasing, gaps or an incomplete period, STE not
-        increasing with torque, a jump (repeated angle) with ``spline``.
+        Missing or empty file, missing columns, non-numbers or NaN, fewer than two torque
+        levels, a torque level ≤ 0, torque levels out of order, angles not increasing, a row
+        repeated (same torque, angle and STE), gaps or an incomplete period, STE not
+        increasing with torque. The message names the file line (1-based, comments and
+        blank lines counted) and the fix.
     """
     if interpolation not in INTERPOLATIONS:
         raise TableError(f"excitation.interpolation must be one of {list(INTERPOLATIONS)}, got "
                          f"{interpolation!r}")
     path = Path(path)
     if not path.is_file():
-        raise TableError(f"no such file: {path}")
+        raise TableError(f"no such file: {path} (give the CSV's path relative to the study "
+                         f"folder, columns {', '.join(COLUMNS)})")
     span = table_span(pinion_teeth, angle_span)
-    rows = _read_rows(path)
+    rows, line_of = _read_rows(path)
     torque_col = rows[:, 0]
     if np.any(np.diff(torque_col) < 0):
         bad = int(np.argmax(np.diff(torque_col) < 0)) + 1
         raise TableError(
-            f"torque_Nm is not monotonic: data row {bad + 1} ({torque_col[bad]:g} N·m) comes "
-            f"after {torque_col[bad - 1]:g} N·m (group rows by increasing torque level)"
+            f"line {line_of[bad]}: torque_Nm is not monotonic: data row {bad + 1} "
+            f"({torque_col[bad]:g} N·m) comes after {torque_col[bad - 1]:g} N·m on line "
+            f"{line_of[bad - 1]} (group rows by increasing torque level)"
         )
     levels, starts = np.unique(torque_col, return_index=True)
     if levels.size < 2:
         raise TableError(f"needs at least two torque levels for the stiffness (eq. 5), found "
-                         f"{levels.size}")
+                         f"{levels.size} ({', '.join(f'{t:g}' for t in levels)} N·m): add the "
+                         "rows of a second torque_Nm level (N·m on the driving gear) around "
+                         "the operating torques")
     if levels[0] <= 0:
-        raise TableError(f"torque levels must be positive, found {levels[0]:g} N·m")
+        raise TableError(f"line {line_of[starts[0]]}: torque levels must be positive, found "
+                         f"{levels[0]:g} N·m (torque_Nm is the magnitude of the driver torque, "
+                         "N·m > 0; give drive and coast as meshes.<m>.flank)")
     bounds = list(starts) + [len(rows)]
     angles, stes, closing = [], [], []
     for i, level in enumerate(levels):
         block = rows[bounds[i]:bounds[i + 1]]
         theta = np.radians(block[:, 1])
-        theta, ste, last = _check_level(theta, block[:, 2], span, level)
+        theta, ste, last = _check_level(theta, block[:, 2], span, level,
+                                        line_of[bounds[i]:bounds[i + 1]])
         angles.append(theta)
         stes.append(ste)
         closing.append(last)
@@ -160,59 +169,89 @@ def read_ste_table(path: str | Path, pinion_teeth: int, angle_span: str = "mesh_
     return table
 
 
-def _read_rows(path: Path) -> np.ndarray:
+def _read_rows(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    """The data rows (n, 3: torque, angle, STE) and the file line number (1-based) of each."""
     with open(path, encoding="utf-8", newline="") as handle:
-        lines = [line for line in handle if line.strip() and not line.lstrip().startswith("#")]
-    if not lines:
-        raise TableError("the file holds no header and no data")
-    reader = csv.reader(lines)
-    header = [h.strip() for h in next(reader)]
+        numbered = [(number, line) for number, line in enumerate(handle, start=1)
+                    if line.strip() and not line.lstrip().startswith("#")]
+    if not numbered:
+        raise TableError("the file holds no header and no data (an empty file): write the "
+                         f"header {','.join(COLUMNS)} and one row per torque level and angle")
+    header_line, header_text = numbered[0]
+    header = [h.strip() for h in next(csv.reader([header_text]))]
     missing = [c for c in COLUMNS if c not in header]
     if missing:
-        raise TableError(f"missing column(s) {missing}; the header must name {list(COLUMNS)}")
+        raise TableError(f"line {header_line}: missing column(s) {missing} in the header "
+                         f"{header}; the header must name {list(COLUMNS)} (units in the names: "
+                         "N·m, deg, m)")
     index = [header.index(c) for c in COLUMNS]
-    data = []
-    for number, row in enumerate(reader, start=1):
+    data, line_of = [], []
+    for (number, _), row in zip(numbered[1:], csv.reader(t for _, t in numbered[1:]),
+                                strict=True):
         try:
             values = [float(row[j]) for j in index]
         except (ValueError, IndexError) as exc:
-            raise TableError(f"data row {number}: cannot read three numbers from {row}") from exc
+            raise TableError(f"line {number}: cannot read three numbers ({', '.join(COLUMNS)}) "
+                             f"from {row}: every cell must be a plain number (SI: N·m, deg, "
+                             "m; '.' as decimal point)") from exc
         if not all(np.isfinite(values)):
-            raise TableError(f"data row {number}: NaN or infinite value in {row}")
+            raise TableError(f"line {number}: NaN or infinite value in {row}: give every "
+                             "torque, angle and STE as a finite number (drop rows without a "
+                             "computed STE, then the angle grid must still be complete)")
         data.append(values)
+        line_of.append(number)
     if not data:
-        raise TableError("the file has a header but no data rows")
-    return np.asarray(data)
+        raise TableError("the file has a header but no data rows: add one row per torque "
+                         f"level and angle ({', '.join(COLUMNS)})")
+    return np.asarray(data), np.asarray(line_of)
 
 
-def _check_level(theta, ste, span, level):
-    """Checked angles, STE and the value just before the period end of one level."""
+def _check_level(theta, ste, span, level, lines):
+    """Checked angles, STE and the value just before the period end of one level (``lines``:
+    the file line of each row, for the messages)."""
     steps = np.diff(theta)
     if np.any(steps < 0):
-        raise TableError(f"torque level {level:g} N·m: pinion angles must increase")
+        bad = int(np.argmax(steps < 0)) + 1
+        raise TableError(f"line {lines[bad]}: torque level {level:g} N·m: pinion angles must "
+                         f"increase, {np.degrees(theta[bad]):.6g} deg comes after "
+                         f"{np.degrees(theta[bad - 1]):.6g} deg on line {lines[bad - 1]} (sort "
+                         "the rows of each level by pinion_angle_deg)")
     repeated = steps == 0
     if np.any(repeated[1:] & repeated[:-1]):
-        where = np.degrees(theta[2:][repeated[1:] & repeated[:-1]][0])
-        raise TableError(f"torque level {level:g} N·m: angle {where:.6g} deg appears more than "
-                         f"twice (a jump is two rows: the value before, then after)")
+        bad = int(np.argmax(repeated[1:] & repeated[:-1])) + 2
+        raise TableError(f"line {lines[bad]}: torque level {level:g} N·m: angle "
+                         f"{np.degrees(theta[bad]):.6g} deg appears more than twice (a jump is "
+                         "two rows: the value before, then after)")
+    same = repeated & (np.diff(ste) == 0)
+    if np.any(same):
+        bad = int(np.argmax(same)) + 1
+        raise TableError(f"line {lines[bad]} repeats line {lines[bad - 1]} (torque {level:g} "
+                         f"N·m, angle {np.degrees(theta[bad]):.6g} deg, same STE): delete one "
+                         "of them (two rows at one angle are a jump: the value before, then "
+                         "after)")
     if theta[0] < -1e-9 or theta[-1] > span * (1 + 1e-9):
-        raise TableError(f"torque level {level:g} N·m: angles must lie in [0, "
-                         f"{np.degrees(span):.6g}] deg")
+        bad = 0 if theta[0] < -1e-9 else theta.size - 1
+        raise TableError(f"line {lines[bad]}: torque level {level:g} N·m: angles must lie in "
+                         f"[0, {np.degrees(span):.6g}] deg (one period, "
+                         "excitation.angle_span), found "
+                         f"{np.degrees(theta[bad]):.6g} deg")
     last = float(ste[0])
     if theta.size >= 2 and abs(theta[-1] - (theta[0] + span)) < 1e-9 * span:
         # the closing point of the period: the value just before the period end
         last = float(ste[-1])
-        theta, ste = theta[:-1], ste[:-1]
+        theta, ste, lines = theta[:-1], ste[:-1], lines[:-1]
     if np.unique(theta).size < 4:
-        raise TableError(f"torque level {level:g} N·m: needs at least 4 angles per period")
+        raise TableError(f"line {lines[0]}: torque level {level:g} N·m: needs at least 4 "
+                         f"angles per period, found {np.unique(theta).size}")
     steps = np.diff(np.concatenate([theta, [theta[0] + span]]))
     typical = np.median(steps[steps > 0])
     if steps.max() > 1.5 * typical:
         where = int(np.argmax(steps))
         raise TableError(
-            f"torque level {level:g} N·m: gap of {np.degrees(steps[where]):.4g} deg after "
-            f"{np.degrees(theta[where]):.6g} deg (typical step {np.degrees(typical):.4g} deg); "
-            f"the angles must cover the whole period of {np.degrees(span):.6g} deg"
+            f"line {lines[where]}: torque level {level:g} N·m: gap of "
+            f"{np.degrees(steps[where]):.4g} deg after {np.degrees(theta[where]):.6g} deg "
+            f"(typical step {np.degrees(typical):.4g} deg); the angles must cover the whole "
+            f"period of {np.degrees(span):.6g} deg: add the missing rows"
         )
     return theta, ste, last
 
