@@ -72,7 +72,7 @@ from pipeline.study.pair import analytic_excitation, analytic_pair
 from pipeline.study.speeds import speed_block
 from pipeline.study.ste_inputs import synthetic_excitation, table_excitation
 from pipeline.study.train import build_drive_train
-from pipeline.study.train_spec import train_spec
+from pipeline.study.train_spec import stiffness_block, train_spec
 
 
 class ConfigWarning(UserWarning):
@@ -797,13 +797,22 @@ def _check_ste_settings(cfg: Mapping, base_dir: Path, case: str | None) -> None:
         elif excitation["method"] == "table":
             file_path = resolve_path(excitation["file"], base_dir)
             key = f"meshes.{name}.excitation.file"
+            folder = Path(base_dir).resolve()
+            if not Path(file_path).resolve().is_relative_to(folder):
+                raise ConfigError(
+                    key, excitation["file"],
+                    f"resolves to {Path(file_path).resolve()}, outside the study folder "
+                    f"{folder}: the results would depend on a file the study does not hold "
+                    f"(nor its provenance); copy it into the study folder and give its path "
+                    f"relative to it, e.g. '{Path(file_path).name}'", case)
             driver = cfg["gears"][mesh["driver"]]
             spec = table_excitation(excitation)
             try:
                 table = ste_table.read_ste_table(file_path, driver["teeth"], spec.angle_span,
                                                  spec.interpolation)
             except ste_table.TableError as exc:
-                raise ConfigError(key, excitation["file"], str(exc), case) from exc
+                raise ConfigError(key, excitation["file"], f"{Path(file_path).name}: {exc}",
+                                  case) from exc
             for torque in cfg["operating"]["torques"]:
                 pinion = torque * ratios[name]
                 low, high = pinion * (1 - step), pinion * (1 + step)
@@ -880,7 +889,13 @@ def check_supports(config: dict, case: str | None = None) -> None:
         parts = []
         for shaft, directions in free.items():
             own = sorted(n for n, e in config["bearings"].items() if e["shaft"] == shaft)
-            fixes = " and ".join(_SUPPORT_FIX[d] for d in directions)
+            radial = [n for n in own
+                      if stiffness_block(config["bearings"][n]["stiffness"])[1, 1] > 0]
+            if "tilt" in directions and "radial translation" in directions and radial:
+                # the radial motion is the tilt about the radial bearing(s)
+                directions = [d for d in directions if d != "radial translation"]
+                directions[directions.index("tilt")] = f"tilt (about bearing(s) {radial})"
+            fixes = " and ".join(_SUPPORT_FIX[d.split(" (")[0]] for d in directions)
             parts.append(f"shaft '{shaft}' is free in {', '.join(directions)}: add a bearing on "
                          f"shaft '{shaft}' with {fixes}, or give one of its bearings {own} "
                          "that stiffness")
