@@ -174,7 +174,8 @@ def check_case(cfg: Mapping, base_dir: str | Path = ".",
     for name, flank in flanks.items():
         if flank != flanks[first]:
             raise ConfigError(f"meshes.{name}.flank", flank,
-                              f"differs from meshes.{first}.flank ({flanks[first]!r}): the flank "
+                              f"differs from meshes.{first}.flank ({flanks[first]!r}): set "
+                              f"meshes.{name}.flank: {flanks[first]}; the flank "
                               "follows the sense of the torque, which reverses on every mesh of "
                               "the train at once (coast: the input torque opposes the rotation)",
                               case)
@@ -187,14 +188,18 @@ def check_case(cfg: Mapping, base_dir: str | Path = ".",
     for i, block in enumerate(cfg["operating"]["speeds_rpm"]):
         path = f"operating.speeds_rpm[{i}]"
         if block["name"] in names[:i]:
-            raise ConfigError(f"{path}.name", block["name"], "speed block names must be unique",
-                              case)
+            first = names.index(block["name"])
+            raise ConfigError(f"{path}.name", block["name"],
+                              f"speed block names must be unique: block {first} has it; rename "
+                              f"this block (e.g. '{block['name']}_{i}')", case)
         has_range = all(k in block for k in ("start", "stop", "num"))
         if has_range == ("values" in block):
-            raise ConfigError(path, block, "give either start, stop and num, or values", case)
+            raise ConfigError(path, block, "give either start, stop and num (rpm, rpm, count), "
+                              "or values (a list of rpm)", case)
         if has_range and block["stop"] < block["start"]:
             raise ConfigError(f"{path}.stop", block["stop"],
-                              f"must not be below start ({block['start']} rpm)", case)
+                              f"must not be below start ({block['start']:g} rpm): swap start "
+                              "and stop (rpm)", case)
         if has_range and block["num"] == 1 and block["stop"] != block["start"]:
             raise ConfigError(f"{path}.num", 1,
                               f"one speed between start {block['start']:g} rpm and stop "
@@ -324,9 +329,10 @@ def _check_mesh(cfg, name: str, mesh: Mapping, base_dir: Path,
                           f"both gears are on shaft '{g1['shaft']}'", case)
     if g1["kind"] != g2["kind"]:
         # blame the gear that also meshes elsewhere less: the one whose kind is the odd one
+        # blame the reference to a gear that meshes elsewhere (a name taken from another mesh)
         role, gear = ("driven", g2)
-        if _other_meshes(cfg, mesh["driven"], name) and not _other_meshes(cfg, mesh["driver"],
-                                                                           name):
+        if _other_meshes(cfg, mesh["driver"], name) and not _other_meshes(cfg, mesh["driven"],
+                                                                          name):
             role, gear = ("driver", g1)
         other = g1 if role == "driven" else g2
         elsewhere = _other_meshes(cfg, mesh[role], name)
@@ -690,19 +696,30 @@ def _check_excitation(cfg, name: str, mesh: Mapping, base_dir: Path, case: str |
                           f"keys {extra} do not belong to method '{method}'", case)
     if method == "synthetic":
         if "mean_stiffness" not in excitation:
+            width = min(cfg["gears"][mesh[r]]["face_width"] for r in ("driver", "driven"))
             raise ConfigError(f"{path}.mean_stiffness", None,
-                              "method synthetic needs mean_stiffness (N/m)", case)
+                              f"method synthetic needs mean_stiffness (N/m), e.g. c_γ b ≈ "
+                              f"2e10 N/m² × {width:g} m = {2e10 * width:.3g} N/m (ISO 6336-1 "
+                              "method C, c_γ ≈ 20 N/(mm·µm))", case)
         orders = [h["order"] for h in excitation["harmonics"]]
         if len(set(orders)) != len(orders):
-            raise ConfigError(f"{path}.harmonics", orders, "each order may appear once", case)
+            twice = sorted({o for o in orders if orders.count(o) > 1})
+            raise ConfigError(f"{path}.harmonics", orders,
+                              f"each order may appear once, order(s) {twice} appear more: give "
+                              "one entry per order (amplitude relative to mean_stiffness, "
+                              "phase_deg in deg)", case)
         total = sum(h["amplitude"] for h in excitation["harmonics"])
         if total >= 1.0:
             raise ConfigError(f"{path}.harmonics", excitation["harmonics"],
                               f"relative amplitudes sum to {total:.3g} ≥ 1: the stiffness could "
-                              f"become zero or negative", case)
+                              f"become zero or negative; scale them by {0.95 / total:.3g} (sum "
+                              "0.95) or less", case)
     elif method == "table":
         if "file" not in excitation:
-            raise ConfigError(f"{path}.file", None, "method table needs a file", case)
+            raise ConfigError(f"{path}.file", None,
+                              "method table needs a file: the CSV of the STE (columns "
+                              f"{', '.join(ste_table.COLUMNS)}), its path relative to the study "
+                              "folder", case)
     else:
         for role in ("driver", "driven"):
             micro = excitation.get("modifications", {}).get(role)
@@ -710,7 +727,8 @@ def _check_excitation(cfg, name: str, mesh: Mapping, base_dir: Path, case: str |
             teeth = cfg["gears"][mesh[role]]["teeth"]
             if errors and len(errors) != teeth:
                 raise ConfigError(f"{path}.modifications.{role}.pitch_errors", errors,
-                                  f"needs one value per tooth ({teeth})", case)
+                                  f"needs one value per tooth of gear '{mesh[role]}' ({teeth} "
+                                  f"values, m), got {len(errors)}", case)
 
 
 def _check_report(cfg: Mapping, case: str | None) -> None:
@@ -791,7 +809,8 @@ def _check_ste_settings(cfg: Mapping, base_dir: Path, case: str | None) -> None:
             if 2 * top >= points:
                 raise ConfigError("ste.points_per_period", points,
                                   f"too few for harmonic order {top} of mesh '{name}' (need more "
-                                  f"than {2 * top})", case)
+                                  f"than {2 * top}): set ste.points_per_period: "
+                                  f"{max(8, 2 ** (2 * top).bit_length())}", case)
         elif excitation["method"] == "analytic":
             _check_analytic(cfg, name, mesh, ratios[name], step, case)
         elif excitation["method"] == "table":

@@ -1,7 +1,7 @@
 # too few STE points per mesh period for the highest harmonic
 expect:
   path: ste.points_per_period
-  reason: too few for harmonic order 5
+  reason: [too few for harmonic order 5, "set ste.points_per_period: 16"]
 set:
   ste.points_per_period: 8
   cases.realistic.meshes.spur.excitation.harmonics.3:
