@@ -482,6 +482,25 @@ def _rack_undercut_limits(spec, i: int) -> tuple[float, int]:
     return x_min, z_min
 
 
+def _first_fit(spec, field: str, i: int, start: float, step: float,
+               compensate: bool = False) -> float | None:
+    """The first value start + k·step (k = 0 … 200) of ``field`` of gear ``i`` for which the
+    pair's geometry passes every check of :func:`cylindrical_pair_geometry` (``compensate``:
+    the mate's value moves the other way, x1 + x2 kept, so the centre distance stays)."""
+    for k in range(201):
+        values = list(getattr(spec, field))
+        value = round(start + k * step, 6)
+        if compensate:
+            values[1 - i] = round(values[1 - i] - (value - values[i]), 6)
+        values[i] = value
+        try:
+            cylindrical_pair_geometry(replace(spec, **{field: tuple(values)}))
+        except GearGeometryError:
+            continue
+        return value
+    return None
+
+
 def _profiles(spec):
     return tuple(tooth_profile(spec.teeth[i], spec.normal_module, spec.normal_pressure_angle,
                                spec.helix_angle, spec.profile_shift[i],
@@ -502,16 +521,7 @@ def _blame_pair_geometry(mesh: str, names, spec, exc, case) -> None:
     text = str(exc)
     if isinstance(exc, ContactRatioError):
         i = 0 if h_a[0] <= h_a[1] else 1
-        fit = None
-        for step in range(1, 101):
-            trial = list(h_a)
-            trial[i] = round(h_a[i] + 0.01 * step, 2)
-            try:
-                cylindrical_pair_geometry(replace(spec, addendum_coefficient=tuple(trial)))
-            except GearGeometryError:
-                continue
-            fit = trial[i]
-            break
+        fit = _first_fit(spec, "addendum_coefficient", i, h_a[i] + 0.01, 0.01)
         wider = ""
         if spec.helix_angle > 0:
             eps_a = _contact_ratio(spec, p, a_w, loa)
@@ -527,7 +537,7 @@ def _blame_pair_geometry(mesh: str, names, spec, exc, case) -> None:
     if "clearance" in text:
         c = [a_w - p[i].tip_radius - p[1 - i].root_radius for i in (0, 1)]
         i = int(np.argmin(c))
-        fit = math.floor((h_a[i] + c[i] / m) * 1000) / 1000
+        fit = _fit_or_bound(spec, i, math.floor((h_a[i] + c[i] / m) * 1000) / 1000)
         raise ConfigError(
             f"gears.{names[i]}.addendum_coefficient", h_a[i],
             f"mesh '{mesh}': the tip of '{names[i]}' (r_a = {p[i].tip_radius:.6g} m) reaches "
@@ -541,7 +551,8 @@ def _blame_pair_geometry(mesh: str, names, spec, exc, case) -> None:
         if isinstance(exc, UndercutError):
             _blame_undercut(mesh, names, spec, victim, text, case)
         r_max = math.hypot(rb[i], loa)
-        fit = math.floor((h_a[i] - (p[i].tip_radius - r_max) / m) * 1000) / 1000
+        fit = _fit_or_bound(spec, i,
+                            math.floor((h_a[i] - (p[i].tip_radius - r_max) / m) * 1000) / 1000)
         raise ConfigError(
             f"gears.{names[i]}.addendum_coefficient", h_a[i],
             f"mesh '{mesh}': {text}: the tip of '{names[i]}' (r_a = {p[i].tip_radius:.6g} m) "
@@ -554,7 +565,8 @@ def _blame_pair_geometry(mesh: str, names, spec, exc, case) -> None:
     i = 1 - victim
     roll_form = math.sqrt(max(p[victim].form_radius ** 2 - rb[victim] ** 2, 0.0))
     r_max = math.hypot(rb[i], loa - roll_form)
-    fit = math.floor((h_a[i] - (p[i].tip_radius - r_max) / m) * 1000) / 1000
+    fit = _fit_or_bound(spec, i, math.floor((h_a[i] - (p[i].tip_radius - r_max) / m) * 1000)
+                        / 1000)
     raise ConfigError(
         f"gears.{names[i]}.addendum_coefficient", h_a[i],
         f"mesh '{mesh}': {text}: the tip of '{names[i]}' must stay within {r_max:.6g} m to "
@@ -563,16 +575,27 @@ def _blame_pair_geometry(mesh: str, names, spec, exc, case) -> None:
         f"gears.{names[victim]}.profile_shift", case)
 
 
+def _fit_or_bound(spec, i: int, bound: float) -> float:
+    """The largest addendum coefficient of gear ``i`` at or below ``bound`` (a closed-form
+    limit of one condition) for which the whole pair geometry passes, in steps of 0.005;
+    ``bound`` itself when none does within 1 module."""
+    fit = _first_fit(spec, "addendum_coefficient", i, bound, -0.005)
+    return bound if fit is None or fit < bound - 1.0 else fit
+
+
 def _blame_undercut(mesh, names, spec, i, text, case) -> None:
     x_min, z_min = _rack_undercut_limits(spec, i)
+    fit = _first_fit(spec, "profile_shift", i, math.ceil(x_min * 100) / 100, 0.01,
+                     compensate=True)
+    x_fit = fit if fit is not None else math.ceil(x_min * 100) / 100
     raise ConfigError(
         f"gears.{names[i]}.profile_shift", spec.profile_shift[i],
         f"mesh '{mesh}': {text}: '{names[i]}' has too few teeth ({spec.teeth[i]:g}) for its "
         f"profile shift at α_n = {math.degrees(spec.normal_pressure_angle):g} deg (no undercut "
         f"needs z ≥ 2 (h* − x) cos β / sin²α_t = {z_min}); set "
-        f"gears.{names[i]}.profile_shift ≥ {math.ceil(x_min * 100) / 100:g} (in modules; the "
-        "mate's profile_shift lowered by as much keeps the centre distance), or give more "
-        "teeth", case)
+        f"gears.{names[i]}.profile_shift ≥ {x_fit:g} (in modules; x_min = "
+        f"{x_min:.3g} for no undercut; the mate's profile_shift lowered by as much keeps the "
+        "centre distance), or give more teeth", case)
 
 
 def _contact_ratio(spec, p, a_w, loa) -> float:
