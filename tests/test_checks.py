@@ -19,6 +19,7 @@ from pipeline.config.errors import ConfigError
 from pipeline.gears.profile import tooth_profile
 from pipeline.study.cases import prepare_study
 from pipeline.study.checks import ConfigWarning, did_you_mean, free_directions
+
 from support import default_config
 
 _FIX = re.compile(r"set (gears\.\w+\.\w+)(?: ≥| ≤|:) (-?\d[\d.]*(?:e[+-]?\d+)?)")
