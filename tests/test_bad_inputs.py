@@ -30,7 +30,9 @@ def _load(study_file):
     return load_yaml(study_file)
 
 
-def test_corpus_names_are_unique():
+def test_corpus_is_large_and_names_are_unique():
+    """The issue asks for at least 80 entries, each its own file."""
+    assert len(CORPUS) >= 80, len(CORPUS)
     assert len(set(IDS)) == len(IDS)
 
 

@@ -11,14 +11,13 @@ from __future__ import annotations
 
 import math
 import re
-import warnings
 
 import pytest
 
 from pipeline.config.errors import ConfigError
 from pipeline.gears.profile import tooth_profile
 from pipeline.study.cases import prepare_study
-from pipeline.study.checks import ConfigWarning, did_you_mean, free_directions
+from pipeline.study.checks import did_you_mean, free_directions
 
 from support import default_config
 
@@ -26,8 +25,7 @@ _FIX = re.compile(r"set (gears\.\w+\.\w+)(?: ≥| ≤|:) (-?\d[\d.]*(?:e[+-]?\d+
 
 
 def _error(cfg, tmp_path) -> ConfigError:
-    with pytest.raises(ConfigError) as info, warnings.catch_warnings():
-        warnings.simplefilter("ignore", ConfigWarning)
+    with pytest.raises(ConfigError) as info:
         prepare_study(cfg, tmp_path)
     return info.value
 
@@ -43,9 +41,7 @@ def _set(cfg, dotted: str, value) -> None:
 def _accepted_or_elsewhere(cfg, tmp_path, path: str) -> None:
     """The study passes, or fails on another key than the one fixed."""
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", ConfigWarning)
-            prepare_study(cfg, tmp_path)
+        prepare_study(cfg, tmp_path)
     except ConfigError as exc:
         assert exc.path != path, str(exc)
 
@@ -118,27 +114,9 @@ def test_undercut_limit_matches_the_rack_generation(x):
 
 
 def test_default_study_gives_no_warning(tmp_path):
-    """Invariant: the default study runs without a ConfigWarning."""
-    with warnings.catch_warnings():
-        warnings.simplefilter("error", ConfigWarning)
-        prepare_study(default_config(), tmp_path)
-
-
-def test_bearing_in_a_gear_face_is_a_warning(tmp_path):
-    """A ground bearing within half the face width of a gear station: accepted, warned."""
-    cfg = default_config()
-    cfg["bearings"]["B4"]["station"] = 0.125       # spur wheel at 0.12, face 0.04
-    with pytest.warns(ConfigWarning, match="within the face of gear 'spur_wheel'") as record:
-        prepare_study(cfg, tmp_path)
-    assert any(w.message.path == "bearings.B4.station" for w in record)
-
-
-def test_overlapping_speed_blocks_are_a_warning(tmp_path):
-    cfg = default_config()
-    cfg["operating"]["speeds_rpm"][1]["start"] = 5600.0
-    with pytest.warns(ConfigWarning, match="overlaps block 'approach'") as record:
-        prepare_study(cfg, tmp_path)
-    assert any(w.message.path == "operating.speeds_rpm[1]" for w in record)
+    """Invariant: the default study runs without a ConfigWarning (the warnings themselves are
+    entries of the corpus, tests/bad_inputs, with ``warning: true``)."""
+    assert prepare_study(default_config(), tmp_path).warnings == ()
 
 
 def test_a_held_model_has_no_free_direction():

@@ -145,7 +145,10 @@ def _build_cases(base: dict, overrides: Mapping, schema: dict, base_dir: Path, c
                 seen.add((warning.path, repr(warning.value)))
                 warnings.append(warning)
         if check:
-            check_case(merged, base_dir, case=name)
+            for warning in check_case(merged, base_dir, case=name):
+                if (warning.path, repr(warning.value)) not in seen:
+                    seen.add((warning.path, repr(warning.value)))
+                    warnings.append(warning)
         cases[name] = Case(name=name, config=merged, base_dir=base_dir)
     if check:
         check_report_study({name: case.config for name, case in cases.items()})

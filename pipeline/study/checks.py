@@ -8,8 +8,8 @@ is a :class:`pipeline.config.errors.ConfigError` naming the key path, the value 
 reason, raised before any job runs; a message names the key the user most likely got wrong,
 the unit and the value that would fit.
 
-What the model accepts with a :class:`ConfigWarning` instead (:func:`check_case` returns them
-and issues them with :func:`warnings.warn`):
+What the model accepts with a :class:`ConfigWarning` instead (:func:`check_case` returns them;
+:func:`pipeline.study.cases.prepare_study` gathers them in ``Study.warnings``):
 
 - a ground bearing at a gear's station (within half its face width): physically the bearing
   sits beside the gear, and at the gear node the mesh force goes straight into it without
@@ -26,10 +26,8 @@ one): a duplicated bearing doubles the support stiffness silently.
 
 from __future__ import annotations
 
-import difflib
 import functools
 import math
-import warnings
 from collections.abc import Mapping
 from dataclasses import replace
 from pathlib import Path
@@ -38,7 +36,7 @@ from typing import Any
 import numpy as np
 
 from pipeline.canonical import number_label
-from pipeline.config.errors import ConfigError
+from pipeline.config.errors import ConfigError, ConfigWarning, nearest
 from pipeline.config.load import resolve_path
 from pipeline.excitation import table as ste_table
 from pipeline.fem import assembly, static
@@ -75,20 +73,11 @@ from pipeline.study.train import build_drive_train
 from pipeline.study.train_spec import stiffness_block, train_spec
 
 
-class ConfigWarning(UserWarning):
-    """A study configuration that runs but is probably not what the user meant: key path,
-    value and reason, printed like a :class:`ConfigError`."""
-
-    def __init__(self, path: str, value: Any, reason: str, case: str | None = None):
-        self.path, self.value, self.reason, self.case = path, value, reason, case
-        super().__init__(str(ConfigError(path, value, reason, case)))
-
-
 def did_you_mean(name: Any, known) -> str:
     """`` (did you mean 'x'?)`` for the closest of ``known`` names (difflib ratio ≥ 0.6), or
     an empty string."""
-    close = difflib.get_close_matches(str(name), [str(k) for k in known], n=1)
-    return f" (did you mean {close[0]!r}?)" if close else ""
+    phrase = nearest(str(name), [str(k) for k in known])
+    return f" ({phrase})" if phrase else ""
 
 
 def _check_ref(cfg, kind: str, name: Any, path: str, case: str | None) -> None:
@@ -116,8 +105,7 @@ def check_case(cfg: Mapping, base_dir: str | Path = ".",
     Returns
     -------
     list of :class:`ConfigWarning`
-        What runs but is probably not meant (module docstring); each is also issued with
-        :func:`warnings.warn`.
+        What runs but is probably not meant (module docstring).
 
     Raises
     ------
@@ -215,8 +203,6 @@ def check_case(cfg: Mapping, base_dir: str | Path = ".",
     _check_report(cfg, case)
     _check_ste_settings(cfg, Path(base_dir), case)
     check_supports(cfg, case)
-    for warning in found:
-        warnings.warn(warning, stacklevel=2)
     return found
 
 
