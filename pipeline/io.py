@@ -5,8 +5,12 @@ Every stage writes its result through :func:`write_dataset`, which
 - refuses a data variable or coordinate without ``units`` and ``long_name`` attributes, a
   name that is not in the registry (:mod:`pipeline.registry`), and a registered name with
   other units;
-- attaches provenance: the package version, the stage, the canonical JSON of the config slice
-  the stage read and its SHA-256, and the fingerprint of the stage's code;
+- attaches provenance (:data:`PROVENANCE_KEYS`; ``python -m pipeline.provenance FILE`` prints
+  it): the package version, the stage, the canonical JSON of the config slice the stage read
+  (solver settings included, every default filled in) and its SHA-256, the fingerprint of the
+  stage's code, and the versions of Python and of the libraries that computed and wrote the
+  numbers (:func:`dependency_versions`); no time stamp, so that a rerun of the same study with
+  the same code writes identical attributes;
 - writes complex variables with ``auto_complex=True`` (a netCDF-4 compound type of two
   doubles, ``r`` and ``i``, which netCDF4-python and xarray read back as complex; the
   attribute ``complex_encoding`` says so in a file that has one);
@@ -17,14 +21,19 @@ Every stage writes its result through :func:`write_dataset`, which
   4 without shuffle 55.3; shuffle + zstd 9 or bzip2 9 (HDF5 plugins other readers may lack)
   55.0 and 56.5; the line amplitudes' mantissas are close to random, so no setting pays
   more than 2 %;
-- writes to a temporary file in the target folder and renames it, so that a failure leaves
-  no partial file.
+- writes to a temporary file in the target folder (``.NAME.XXXXXXXX.tmp``) and renames it,
+  so that a failure leaves no partial file; a write first removes the temporary files an
+  earlier, killed write of the same result left (SIGKILL runs no clean-up; every result has
+  one writer, its job, which Snakemake's lock keeps to one run at a time).
 """
 
 from __future__ import annotations
 
+import glob
 import os
+import platform
 import tempfile
+from importlib import metadata
 from pathlib import Path
 from typing import Any
 
@@ -34,6 +43,25 @@ import xarray as xr
 from pipeline import __version__
 from pipeline.canonical import canonical_json, config_hash
 from pipeline.registry import RESULTS
+
+#: the provenance attributes of every result file (:func:`write_dataset`)
+PROVENANCE_KEYS = ("stage", "pipeline_version", "config_slice", "config_hash",
+                   "code_fingerprint", "dependency_versions")
+
+#: distributions whose versions a result records (they compute or write its numbers)
+DEPENDENCIES = ("numpy", "scipy", "xarray", "netCDF4")
+
+
+def dependency_versions() -> dict[str, str]:
+    """Versions of Python, :data:`DEPENDENCIES` and the netCDF-C and HDF5 libraries that
+    netCDF4-python links (the file format's writers)."""
+    import netCDF4  # imported by xarray's netCDF-4 writer anyway
+
+    versions = {"python": platform.python_version()}
+    versions.update({name: metadata.version(name) for name in DEPENDENCIES})
+    versions["netcdf-c"] = netCDF4.__netcdf4libversion__
+    versions["hdf5"] = netCDF4.__hdf5libversion__
+    return versions
 
 
 class MissingUnitsError(ValueError):
@@ -112,6 +140,7 @@ def write_dataset(
             "config_slice": canonical_json(config_slice),
             "config_hash": config_hash(config_slice),
             "code_fingerprint": code_fingerprint,
+            "dependency_versions": canonical_json(dependency_versions()),
         }
     )
     if any(np.iscomplexobj(var) for var in out.variables.values()):
@@ -127,6 +156,9 @@ def write_dataset(
             encoding.setdefault(name, {})["_FillValue"] = None  # CF: no fill in coordinates
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
+    for stale in glob.glob(os.path.join(glob.escape(str(path.parent)),
+                                        f".{glob.escape(path.name)}.*.tmp")):
+        os.remove(stale)   # left by a killed write of this result (module docstring)
     handle, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     os.close(handle)
     try:
@@ -147,5 +179,4 @@ def read_dataset(path: str | Path) -> xr.Dataset:
 
 def provenance(ds: xr.Dataset) -> dict[str, str]:
     """The provenance attributes of a stage result."""
-    keys = ("stage", "pipeline_version", "config_slice", "config_hash", "code_fingerprint")
-    return {key: ds.attrs[key] for key in keys if key in ds.attrs}
+    return {key: ds.attrs[key] for key in PROVENANCE_KEYS if key in ds.attrs}
