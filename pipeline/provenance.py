@@ -19,7 +19,7 @@ _WRITE = ("cli.py", "io.py", "canonical.py", "registry.py")
 #: that builds its system from the model file).
 _TRAIN = ("stages/model.py", "study/train.py", "study/train_spec.py", "study/layout.py",
           "study/damping.py", "config/errors.py", "fem", "modal", "gears/geometry.py",
-          "gears/spec.py", "excitation/face.py", "signal/fourier.py")
+          "gears/spec.py", "excitation/face.py", "signal/fourier.py", "numerics.py")
 
 #: the gear and mesh summary (:mod:`pipeline.gears.summary`: the analytic model's geometry,
 #: not its tooth contact) that the ste stage writes and the report reads back
@@ -58,7 +58,7 @@ STAGE_MODULES: dict[str, tuple[str, ...]] = {
     "report": ("stages/report.py", "stages/report_view.py", "plots", "signal/lines.py",
                "signal/line_spectra.py", "signal/spectra_file.py", "signal/floor.py",
                "signal/dynamics_curves.py", "dynamics/contact.py",
-               "paths.py", "study/speeds.py", *_GEAR_SUMMARY, *_WRITE),
+               "paths.py", "study/speeds.py", "numerics.py", *_GEAR_SUMMARY, *_WRITE),
     "ste_figure": ("stages/ste_figure.py", "plots/ste.py", *_WRITE),
     # the findings rerun a speed of a block with the response stage's own set-up and solve
     "findings": ("stages/findings.py", "signal/floor.py", "signal/lines.py",

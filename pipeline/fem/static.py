@@ -316,13 +316,40 @@ def solve_static(k: ArrayLike | sp.spmatrix, f: ArrayLike, basis: np.ndarray | N
     if r == 0:
         q = spla.splu(k).solve(fp)
     else:
-        c = float(np.abs(k.diagonal()).mean()) or 1.0
-        nb = sp.csc_matrix(c * (basis if mass is None else sp.csr_matrix(mass) @ basis))
-        a = sp.bmat([[k, nb], [nb.T, None]], format="csc")
         rhs = np.vstack([fp, np.zeros((r, fp.shape[1]))])
-        sol = spla.splu(a).solve(rhs)
+        sol = spla.splu(bordered_matrix(k, basis, mass)).solve(rhs)
         q = sol[:n]
     return q[:, 0] if vec else q
+
+
+def bordered_matrix(k: ArrayLike | sp.spmatrix, basis: np.ndarray,
+                    mass: ArrayLike | sp.spmatrix | None = None) -> sp.csc_matrix:
+    """[[K, c B], [c Bᵀ, 0]] of :func:`solve_static`, B = M N (N without ``mass``), scaled by
+    c = mean |diag K| so that both blocks weigh alike (K itself without rigid modes)."""
+    k = sp.csc_matrix(k)
+    if basis.shape[1] == 0:
+        return k
+    c = float(np.abs(k.diagonal()).mean()) or 1.0
+    nb = sp.csc_matrix(c * (basis if mass is None else sp.csr_matrix(mass) @ basis))
+    return sp.bmat([[k, nb], [nb.T, None]], format="csc")
+
+
+def static_condition(k: ArrayLike | sp.spmatrix, basis: np.ndarray,
+                     mass: ArrayLike | sp.spmatrix | None = None) -> float:
+    """1-norm condition number κ₁ = ‖A‖₁ ‖A⁻¹‖₁ [1] of the static system A of
+    :func:`solve_static` (:func:`bordered_matrix`), ‖A⁻¹‖₁ by Higham's block estimator
+    (``scipy.sparse.linalg.onenormest``, Higham & Tisseur 2000; exact for small n, else a
+    lower bound, usually within a factor 3). A near-zero bearing stiffness or a nearly free
+    mechanism shows as a large κ₁: the static solution loses about log₁₀ κ₁ digits
+    (:data:`pipeline.numerics.STATIC_CONDITION_LIMIT`). inf when A is singular."""
+    a = bordered_matrix(k, basis, mass)
+    try:
+        lu = spla.splu(a)
+    except RuntimeError:  # exactly singular
+        return float("inf")
+    inverse = spla.LinearOperator(a.shape, matvec=lu.solve, dtype=float,
+                                  rmatvec=lambda x: lu.solve(x, trans="T"))
+    return float(spla.norm(a, 1) * spla.onenormest(inverse))
 
 
 def shaft_speed_ratios(model: DriveTrain, basis: np.ndarray,

@@ -11,7 +11,7 @@ correction of the response stage covers the rest).
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -29,7 +29,7 @@ from .campbell import (
     project,
     shaft_speeds,
     speed_ratios,
-    tracked_modes,
+    tracked_selection,
 )
 from .eigen import ModalBasis, mean_modes
 from .indicators import ModeIndicators, mesh_ratio_sum, mode_indicators
@@ -125,7 +125,18 @@ def modal_analysis(
         limit = campbell_limit
         if limit is None:
             limit = 0.5 * float(basis.frequencies[-1])
-        if track_energy_ratio is None and track_modes is None:
+        if track_energy_ratio is None and track_modes is None and basis.n_modes and not np.any(
+                basis.frequencies <= limit):
+            # a sweep far below the first mode: the lowest modes up to the mesh mode
+            count = int(np.argmax(ind.mesh_ratio.max(axis=1))) + 1
+            diagram = _tracked_campbell(matrices, model, basis, ind, speeds_rpm, ratios,
+                                        method, driver_teeth, harmonics, None, count, sweep_rpm)
+            diagram = replace(diagram, note=(
+                f"no mode at or below the Campbell limit {limit:.6g} Hz (the lowest is "
+                f"{float(basis.frequencies[0]):.6g} Hz); tracked the lowest {count} mode(s), "
+                f"up to the mode of largest mesh energy ratio (mode {count - 1}, "
+                f"{float(basis.frequencies[count - 1]):.6g} Hz)"))
+        elif track_energy_ratio is None and track_modes is None:
             diagram = campbell(matrices, model, basis, speeds_rpm, ratios, method=method,
                                frequency_limit=limit)
         else:
@@ -146,6 +157,7 @@ def _tracked_campbell(matrices, model, basis, ind, speeds_rpm, ratios, method, d
     speeds = np.asarray(speeds_rpm, float)
     reduced = project(basis, matrices)
     bands = frequency_bands(basis, reduced, shaft_speeds(ratios, float(np.abs(speeds).max())))
+    note = ""
     if count is not None:
         chosen = np.arange(min(int(count), basis.n_modes))
     else:
@@ -154,7 +166,9 @@ def _tracked_campbell(matrices, model, basis, ind, speeds_rpm, ratios, method, d
         per_rpm = mesh_frequency_per_rpm(model, ratios, driver_teeth_in_order(model,
                                                                             driver_teeth))
         sweep = (float(speeds.min()), float(speeds.max())) if sweep_rpm is None else sweep_rpm
-        chosen = tracked_modes(bands, ind.mesh_ratio, per_rpm, sweep, harmonics, threshold)
-    return campbell(matrices, model, basis, speeds, ratios, method=method, modes=chosen,
-                    tracked_top=float(bands[1][chosen].max()),
-                    reduced=reduced if method == "projected" else None)
+        chosen, note = tracked_selection(bands, ind.mesh_ratio, per_rpm, sweep, harmonics,
+                                         threshold)
+    diagram = campbell(matrices, model, basis, speeds, ratios, method=method, modes=chosen,
+                       tracked_top=float(bands[1][chosen].max()),
+                       reduced=reduced if method == "projected" else None)
+    return replace(diagram, note=note) if note else diagram

@@ -105,6 +105,9 @@ class Campbell:
     method : "projected" or "full"
     mesh_names : mesh names (columns of ``mesh_ratio``)
     basis_modes : mean-system modes of the projection (-1: the full state space)
+    note : why the tracks are not the requested ones ("" when they are): no oscillatory
+        mode at the first speed (no tracks), or the tracking fell back to another selection
+        (:func:`tracked_selection`, :func:`pipeline.modal.analysis.modal_analysis`)
     """
 
     speeds_rpm: np.ndarray
@@ -122,6 +125,7 @@ class Campbell:
     method: str
     mesh_names: tuple[str, ...]
     basis_modes: int = -1
+    note: str = ""
 
     @property
     def whirl(self) -> np.ndarray:
@@ -246,7 +250,7 @@ def tracked_modes(bands: tuple[np.ndarray, np.ndarray], mesh_ratio: np.ndarray,
     which they store a strain-energy ratio ρ_j,m ≥ ``threshold`` (docs/modes.md §2: below it a
     crossing hardly responds). Indices, increasing; when no mode qualifies, the crossable mode
     with the largest ρ (or, without any, the mode with the largest ρ), so that the diagram
-    keeps one track.
+    keeps one track (:func:`tracked_selection` also says which rule chose).
 
     Parameters
     ----------
@@ -257,6 +261,16 @@ def tracked_modes(bands: tuple[np.ndarray, np.ndarray], mesh_ratio: np.ndarray,
     harmonics : mesh harmonics h of the critical-speed table
     threshold : ρ threshold [1]
     """
+    return tracked_selection(bands, mesh_ratio, mesh_frequency_per_rpm, sweep_rpm, harmonics,
+                             threshold)[0]
+
+
+def tracked_selection(bands: tuple[np.ndarray, np.ndarray], mesh_ratio: np.ndarray,
+                      mesh_frequency_per_rpm: np.ndarray, sweep_rpm: tuple[float, float],
+                      harmonics: Sequence[int], threshold: float) -> tuple[np.ndarray, str]:
+    """:func:`tracked_modes` (same parameters) and a note: "" when some mode qualifies, else
+    which fall-back chose the single track (no mode of ρ ≥ ``threshold`` a line can cross:
+    e.g. a sweep far below the mesh mode)."""
     low, high = bands
     n_lo, n_hi = sorted(abs(float(v)) for v in sweep_rpm)
     per_rpm = np.asarray(mesh_frequency_per_rpm, float)
@@ -265,11 +279,17 @@ def tracked_modes(bands: tuple[np.ndarray, np.ndarray], mesh_ratio: np.ndarray,
         crossable |= ((high[:, None] >= h * per_rpm[None, :] * n_lo)
                       & (low[:, None] <= h * per_rpm[None, :] * n_hi))
     chosen = np.flatnonzero(np.any(crossable & (mesh_ratio >= threshold), axis=1))
-    if chosen.size == 0:
-        score = np.where(crossable, mesh_ratio, -1.0).max(axis=1)
-        chosen = np.array([int(np.argmax(score if score.max() >= 0 else
-                                         mesh_ratio.max(axis=1)))])
-    return chosen
+    if chosen.size:
+        return chosen, ""
+    score = np.where(crossable, mesh_ratio, -1.0).max(axis=1)
+    any_crossable = bool(score.max() >= 0)
+    best = int(np.argmax(score if any_crossable else mesh_ratio.max(axis=1)))
+    rule = ("the crossable mode of largest ρ" if any_crossable else
+            "no mode is crossable within the sweep: the mode of largest ρ (the mesh mode)")
+    return np.array([best]), (
+        f"no mode that a mesh line h·fe (h ≤ {max(harmonics)}) can cross within the sweep "
+        f"{n_lo:.6g}–{n_hi:.6g} rpm has ρ ≥ {threshold:g}; tracked {rule}: mode {best} "
+        f"({0.5 * (low[best] + high[best]):.6g} Hz, ρ = {float(mesh_ratio[best].max()):.3g})")
 
 
 def _oscillatory(lam: np.ndarray) -> np.ndarray:
@@ -640,8 +660,8 @@ def campbell(
         n_tracks = int(min(n_tracks, f0.size))
         first = np.arange(n_tracks)
         top = f0[n_tracks - 1] if n_tracks else 0.0
-    if n_tracks == 0:
-        raise ModalError("no oscillatory mode at the first speed")
+    if n_tracks == 0:  # nothing to track: an empty diagram that says so (no crossings)
+        return _no_tracks(speeds, ratios, method, model, reduced, f0, limit)
     if method == "projected" and not complete and top > 0.5 * basis_top:
         warnings.warn(f"projected Campbell: tracked modes reach {top:.0f} Hz but the basis "
                       f"stops at {basis_top:.0f} Hz; keep basis modes up to ≥ 2× "
@@ -696,6 +716,26 @@ def campbell(
                     mac=mac, mean_mode=mean, n_dropped=dropped, method=method,
                     mesh_names=mesh_names(model),
                     basis_modes=-1 if reduced is None else int(reduced.omega2.size))
+
+
+def _no_tracks(speeds, ratios, method, model, reduced, f0, limit) -> Campbell:
+    """The Campbell diagram without tracks (n_track = 0) and the note of why: no oscillatory
+    mode at the first speed, or none below the tracking limit ``limit`` [Hz]."""
+    shape = (speeds.size, 0)
+    empty = np.full(shape, np.nan)
+    lowest = f"; the lowest is {float(np.min(f0)):.6g} Hz" if f0.size else ""
+    why = (f"no oscillatory mode at or below {limit:.6g} Hz at the first speed"
+           if limit is not None and f0.size else "no oscillatory mode at the first speed")
+    return Campbell(speeds_rpm=speeds, ratios=dict(ratios), frequencies=empty,
+                    damping_ratios=empty.copy(), whirl_index=empty.copy(),
+                    lateral_share=empty.copy(), forward_share=empty.copy(),
+                    backward_share=empty.copy(),
+                    mesh_ratio=np.full(shape + (len(model.meshes),), np.nan), mac=empty.copy(),
+                    mean_mode=np.full(shape, -1, dtype=int),
+                    n_dropped=np.zeros(speeds.size, dtype=int), method=method,
+                    mesh_names=mesh_names(model),
+                    basis_modes=-1 if reduced is None else int(reduced.omega2.size),
+                    note=f"{why}{lowest}: no mode tracked, no critical speed")
 
 
 def driver_teeth_in_order(model: DriveTrain,

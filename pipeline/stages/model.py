@@ -45,7 +45,7 @@ import numpy as np
 import scipy.sparse as sp
 import xarray as xr
 
-from pipeline import registry
+from pipeline import numerics, registry
 from pipeline.cli import run_stage, stage_parser
 from pipeline.config.errors import ConfigError
 from pipeline.excitation.face import FaceRows, face_rows
@@ -75,6 +75,8 @@ class StaticSolution:
     bearing_load : (n_bearing, 6) N, N·m; output_torque : N·m (reaction at the output);
     speed_ratio : dict shaft → spin per unit input spin [1]; kinematic_mode : (n_dof,)
     row_load : (n_row,) N, static load of every mesh row (slice) k̄_r (D_r q − e_r)
+    condition : κ₁ of the static system [1] (:func:`pipeline.fem.static.static_condition`,
+        guard ``static_condition`` of :mod:`pipeline.numerics`)
     """
 
     displacement: np.ndarray
@@ -84,6 +86,7 @@ class StaticSolution:
     speed_ratio: dict
     kinematic_mode: np.ndarray
     row_load: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    condition: float = float("nan")
 
 
 def solve_static(built: BuiltModel, matrices: assembly.SystemMatrices,
@@ -118,8 +121,20 @@ def solve_static(built: BuiltModel, matrices: assembly.SystemMatrices,
                         "open, and the linear distributed mesh element is not valid there "
                         "(reduce the misalignment or lead slope, or raise the torque)", m.name,
                         opened.size, w.size, np.array2string(w[opened], precision=4))
+    condition = static.static_condition(matrices.stiffness, basis, matrices.mass)
     return StaticSolution(q, forces, static.bearing_loads(model, q), output_torque, ratios,
-                          basis[:, 0], np.concatenate(rows) if rows else np.zeros(0))
+                          basis[:, 0], np.concatenate(rows) if rows else np.zeros(0),
+                          condition)
+
+
+def static_guards(solution: StaticSolution) -> dict:
+    """The model file's guard attributes (:mod:`pipeline.numerics`): the static system's
+    condition number against :data:`pipeline.numerics.STATIC_CONDITION_LIMIT`, logged."""
+    cond = solution.condition
+    return numerics.collect([numerics.check(
+        "static_condition", cond, not cond <= numerics.STATIC_CONDITION_LIMIT, LOG, "static",
+        "a near-zero bearing stiffness or a nearly free mechanism; the static solution and "
+        "the modes may have lost digits")])
 
 
 
@@ -294,7 +309,8 @@ def model_dataset(built: BuiltModel, matrices: assembly.SystemMatrices,
              "mesh_geometry": record.dumps(dict(built.mesh_geometry)),
              "model_encoding": "drive_train and mesh_geometry: exact JSON records of the "
              "finite-element model (pipeline.fem.record); the later stages rebuild the model "
-             "from them and check it against the stored M, K and C"}
+             "from them and check it against the stored M, K and C",
+             **static_guards(solution)}
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 

@@ -35,7 +35,7 @@ import sys
 import numpy as np
 import xarray as xr
 
-from pipeline import registry
+from pipeline import numerics, registry
 from pipeline.cli import run_stage, stage_parser
 from pipeline.fem import assembly
 from pipeline.fem.static import mesh_frequency_per_rpm
@@ -98,7 +98,7 @@ def compute_modes(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset,
              "%.6g Hz on %d basis modes; lines up to %.6g Hz", diagram.speeds_rpm.size,
              diagram.frequencies.shape[1], sorted(set(diagram.mean_mode[0].tolist())),
              modal["track_energy_ratio"], modal.get("track_modes"),
-             float(np.nanmax(diagram.frequencies)), diagram.basis_modes, needed)
+             float(np.nanmax(diagram.frequencies, initial=0.0)), diagram.basis_modes, needed)
     criticals = [c for c in result.criticals
                  if low <= c.input_speed_rpm <= high]
     LOG.info("%d critical crossings within the sweep %.6g–%.6g rpm", len(criticals),
@@ -106,7 +106,27 @@ def compute_modes(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset,
     if figure is not None:
         critical_mode_figure(basis, matrices, built.model, indicators, criticals, figure)
     return modes_dataset(basis, indicators, diagram, criticals, matrices, per_rpm,
-                         result.mesh_coverage)
+                         result.mesh_coverage, modes_guards(diagram, model_ds.attrs))
+
+
+def modes_guards(diagram, model_attrs) -> dict:
+    """The modes file's guard attributes (:mod:`pipeline.numerics`), logged: Campbell points
+    lost by the tracking (:func:`pipeline.numerics.lost_track_points`) and the tracking
+    fall-back (``campbell_selection``: 1 when the diagram's note says the tracks are not
+    the configured selection); with the model file's guards (``model_attrs``, its static
+    condition number) carried over, so that the modes file of a torque holds every guard
+    before the response."""
+    lost = numerics.lost_track_points(diagram.frequencies, diagram.mac)
+    total = diagram.frequencies.size
+    carried = [{"attrs": {k: v for k, v in model_attrs.items() if k.startswith("guard_")},
+                "tripped": [name for name, _, _ in numerics.tripped(model_attrs)]}]
+    return numerics.collect(carried + [
+        numerics.check("campbell_tracking", lost, lost > 0, LOG, "Campbell",
+                       f"{lost} of {total} (speed, track) points; refine "
+                       "modal.campbell_speeds_rpm"),
+        numerics.check("campbell_selection", float(bool(diagram.note)), bool(diagram.note),
+                       LOG, "Campbell", diagram.note),
+    ])
 
 
 def critical_mode_figure(basis, matrices, model, indicators, criticals, path: str,
@@ -127,8 +147,9 @@ def critical_mode_figure(basis, matrices, model, indicators, criticals, path: st
 
 
 def modes_dataset(basis, indicators, diagram, criticals, matrices, per_rpm,
-                  coverage) -> xr.Dataset:
-    """Collect the stage result (units and long names on everything)."""
+                  coverage, guards: dict | None = None) -> xr.Dataset:
+    """Collect the stage result (units and long names on everything; ``guards``: the
+    attributes of :func:`modes_guards`)."""
     n_modes = basis.n_modes
     n_tracks = diagram.frequencies.shape[1]
     data = {
@@ -215,7 +236,8 @@ def modes_dataset(basis, indicators, diagram, criticals, matrices, per_rpm,
     attrs = {"frequency_limit_hz": float(basis.frequency_limit or np.nan),
              "eigen_method": basis.method, "max_residual": float(basis.residual),
              "rigid_report": basis.rigid_report, "campbell_method": diagram.method,
-             "tracks": n_tracks, "campbell_basis_modes": diagram.basis_modes}
+             "tracks": n_tracks, "campbell_basis_modes": diagram.basis_modes,
+             "campbell_note": diagram.note, **(guards or {})}
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 

@@ -46,7 +46,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from pipeline import __version__  # noqa: E402
+from pipeline import __version__, numerics  # noqa: E402
 from pipeline.cli import configure_logging  # noqa: E402
 from pipeline.gears.summary import summary_from_variables, summary_rows  # noqa: E402
 from pipeline.io import read_dataset  # noqa: E402
@@ -605,6 +605,44 @@ def findings_section(results: Path) -> str:
                 "torque [N·m]"], overall, left=3)])
 
 
+def diagnostics_section(cases: list[dict], results: Path) -> str:
+    """"Numerical diagnostics": one table of the numerical guards that tripped
+    (:mod:`pipeline.numerics`, docs/solvers.md §7), read from the ``guards_tripped`` and
+    ``guard_<name>`` attributes of every case's modes file (per torque, with the model
+    file's static guards) and response file (per torque and speed block), and the Campbell
+    tracking notes; one line "All guards clear." when none tripped."""
+    rows, notes = [], []
+    for case in cases:
+        name = case["name"]
+        for torque in case["torques"]:
+            files = [("—", results / PATTERNS["modes"].format(case=name, torque=torque))]
+            files += [(b["name"], results / PATTERNS["response"].format(
+                case=name, torque=torque, block=b["name"]))
+                for b in case["config"]["operating"]["speeds_rpm"]]
+            for block, path in files:
+                if not path.is_file():
+                    continue
+                with xr.open_dataset(path, engine="netcdf4", auto_complex=True) as ds:
+                    attrs = dict(ds.attrs)
+                for guard, value, g in numerics.tripped(attrs):
+                    rows.append([name, torque, block, g.stage, guard, f"{value:.4g}",
+                                 g.threshold, g.action if not g.error else g.error])
+                note = str(attrs.get("campbell_note", ""))
+                if note:
+                    notes.append(f"{name}, {torque} N·m: {note}")
+    out = ['<h2 id="diagnostics">Numerical diagnostics</h2>']
+    if not rows:
+        out.append("<p>All guards clear.</p>")
+    else:
+        out.append("<p>Numerical guards that tripped (measure, threshold and action: "
+                   "docs/solvers.md §7); the results are kept (warn) or blanked at the "
+                   "speeds concerned (nan).</p>")
+        out.append(_table(["case", "torque [N·m]", "block", "stage", "guard", "measure",
+                           "threshold", "action"], rows, left=5))
+    out += [f'<p class="warn">Campbell: {html.escape(n)}</p>' for n in notes]
+    return "\n".join(out)
+
+
 def build_report(study: dict, results: str | Path) -> str:
     """The whole HTML page of a study (see :func:`pipeline.workflow.report_study`);
     ``results`` is the folder that holds ``results/``."""
@@ -617,7 +655,7 @@ def build_report(study: dict, results: str | Path) -> str:
     nav = "".join(f'<a href="#case-{c["name"]}">{html.escape(c["name"])}</a>' for c in shown)
     if view.comparisons:
         nav += '<a href="#comparison">comparison</a>'
-    body = [findings_section(results), view_section(view)]
+    body = [findings_section(results), view_section(view), diagnostics_section(cases, results)]
     body += [case_section(by_name[v.name], results, v) for v in view.cases]
     floor = float(shown[0]["config"]["report"]["noise_floor"]) if shown else 0.0
     body.append(comparison_section(results, view, floor))

@@ -57,7 +57,7 @@ import time
 import numpy as np
 import xarray as xr
 
-from pipeline import registry
+from pipeline import numerics, registry
 from pipeline.cli import run_stage, stage_parser
 from pipeline.dynamics.contact import minimum_over_period
 from pipeline.dynamics.harmonic_balance import solve_harmonic_balance
@@ -341,7 +341,59 @@ def compute_response(piece: dict, model_ds: xr.Dataset, basis_ds: xr.Dataset) ->
                      int(np.count_nonzero(value)), speeds.size)
     totals = mesh_totals(resp, matrices)
     contact = contact_check(totals, names, block.name)
-    return response_dataset(totals, speeds, model, names, contact)
+    guards = response_guards(totals, contact, options, basis_ds, basis, block.name)
+    return response_dataset(totals, speeds, model, names, contact, guards)
+
+
+def response_guards(resp, contact, options, basis_ds: xr.Dataset, basis, block: str) -> dict:
+    """The response file's guard attributes (:mod:`pipeline.numerics`), each logged:
+    unstable speeds, the stability margin's step-error flags, the Newmark periodicity, the
+    harmonic-balance truncation (top harmonic's share of the mesh force), the modal
+    truncation (:func:`pipeline.numerics.modal_residual_share` of the bearing loads, f_cut
+    the first basis-file mode above the kept ones, else the file's band top) and contact
+    loss. Reads the results only."""
+    stable = np.asarray(resp.stable, bool)
+    context = f"block {block}"
+    checks = [
+        numerics.check("unstable_speeds", int(np.count_nonzero(~stable)), bool(np.any(~stable)),
+                       LOG, context, "amplitudes NaN there (stable = 0, stability_reason)"),
+        numerics.check("stability_margin_error", int(resp.diagnostics["stability_unconverged"]),
+                       bool(resp.diagnostics["stability_unconverged"]), LOG, context,
+                       "diagnostic_stability_margin_error"),
+    ]
+    change = resp.diagnostics.get("period_change")
+    if change is not None:  # Newmark: transients decayed over the recorded periods?
+        change = np.asarray(change, float)
+        worst = float(np.max(change)) if change.size else 0.0
+        undecayed = [r for r in resp.stability_reason if r.startswith("time integration")]
+        checks.append(numerics.check("newmark_transient", worst, bool(undecayed), LOG, context,
+                                     f"{len(undecayed)} speed(s) not periodic, amplitudes NaN "
+                                     "(raise the transient length or steps_per_period)"))
+    if options.method != "newmark":  # the lattice truncation |k| ≤ N of the solve
+        share = numerics.top_harmonic_share(resp.mesh_force, resp.line_members,
+                                            resp.mesh_orders.shape[1], resp.harmonics,
+                                            resp.frequencies, stable)
+        checks.append(numerics.check("harmonic_truncation", share,
+                                     share > numerics.HARMONIC_SHARE_TOL, LOG, context,
+                                     "raise solver.harmonics"))
+    if options.reduction == "modal" and basis is not None:
+        top = float(basis.frequencies.max()) if basis.n_modes else 0.0
+        above = basis_ds["natural_frequency"].values
+        above = above[above > top * (1.0 + 1e-12)]
+        # no mode of the file left out: the first one lies above the file's band top (none
+        # at all when the file holds every mode)
+        cut = (float(above.min()) if above.size else np.inf if basis_ds.attrs["complete"]
+               else max(top, float(basis_ds.attrs["band_top"])))
+        share = numerics.modal_residual_share(resp.frequencies, resp.outputs["bearings"], cut,
+                                              stable)
+        checks.append(numerics.check("modal_residual", share,
+                                     share > numerics.MODAL_RESIDUAL_TOL, LOG, context,
+                                     f"first mode left out {cut:.6g} Hz; raise "
+                                     "modal.max_frequency"))
+    lost = int(np.count_nonzero(contact.loss & stable[:, None]))
+    checks.append(numerics.check("contact_loss", lost, lost > 0, LOG, context,
+                                 "the linear mesh model does not hold there (contact_loss)"))
+    return numerics.collect(checks)
 
 
 def mesh_totals(resp, matrices):
@@ -378,9 +430,11 @@ def contact_check(resp, names, block: str):
     return check
 
 
-def response_dataset(resp, speeds, model, names, contact) -> xr.Dataset:
+def response_dataset(resp, speeds, model, names, contact, guards: dict | None = None
+                     ) -> xr.Dataset:
     """The stage result in the layout of docs/conventions.md §5 (``contact``: the
-    :class:`pipeline.dynamics.contact.ContactCheck` of the mesh forces)."""
+    :class:`pipeline.dynamics.contact.ContactCheck` of the mesh forces; ``guards``: the
+    attributes of :func:`response_guards`)."""
     n_speed, n_line = resp.frequencies.shape
     n_bearing = len(model.bearings)
     loads = resp.outputs["bearings"].reshape(n_speed, n_bearing, 6, n_line)
@@ -444,7 +498,7 @@ def response_dataset(resp, speeds, model, names, contact) -> xr.Dataset:
              "bearing_load_kind": registry.BLOCKED_FORCES,
              "contact_period_exact": int(contact.exact_period),
              **{f"diagnostic_{k}": (v.item() if isinstance(v, np.generic) else v)
-                for k, v in diagnostics.items()}}
+                for k, v in diagnostics.items()}, **(guards or {})}
     attrs = {k: (int(v) if isinstance(v, bool) else v) for k, v in attrs.items()}
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
