@@ -64,8 +64,8 @@ class Guard:
 
 GUARDS: tuple[Guard, ...] = (
     Guard("free_mechanism", "model", "zero-energy modes of K̄ beyond those the supports allow",
-          "null space, tol 1e-12", "error", "fem/static.py rigid_modes",
-          "SingularSupportError"),
+          "null space, tol 1e-12", "error", "study validation; fem/static.py rigid_modes",
+          "ConfigError (validation), SingularSupportError"),
     Guard("static_condition", "model", "κ₁ of the bordered static matrix [K̄ N; Nᵀ 0]",
           f"{STATIC_CONDITION_LIMIT:g}", "warn", "fem/static.py static_condition"),
     Guard("eigen_convergence", "basis", "ARPACK convergence; eigenpair residual "
