@@ -87,7 +87,9 @@ def modal_analysis(
     speeds_rpm : input speeds [rpm] of the Campbell diagram (None: no diagram)
     driver_teeth : tooth counts of the driving gears (by mesh name or in mesh order)
     campbell_limit : tracked modes up to this frequency [Hz] (default: half the basis limit,
-        so that the projected basis reaches ≥ 2× the tracked range)
+        so that the projected basis reaches ≥ 2× the tracked range); with no mode below it,
+        the lowest modes up to the one of largest mesh energy ratio, said in the diagram's
+        ``note`` (docs/modes.md §4)
     harmonics : mesh-frequency harmonics of the table
     method : Campbell solver, "projected" or "full"
     rho_min : leave crossings with ρ below this out of the table [1]
