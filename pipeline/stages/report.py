@@ -22,8 +22,8 @@ bearing (:func:`waterfall_section`), the torque × speed map of the RMS of the d
 (:func:`difference_section`). Lines below ``report.noise_floor`` (:mod:`pipeline.signal.floor`)
 are absent from every figure, label and table.
 
-Numerical diagnostics (:func:`diagnostics_section`, docs/solvers.md §7): after the findings,
-one table of the numerical guards (:mod:`pipeline.numerics`) that tripped in the modes and
+Numerical diagnostics (:func:`diagnostics_section`, docs/solvers.md §7): closing the
+"What the report shows" part (a sub-section, after the findings), one table of the numerical guards (:mod:`pipeline.numerics`) that tripped in the modes and
 response files of every case, torque and block, with the Campbell tracking notes, or the
 single line "All guards clear.".
 
@@ -635,7 +635,7 @@ def diagnostics_section(cases: list[dict], results: Path) -> str:
                 note = str(attrs.get("campbell_note", ""))
                 if note:
                     notes.append(f"{name}, {torque} N·m: {note}")
-    out = ['<h2 id="diagnostics">Numerical diagnostics</h2>']
+    out = ['<h3 id="diagnostics">Numerical diagnostics</h3>']
     if not rows:
         out.append("<p>All guards clear.</p>")
     else:
