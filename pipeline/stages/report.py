@@ -22,10 +22,10 @@ bearing (:func:`waterfall_section`), the torque × speed map of the RMS of the d
 (:func:`difference_section`). Lines below ``report.noise_floor`` (:mod:`pipeline.signal.floor`)
 are absent from every figure, label and table.
 
-Numerical diagnostics (:func:`diagnostics_section`, docs/solvers.md §7): closing the
-"What the report shows" part (a sub-section, after the findings), one table of the numerical guards (:mod:`pipeline.numerics`) that tripped in the modes and
-response files of every case, torque and block, with the Campbell tracking notes, or the
-single line "All guards clear.".
+Numerical diagnostics (:func:`diagnostics_section`, docs/solvers.md §7), a sub-section
+closing "What the report shows": one table of the numerical guards (:mod:`pipeline.numerics`)
+that tripped in the modes and response files of every case, torque and block, with the
+Campbell tracking notes, or the single line "All guards clear.".
 
 Command line (what the Snakemake rule runs)::
 
