@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import os
 import tempfile
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -139,10 +140,330 @@ def write_dataset(
     return path
 
 
-def read_dataset(path: str | Path) -> xr.Dataset:
-    """Open a stage result fully into memory (complex variables restored)."""
-    with xr.open_dataset(path, engine="netcdf4", auto_complex=True) as ds:
-        return ds.load()
+
+
+# ------------------------------------------------------------------------------------ reading
+
+#: provenance attributes every stage result carries (:func:`write_dataset`); a NetCDF file
+#: without them was not written by this pipeline
+PROVENANCE_KEYS = ("stage", "pipeline_version", "config_hash")
+
+
+class ResultFileError(ValueError):
+    """A result file a stage cannot use: unreadable (truncated, not NetCDF), foreign (no
+    provenance, another stage's, an incompatible version) or inconsistent (a variable missing,
+    with other dimensions, dtype or units, NaN where none may be, coordinates that differ from
+    another input). The message is one line naming the file, the variable (if any) and how to
+    rebuild the file.
+
+    Parameters
+    ----------
+    file : path of the result file
+    variable : str or None
+        The offending variable or attribute (None: the file as a whole).
+    reason : str
+        Why the file is refused.
+    stage : str or None
+        The stage that writes such files (its Snakemake rule), for the rebuild hint.
+    """
+
+    def __init__(self, file: str | Path, variable: str | None, reason: str,
+                 stage: str | None = None):
+        self.file = str(file)
+        self.variable = variable
+        self.reason = " ".join(str(reason).split())   # one line
+        self.stage = stage
+        where = f" variable '{variable}':" if variable else ""
+        force = f" (or: snakemake --forcerun {stage})" if stage else ""
+        super().__init__(f"{self.file}:{where} {self.reason}; delete it and rerun snakemake "
+                         f"to rebuild it{force}")
+
+
+@dataclass(frozen=True)
+class Field:
+    """What a reader may assume of one variable (or coordinate) of a stage's result file;
+    its units are the registry's (:data:`pipeline.registry.RESULTS`).
+
+    Attributes
+    ----------
+    dims : tuple of str
+        Its dimensions, in order (``()``: a scalar).
+    kind : str
+        Accepted NumPy dtype kinds: ``f`` float, ``c`` complex, ``iu`` integer, ``UOS`` text.
+    finite : bool
+        NaN and ±inf are refused (False: NaN marks a value that does not exist, e.g. the
+        lines of a parametrically unstable speed).
+    """
+
+    dims: tuple[str, ...]
+    kind: str = "f"
+    finite: bool = True
+
+
+_TEXT, _INT = "UOS", "iu"
+
+
+def _fields(dims: tuple[str, ...], kind: str, names: str, finite: bool = True) -> dict:
+    return {name: Field(dims, kind, finite) for name in names.split()}
+
+
+def _triplet_fields(*prefixes: str) -> dict:
+    out = {}
+    for prefix in prefixes:
+        entry = (f"{prefix}_entry",)
+        out.update(_fields(entry, _INT, f"{prefix}_row {prefix}_col"))
+        out.update(_fields(entry, "f", f"{prefix}_value"))
+    return out
+
+
+_MESH_LINES = {
+    **_fields(("order",), "f", "order"),
+    **_fields(("order",), "c", "mesh_stiffness_harmonic ste_harmonic"),
+    **_fields((), "f", "measuring_radius input_torque angle_span fourier_convergence "
+                       "fourier_nodes_per_period"),
+    **_fields((), _INT, "pinion_teeth"),
+}
+
+#: stage -> variable -> :class:`Field`: the variables of each stage's result file that some
+#: reader of it uses (the readers' lists are :data:`NEEDS`)
+SCHEMA: dict[str, dict[str, Field]] = {
+    "ste": {
+        **_MESH_LINES,
+        **_fields(("driver_torque",), "f", "driver_torque normal_load"),
+        **_fields(("pinion_angle",), "f", "pinion_angle"),
+        **_fields(("driver_torque", "pinion_angle"), "f", "ste"),
+        **_fields(("face_position",), "f", "face_position"),
+        **_fields(("driver_torque", "pinion_angle", "face_position"), "f", "face_load"),
+        **_fields((), "f", "iso_mesh_stiffness"),
+    },
+    "stiffness": {
+        **_MESH_LINES,
+        **_fields(("pinion_angle",), "f", "pinion_angle mesh_stiffness ste"),
+        **_fields((), "f", "normal_load mean_mesh_stiffness"),
+        **_fields(("face_position",), "f", "face_position"),
+        **_fields(("pinion_angle", "face_position"), "f", "face_stiffness face_load"),
+    },
+    "model": {
+        **_triplet_fields("mass", "stiffness", "damping"),
+        **_fields(("mesh",), _TEXT, "mesh"),
+        **_fields(("shaft",), _TEXT, "shaft"),
+        **_fields(("shaft",), "f", "shaft_speed_ratio"),
+        **_fields(("mesh",), _INT, "pinion_teeth mesh_face_resolved"),
+        **_fields(("mesh",), "f", "normal_load"),
+        **_fields(("order",), "f", "order"),
+        **_fields(("mesh", "order"), "c", "mesh_stiffness_harmonic ste_harmonic"),
+        **_fields((), _INT, "input_node output_node"),
+        **_fields((), "f", "input_torque"),
+        **_fields(("dof",), _INT, "dof"),
+    },
+    "basis": {
+        **_triplet_fields("damping"),
+        **_fields(("dof",), _INT, "dof"),
+        **_fields(("mode",), "f", "natural_frequency"),
+        **_fields(("dof", "mode"), "f", "mode_shape"),
+        **_fields(("dof", "rigid_mode"), "f", "rigid_shape"),
+    },
+    "response": {
+        **_fields(("speed",), "f", "speed"),
+        **_fields(("bearing",), _TEXT, "bearing"),
+        **_fields(("component",), _TEXT, "component"),
+        **_fields(("mesh",), _TEXT, "mesh"),
+        **_fields(("shaft",), _TEXT, "shaft"),
+        **_fields(("speed",), _INT, "stable"),
+        **_fields(("speed", "line"), "f", "frequency", finite=False),
+        **_fields(("line", "mesh"), "f", "mesh_order"),
+        **_fields(("line", "shaft"), "f", "shaft_order"),
+        **_fields(("speed", "mesh"), "f", "mesh_frequency"),
+        **_fields(("speed", "mesh"), "f", "minimum_mesh_force contact_margin", finite=False),
+        **_fields(("speed", "mesh"), _INT, "contact_loss"),
+        **_fields(("speed",), "f", "stability_margin", finite=False),
+        **_fields(("bearing", "xyz"), "f", "bearing_position"),
+        **_fields(("speed", "bearing", "component", "line"), "c", "bearing_load", finite=False),
+        **_fields(("speed", "mesh", "line"), "c", "mesh_force dynamic_transmission_error",
+                  finite=False),
+    },
+}
+
+
+@dataclass(frozen=True)
+class Needs:
+    """What one stage reads of another stage's result file.
+
+    Attributes
+    ----------
+    variables : tuple of str
+        Variables (or coordinates) it needs, checked against :data:`SCHEMA`.
+    optional : tuple of str
+        Variables it uses when present (checked the same way when they are).
+    attrs : tuple of str
+        Global attributes it needs.
+    """
+
+    variables: tuple[str, ...]
+    optional: tuple[str, ...] = ()
+    attrs: tuple[str, ...] = ()
+
+
+_MODEL_TRAIN = ("mass_row mass_col mass_value stiffness_row stiffness_col stiffness_value "
+                "input_node output_node mesh pinion_teeth shaft shaft_speed_ratio dof").split()
+_MODEL_RECORD = ("drive_train", "mesh_geometry", "drive_sense")
+_BASIS_MODES = Needs(("damping_row", "damping_col", "damping_value", "natural_frequency",
+                      "mode_shape", "rigid_shape", "dof"),
+                     attrs=("drive_train", "band_top", "complete", "expected_rigid",
+                            "modal_method", "modal_residual", "rigid_report"))
+
+#: (reading stage, stage of the file) -> :class:`Needs`, measured by recording every variable
+#: and attribute the stage's compute function looks up in its inputs (small study, every kind
+#: of excitation of the default study)
+NEEDS: dict[tuple[str, str], Needs] = {
+    ("stiffness", "ste"): Needs(
+        ("angle_span", "driver_torque", "fourier_convergence", "fourier_nodes_per_period",
+         "input_torque", "measuring_radius", "mesh_stiffness_harmonic", "normal_load", "order",
+         "pinion_angle", "pinion_teeth", "ste", "ste_harmonic"),
+        optional=("face_load", "face_position", "iso_mesh_stiffness"),
+        attrs=("fourier_method", "mesh")),
+    ("model", "stiffness"): Needs(
+        ("mean_mesh_stiffness", "measuring_radius", "mesh_stiffness_harmonic", "normal_load",
+         "order", "pinion_teeth", "ste_harmonic"),
+        optional=("face_position", "face_stiffness", "face_load", "ste", "pinion_angle"),
+        attrs=("mesh",)),
+    ("basis", "model"): Needs((*_MODEL_TRAIN, "damping_row", "damping_col", "damping_value"),
+                              attrs=_MODEL_RECORD),
+    ("modes", "model"): Needs(tuple(_MODEL_TRAIN), attrs=_MODEL_RECORD),
+    ("modes", "basis"): _BASIS_MODES,
+    ("response", "model"): Needs(
+        (*_MODEL_TRAIN, "input_torque", "mesh_face_resolved", "mesh_stiffness_harmonic",
+         "normal_load", "order", "ste_harmonic"), attrs=_MODEL_RECORD),
+    ("response", "basis"): _BASIS_MODES,
+    ("spectra", "response"): Needs(tuple(SCHEMA["response"])),
+}
+
+
+def needs(reader: str, stage: str) -> Needs:
+    """What the stage ``reader`` reads of a result file of ``stage`` (:data:`NEEDS`)."""
+    return NEEDS[(reader, stage)]
+
+
+def compatible_version(written: str, current: str = __version__) -> bool:
+    """A file written by pipeline version ``written`` is read by version ``current``: same
+    major and minor version (a patch release does not change the files)."""
+    return str(written).split(".")[:2] == str(current).split(".")[:2]
+
+
+def _open(path: Path, stage: str | None) -> xr.Dataset:
+    """The file read into memory, or :class:`ResultFileError` for a file netCDF4 cannot read
+    to the end (truncated, not NetCDF, corrupt HDF5 chunks)."""
+    if not path.is_file():
+        raise ResultFileError(path, None, "no such result file", stage)
+    try:
+        with xr.open_dataset(path, engine="netcdf4", auto_complex=True) as ds:
+            return ds.load()
+    except (OSError, RuntimeError, ValueError, KeyError, IndexError, TypeError) as exc:
+        what = f"the {stage} stage" if stage else "a stage"
+        detail = str(exc).splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise ResultFileError(path, None, f"not a complete result of {what} ({detail})",
+                              stage) from exc
+
+
+def _check_provenance(ds: xr.Dataset, path: Path, stage: str | None) -> None:
+    for key in PROVENANCE_KEYS:
+        if key not in ds.attrs:
+            raise ResultFileError(path, key, "attribute missing: a NetCDF file not written by "
+                                  "this pipeline (no provenance)", stage)
+    if stage is not None and ds.attrs["stage"] != stage:
+        raise ResultFileError(path, "stage", f"a result of the {ds.attrs['stage']!r} stage, "
+                              f"where one of the {stage!r} stage is read", stage)
+    if not compatible_version(ds.attrs["pipeline_version"]):
+        raise ResultFileError(path, "pipeline_version", f"written by pipeline version "
+                              f"{ds.attrs['pipeline_version']!r}, which this version "
+                              f"({__version__}) does not read", stage)
+
+
+def check_field(ds: xr.Dataset, name: str, field: Field, path: Path, stage: str | None) -> None:
+    """Refuse (:class:`ResultFileError`) the variable ``name`` of ``ds`` unless it has the
+    dimensions, dtype kind, registry units and (if ``field.finite``) finite values of
+    ``field``."""
+    if name not in ds.variables:
+        raise ResultFileError(path, name, "missing", stage)
+    var = ds.variables[name]
+    if tuple(var.dims) != field.dims:
+        raise ResultFileError(path, name, f"dimensions {tuple(var.dims)}, expected "
+                              f"{field.dims}", stage)
+    if var.dtype.kind not in field.kind:
+        raise ResultFileError(path, name, f"dtype {var.dtype}, expected kind "
+                              f"{field.kind!r}", stage)
+    units = RESULTS[name].units if name in RESULTS else None
+    if units is not None and var.attrs.get("units") != units:
+        raise ResultFileError(path, name, f"units {var.attrs.get('units')!r}, expected "
+                              f"{units!r}", stage)
+    if field.finite and var.dtype.kind in "fc" and not np.all(np.isfinite(var.values)):
+        raise ResultFileError(path, name, "NaN or infinite values where none may be", stage)
+
+
+def check_same(ds: xr.Dataset, path: Path, other: xr.Dataset, names: tuple[str, ...],
+               stage: str | None = None) -> None:
+    """Refuse (:class:`ResultFileError`) ``ds`` unless each coordinate of ``names`` equals
+    that of ``other`` (read from ``other.encoding['source']``): the inputs of one stage must
+    describe the same model (e.g. the DoF of a model and a basis file)."""
+    source = other.encoding.get("source", "the other input")
+    for name in names:
+        a, b = ds.get(name), other.get(name)
+        if a is None or b is None:
+            continue
+        if a.shape != b.shape or not np.array_equal(a.values, b.values):
+            raise ResultFileError(path, name, f"{a.size} values that differ from the "
+                                  f"{b.size} of {source}: the two files are not of one run",
+                                  stage)
+
+
+def read_dataset(path: str | Path, *, stage: str | None = None, require: Needs | None = None,
+                 same: dict[str, Any] | None = None) -> xr.Dataset:
+    """Open a stage result fully into memory (complex variables restored), checked.
+
+    Parameters
+    ----------
+    path : path of a file written by :func:`write_dataset`
+    stage : str, optional
+        The stage that must have written it (attribute ``stage``); with it the file must also
+        carry provenance (:data:`PROVENANCE_KEYS`) of a compatible pipeline version.
+    require : Needs, optional
+        What the reader uses (:func:`needs`): each variable is checked against
+        ``SCHEMA[stage]`` (:func:`check_field`), each attribute must be present.
+    same : dict, optional
+        Global attributes that must have these values (e.g. ``{"mesh": "spur"}``).
+
+    Raises
+    ------
+    ResultFileError
+        The file cannot be read to the end, is foreign, or lacks what ``require`` asks.
+    """
+    path = Path(path)
+    ds = _open(path, stage)
+    if stage is None:
+        return ds
+    _check_provenance(ds, path, stage)
+    schema = SCHEMA.get(stage, {})
+    if require is not None:
+        for name in (*require.variables, *(n for n in require.optional if n in ds.variables)):
+            check_field(ds, name, schema[name], path, stage)
+        for key in require.attrs:
+            if key not in ds.attrs:
+                raise ResultFileError(path, key, "attribute missing", stage)
+    for key, value in (same or {}).items():
+        if ds.attrs.get(key) != value:
+            raise ResultFileError(path, key, f"attribute is {ds.attrs.get(key)!r}, expected "
+                                  f"{value!r}", stage)
+    return ds
+
+
+def read_model_and_basis(model: str | Path, basis: str | Path,
+                         reader: str) -> tuple[xr.Dataset, xr.Dataset]:
+    """The model and basis files a stage ``reader`` (modes, response) uses, checked
+    (:func:`read_dataset`) and of one model: the same DoF coordinate."""
+    model_ds = read_dataset(model, stage="model", require=needs(reader, "model"))
+    basis_ds = read_dataset(basis, stage="basis", require=needs(reader, "basis"))
+    check_same(basis_ds, Path(basis), model_ds, ("dof",), "basis")
+    return model_ds, basis_ds
 
 
 def provenance(ds: xr.Dataset) -> dict[str, str]:

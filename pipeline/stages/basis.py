@@ -42,7 +42,7 @@ import xarray as xr
 from pipeline import registry
 from pipeline.cli import run_stage, stage_parser
 from pipeline.fem import assembly, record, static
-from pipeline.io import read_dataset
+from pipeline.io import needs, read_dataset
 from pipeline.modal.eigen import ModalBasis, band_top, mean_modes
 from pipeline.stages.model import stored_drive_train, triplets
 from pipeline.study import damping as physical
@@ -157,7 +157,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = stage_parser("pipeline.stages.basis", __doc__)
     parser.add_argument("--model", required=True, help="result of the model stage")
     args = parser.parse_args(argv)
-    run_stage("basis", args, lambda piece: compute_basis(piece, read_dataset(args.model)), LOG)
+    run_stage("basis", args, lambda piece: compute_basis(
+        piece, read_dataset(args.model, stage="model", require=needs("basis", "model"))), LOG)
     return 0
 
 

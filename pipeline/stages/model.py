@@ -52,7 +52,7 @@ from pipeline.excitation.face import FaceRows, face_rows
 from pipeline.fem import assembly, record, static
 from pipeline.fem.distributed_mesh import face_slices, open_slices
 from pipeline.fem.model import DOF_NAMES, DriveTrain
-from pipeline.io import read_dataset
+from pipeline.io import needs, read_dataset
 from pipeline.study import damping as physical
 from pipeline.study.train import BuiltModel, build_drive_train
 from pipeline.study.train_spec import TrainSpec, train_spec
@@ -406,7 +406,8 @@ def main(argv: list[str] | None = None) -> int:
     stiffness = {}
     for item in args.stiffness:
         name, path = item.split("=", 1)
-        stiffness[name] = read_dataset(path)
+        stiffness[name] = read_dataset(path, stage="stiffness", require=needs("model", "stiffness"),
+                                       same={"mesh": name})
     run_stage("model", args, lambda piece: compute_model(
         piece["case_config"], stiffness, piece["input_torque"], piece["case"]), LOG)
     return 0

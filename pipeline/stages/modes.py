@@ -39,7 +39,7 @@ from pipeline import registry
 from pipeline.cli import run_stage, stage_parser
 from pipeline.fem import assembly
 from pipeline.fem.static import mesh_frequency_per_rpm
-from pipeline.io import read_dataset
+from pipeline.io import read_model_and_basis
 from pipeline.modal.analysis import modal_analysis
 from pipeline.modal.eigen import band_top
 from pipeline.modal.figures import mode_shape_figure, save_figure
@@ -227,8 +227,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--figure", default=None, help="PNG of the critical mode shapes")
     args = parser.parse_args(argv)
     run_stage("modes", args,
-              lambda piece: compute_modes(piece, read_dataset(args.model),
-                                          read_dataset(args.basis), args.figure), LOG)
+              lambda piece: compute_modes(piece, *read_model_and_basis(args.model, args.basis,
+                                                                   "modes"), args.figure), LOG)
     return 0
 
 

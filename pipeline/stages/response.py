@@ -72,7 +72,7 @@ from pipeline.dynamics.newmark import solve_newmark
 from pipeline.dynamics.spectral import solve_spectral
 from pipeline.dynamics.stability import mark_unstable
 from pipeline.fem import assembly, static
-from pipeline.io import read_dataset
+from pipeline.io import read_model_and_basis
 from pipeline.modal.eigen import band_top
 from pipeline.stages.basis import damped_drive_train, stored_modes
 from pipeline.study.solver import solver_options
@@ -501,8 +501,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--basis", required=True, help="result of the basis stage")
     args = parser.parse_args(argv)
     run_stage("response", args,
-              lambda piece: compute_response(piece, read_dataset(args.model),
-                                             read_dataset(args.basis)), LOG)
+              lambda piece: compute_response(piece, *read_model_and_basis(args.model, args.basis,
+                                                                         "response")), LOG)
     return 0
 
 

@@ -32,7 +32,7 @@ import sys
 from collections.abc import Mapping, Sequence
 
 from pipeline.cli import run_stage, stage_parser
-from pipeline.io import read_dataset
+from pipeline.io import needs, read_dataset
 from pipeline.signal.line_spectra import compute_spectra
 from pipeline.signal.spectra_file import spectra_file
 from pipeline.stages.export import export_case
@@ -76,7 +76,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--torque", type=float, default=None, help="input torque [N*m] (export)")
     args = parser.parse_args(argv)
     log = logging.getLogger("pipeline.stages.spectra")
-    response = read_dataset(args.input)
+    response = read_dataset(args.input, stage="response", require=needs("spectra", "response"))
     full = {}
 
     def compute(piece):

@@ -40,7 +40,7 @@ import xarray as xr
 from pipeline import registry
 from pipeline.cli import run_stage, stage_parser
 from pipeline.excitation.lines import central_difference_stiffness
-from pipeline.io import read_dataset
+from pipeline.io import needs, read_dataset
 from pipeline.signal.fourier import line_amplitudes, sampled_line_convergence
 
 LOG = logging.getLogger("pipeline.stages.stiffness")
@@ -160,7 +160,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = stage_parser("pipeline.stages.stiffness", __doc__)
     parser.add_argument("--ste", required=True, help="result of the ste stage")
     args = parser.parse_args(argv)
-    run_stage("stiffness", args, lambda piece: compute_stiffness(read_dataset(args.ste)), LOG)
+    run_stage("stiffness", args, lambda piece: compute_stiffness(
+        read_dataset(args.ste, stage="ste", require=needs("stiffness", "ste"))), LOG)
     return 0
 
 
