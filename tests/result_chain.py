@@ -8,6 +8,9 @@ import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+import xarray as xr
+
 from pipeline.canonical import canonical_json
 from pipeline.stages import basis, model, modes, response, spectra, ste, stiffness
 from pipeline.study.cases import prepare_study
@@ -96,3 +99,95 @@ def build_chain(folder: Path) -> Chain:
         files[stage] = folder / f"{stage}.nc"
         MAINS[stage](chain.argv(stage, files[stage]))
     return chain
+
+
+#: file-level mutations (:func:`mutate_file`) and variable-level ones (:func:`mutate_variable`)
+FILE_MUTATIONS = ("truncate", "not_netcdf", "no_provenance", "other_stage", "other_version")
+VARIABLE_MUTATIONS = ("delete", "dims", "dtype", "units", "nan", "shift")
+
+
+def _rewrite(ds: xr.Dataset, path: Path) -> None:
+    """Write ``ds`` over ``path`` as it is (no checks: a foreign or damaged result)."""
+    ds.to_netcdf(path, engine="netcdf4", auto_complex=True)
+
+
+def _load(path: Path) -> xr.Dataset:
+    with xr.open_dataset(path, engine="netcdf4", auto_complex=True) as ds:
+        return ds.load()
+
+
+def mutate_file(path: Path, kind: str) -> None:
+    """Damage the result ``path`` as a whole, in place: cut it to half its bytes, replace it by
+    text, strip its provenance, or claim another stage or pipeline version."""
+    if kind == "truncate":
+        data = path.read_bytes()
+        path.write_bytes(data[: len(data) // 2])
+        return
+    if kind == "not_netcdf":
+        path.write_text("speed,load\n1,2\n", encoding="utf-8")
+        return
+    ds = _load(path)
+    if kind == "no_provenance":
+        ds.attrs = {k: v for k, v in ds.attrs.items()
+                    if k not in ("stage", "pipeline_version", "config_hash")}
+    elif kind == "other_stage":
+        ds.attrs["stage"] = "spectra" if ds.attrs["stage"] != "spectra" else "model"
+    elif kind == "other_version":
+        ds.attrs["pipeline_version"] = "9.0.0"
+    else:
+        raise ValueError(kind)
+    _rewrite(ds, path)
+
+
+def mutate_variable(path: Path, name: str, kind: str) -> bool:
+    """Change the variable ``name`` of the result ``path`` in place: delete it, give it other
+    dimensions, another dtype or units, a NaN, or shifted values (a coordinate of another
+    run). Returns False (file untouched) when ``kind`` does not apply to it (NaN in text,
+    other dimensions of an index coordinate)."""
+    ds = _load(path)
+    var = ds.variables[name]
+    values = var.values
+    if kind == "delete":
+        ds = ds.drop_vars(name)
+    elif kind == "units":
+        ds[name].attrs["units"] = "furlong"
+    elif kind == "dims":
+        if name in ds.dims:   # an index coordinate cannot leave its dimension in xarray
+            return False
+        if var.ndim >= 2:
+            new = var.transpose(*reversed(var.dims))
+        elif var.ndim == 1:
+            new = xr.Variable((f"{var.dims[0]}_other",), values, var.attrs)
+        else:
+            new = xr.Variable(("extra",), values[None], var.attrs)
+        ds = ds.drop_vars(name).assign({name: new})
+    elif kind == "dtype":
+        swap = {"f": np.int64, "c": np.float64, "i": np.float64, "u": np.float64}
+        target = swap.get(values.dtype.kind)
+        new_values = (values.real if values.dtype.kind == "c" else values).astype(target) \
+            if target is not None else np.zeros(values.shape)
+        ds = _replace(ds, name, new_values)
+    elif kind == "nan":
+        if values.dtype.kind not in "fc" or values.size == 0:
+            return False
+        values = values.copy()
+        values.flat[0] = np.nan
+        ds = _replace(ds, name, values)
+    elif kind == "shift":
+        if values.dtype.kind not in "fiuc":
+            return False
+        ds = _replace(ds, name, values + values.dtype.type(1))
+    else:
+        raise ValueError(kind)
+    _rewrite(ds, path)
+    return True
+
+
+def _replace(ds: xr.Dataset, name: str, values: np.ndarray) -> xr.Dataset:
+    """``ds`` with the values of ``name`` replaced (dims and attributes kept, the stored
+    encoding dropped so that the new dtype is written)."""
+    var = ds.variables[name]
+    new = xr.Variable(var.dims, values, var.attrs)
+    if name in ds.dims:
+        return ds.assign_coords({name: new})
+    return ds.drop_vars(name).assign({name: new})
