@@ -7,9 +7,9 @@ stage's normal result)."""
 from __future__ import annotations
 
 import pytest
+from result_chain import INPUTS, MAINS, build_chain, mutate_file, mutate_variable
 
 from pipeline.io import SCHEMA, ResultFileError, needs, read_dataset
-from result_chain import INPUTS, MAINS, build_chain, mutate_file, mutate_variable
 
 
 @pytest.fixture(scope="module")
