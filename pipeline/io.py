@@ -193,11 +193,15 @@ class Field:
     finite : bool
         NaN and ±inf are refused (False: NaN marks a value that does not exist, e.g. the
         lines of a parametrically unstable speed).
+    index_of : str or None
+        The values index this dimension of the file: each must lie in [0, its size) (the
+        rows and columns of the COO triplets index ``dof``).
     """
 
     dims: tuple[str, ...]
     kind: str = "f"
     finite: bool = True
+    index_of: str | None = None
 
 
 _TEXT, _INT = "UOS", "iu"
@@ -211,7 +215,8 @@ def _triplet_fields(*prefixes: str) -> dict:
     out = {}
     for prefix in prefixes:
         entry = (f"{prefix}_entry",)
-        out.update(_fields(entry, _INT, f"{prefix}_row {prefix}_col"))
+        out.update({f"{prefix}_{end}": Field(entry, _INT, index_of="dof")
+                    for end in ("row", "col")})
         out.update(_fields(entry, "f", f"{prefix}_value"))
     return out
 
@@ -381,8 +386,8 @@ def _check_provenance(ds: xr.Dataset, path: Path, stage: str | None) -> None:
 
 def check_field(ds: xr.Dataset, name: str, field: Field, path: Path, stage: str | None) -> None:
     """Refuse (:class:`ResultFileError`) the variable ``name`` of ``ds`` unless it has the
-    dimensions, dtype kind, registry units and (if ``field.finite``) finite values of
-    ``field``."""
+    dimensions, dtype kind, registry units, (if ``field.finite``) finite values and (if
+    ``field.index_of``) indices within that dimension of ``field``."""
     if name not in ds.variables:
         raise ResultFileError(path, name, "missing", stage)
     var = ds.variables[name]
@@ -398,6 +403,11 @@ def check_field(ds: xr.Dataset, name: str, field: Field, path: Path, stage: str 
                               f"{units!r}", stage)
     if field.finite and var.dtype.kind in "fc" and not np.all(np.isfinite(var.values)):
         raise ResultFileError(path, name, "NaN or infinite values where none may be", stage)
+    if field.index_of is not None:
+        size = ds.sizes.get(field.index_of, 0)
+        if var.size and not (var.values.min() >= 0 and var.values.max() < size):
+            raise ResultFileError(path, name, f"indices outside [0, {size}) of dimension "
+                                  f"{field.index_of!r}", stage)
 
 
 def check_same(ds: xr.Dataset, path: Path, other: xr.Dataset, names: tuple[str, ...],

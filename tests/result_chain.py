@@ -191,3 +191,10 @@ def _replace(ds: xr.Dataset, name: str, values: np.ndarray) -> xr.Dataset:
     if name in ds.dims:
         return ds.assign_coords({name: new})
     return ds.drop_vars(name).assign({name: new})
+
+
+def drop_attribute(path: Path, key: str) -> None:
+    """Remove the global attribute ``key`` of the result ``path``, in place."""
+    ds = _load(path)
+    del ds.attrs[key]
+    _rewrite(ds, path)

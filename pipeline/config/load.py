@@ -11,6 +11,7 @@ downstream restates a default. The semantic checks and the typed specs are the s
 from __future__ import annotations
 
 import copy
+import math
 import re
 from collections import deque
 from collections.abc import Mapping
@@ -138,6 +139,7 @@ def validate_schema(cfg: dict, schema: dict | None = None, case: str | None = No
     for _ in range(1000):  # each pass converts at least one numeric string
         errors = sorted(validator.iter_errors(cfg), key=lambda e: (len(e.path), list(e.path)))
         if not errors:
+            _refuse_non_finite(cfg, [], case)
             return cfg
         converted = False
         for error in errors:
@@ -159,6 +161,17 @@ def validate_schema(cfg: dict, schema: dict | None = None, case: str | None = No
             raise ConfigError(_path_text(error.absolute_path), error.instance,
                               _schema_reason(error), case)
     raise ConfigError("<root>", None, "schema validation did not settle", case)
+
+
+def _refuse_non_finite(node: Any, parts: list, case: str | None) -> None:
+    """ConfigError at the first NaN or infinite number of ``node`` (YAML ``.nan``, ``.inf``
+    pass the schema's number type and bounds; no key of a study takes them)."""
+    items = node.items() if isinstance(node, dict) else (
+        enumerate(node) if isinstance(node, list) else ())
+    for key, value in items:
+        if isinstance(value, float) and not math.isfinite(value):
+            raise ConfigError(_path_text([*parts, key]), value, "must be a finite number", case)
+        _refuse_non_finite(value, [*parts, key], case)
 
 
 def _most_relevant(errors: list):
