@@ -13,8 +13,13 @@ import xarray as xr
 from pipeline import __version__
 from pipeline.canonical import canonical_json, config_hash
 from pipeline.io import (
+    NEEDS,
+    SCHEMA,
     MissingUnitsError,
+    Needs,
     RegistryError,
+    ResultFileError,
+    compatible_version,
     provenance,
     read_dataset,
     write_dataset,
@@ -122,3 +127,72 @@ def test_registry_names_have_units_and_long_names():
 @pytest.mark.parametrize(("value", "label"), [(955.0, "955"), (512.5, "512.5"), (1e3, "1000")])
 def test_torque_labels(value, label):
     assert format_torque(value) == label
+
+
+# ------------------------------------------------------------------ reading checks (issue #15)
+
+
+def _written(tmp_path, **overrides):
+    return write_dataset(_dataset(**overrides), tmp_path / "k.nc", stage="stiffness",
+                         config_slice={})
+
+
+def test_read_checks_the_needed_variables_against_the_schema(tmp_path):
+    """Kind: invariant. A written file with what a reader needs is returned unchanged; a need
+    the file lacks is named (variable and file, one line, the rule to rerun)."""
+    path = _written(tmp_path)
+    wanted = Needs(("order", "mesh_stiffness_harmonic"))
+    back = read_dataset(path, stage="stiffness", require=wanted)
+    np.testing.assert_array_equal(back["order"].values, [0.0, 1.0, 2.0])
+    with pytest.raises(ResultFileError) as info:
+        read_dataset(path, stage="stiffness", require=Needs(("mean_mesh_stiffness",)))
+    assert str(info.value) == (f"{path}: variable 'mean_mesh_stiffness': missing; delete it "
+                               "and rerun snakemake to rebuild it (or: snakemake --forcerun "
+                               "stiffness)")
+    with pytest.raises(ResultFileError, match="variable 'fourier_method': attribute missing"):
+        read_dataset(path, stage="stiffness", require=Needs((), attrs=("fourier_method",)))
+
+
+def test_read_refuses_another_stage_and_an_unexpected_attribute(tmp_path):
+    path = _written(tmp_path)
+    with pytest.raises(ResultFileError, match="a result of the 'stiffness' stage, where one "
+                       "of the 'model' stage is read"):
+        read_dataset(path, stage="model")
+    with pytest.raises(ResultFileError, match="variable 'mesh': attribute is None, expected "
+                       "'spur'"):
+        read_dataset(path, stage="stiffness", same={"mesh": "spur"})
+
+
+def test_read_refuses_a_file_without_provenance(tmp_path):
+    path = tmp_path / "foreign.nc"
+    _dataset().to_netcdf(path, engine="netcdf4", auto_complex=True)
+    assert read_dataset(path)["order"].size == 3     # no stage named: no checks
+    with pytest.raises(ResultFileError, match="'stage': attribute missing: a NetCDF file not "
+                       "written by this pipeline"):
+        read_dataset(path, stage="stiffness")
+
+
+def test_triplet_indices_must_lie_in_the_dof_dimension(tmp_path):
+    """Kind: invariant (found by the damaged-file sweep: a shifted COO row reached scipy's
+    ValueError 'index 348 exceeds matrix dimension 348')."""
+    ds = xr.Dataset({"mass_row": ("mass_entry", np.array([0, 3], np.int32), attrs("mass_row"))},
+                    coords={"dof": ("dof", np.arange(3, dtype=np.int32), attrs("dof"))})
+    path = write_dataset(ds, tmp_path / "m.nc", stage="model", config_slice={})
+    with pytest.raises(ResultFileError, match=r"'mass_row': indices outside \[0, 3\) of "
+                       "dimension 'dof'"):
+        read_dataset(path, stage="model", require=Needs(("mass_row",)))
+
+
+@pytest.mark.parametrize("written, ok", [("0.1.0", True), ("0.1.7", True), ("0.2.0", False),
+                                         ("1.1.0", False), ("", False)])
+def test_compatible_version_is_major_and_minor(written, ok):
+    """Kind: closed form (the rule of :func:`pipeline.io.compatible_version`)."""
+    assert compatible_version(written, "0.1.3") is ok
+
+
+def test_every_schema_entry_is_registered_with_its_units():
+    """Kind: invariant. The reading schema checks units against the registry, so each of its
+    names must be a registered result name, and every reader's need one of the schema's."""
+    assert {n for fields in SCHEMA.values() for n in fields} <= set(RESULTS)
+    for (_, stage), need in NEEDS.items():
+        assert set(need.variables) | set(need.optional) <= set(SCHEMA[stage])

@@ -1,5 +1,7 @@
 """Property: a stage given a damaged copy of one of its real input files (a small run,
-tests/result_chain.py) either runs or refuses it with a :class:`pipeline.io.ResultFileError`
+tests/result_chain.py: the file cut or replaced, its provenance dropped or changed, one
+variable deleted, transposed, cast, given other units, a NaN or shifted values, or one
+attribute deleted) either runs or refuses it with a :class:`pipeline.io.ResultFileError`
 naming that file (and the variable changed, when one was; or, for two inputs that no longer
 agree, the other file and that one), or with a ``ConfigError``; never
 another exception (issue #15 item 2).
@@ -21,12 +23,14 @@ from result_chain import (
     MAINS,
     VARIABLE_MUTATIONS,
     build_chain,
+    drop_attribute,
     mutate_file,
     mutate_variable,
 )
 
 from pipeline.config.errors import ConfigError
 from pipeline.io import ResultFileError
+from pipeline.stages.model import StoredModelError
 
 SETTINGS = settings(max_examples=12, deadline=None, derandomize=True, database=None,
                     suppress_health_check=[HealthCheck.function_scoped_fixture,
@@ -39,7 +43,7 @@ def chain(tmp_path_factory):
     names = {}
     for key, path in chain.files.items():
         with xr.open_dataset(path, engine="netcdf4", auto_complex=True) as ds:
-            names[key] = sorted(str(n) for n in ds.variables)
+            names[key] = (sorted(str(n) for n in ds.variables), sorted(ds.attrs))
     return chain, names
 
 
@@ -51,13 +55,17 @@ def _check(chain, names, stage, folder, data):
     folder.mkdir()
     copies = chain_files.copies(stage, folder)
     variable = None
-    if data.draw(st.booleans(), label="whole file"):
+    what = data.draw(st.sampled_from(("file", "variable", "attribute")), label="what")
+    if what == "file":
         mutate_file(copies[key], data.draw(st.sampled_from(FILE_MUTATIONS), label="damage"))
-    else:
-        variable = data.draw(st.sampled_from(variables[key]), label="variable")
+    elif what == "variable":
+        variable = data.draw(st.sampled_from(variables[key][0]), label="variable")
         kind = data.draw(st.sampled_from(VARIABLE_MUTATIONS), label="damage")
         if not mutate_variable(copies[key], variable, kind):
             variable = None   # the mutation does not apply: the copy is the chain's file
+    else:
+        variable = data.draw(st.sampled_from(variables[key][1]), label="attribute")
+        drop_attribute(copies[key], variable)
     try:
         assert MAINS[stage](chain_files.argv(stage, folder / "out.nc", copies)) == 0
     except ResultFileError as error:
@@ -66,7 +74,10 @@ def _check(chain, names, stage, folder, data):
         assert variable is None or error.variable in (variable, None) or \
             variable in error.reason, str(error)
         assert "\n" not in str(error)
-    except ConfigError:
+    except (ConfigError, StoredModelError):
+        # StoredModelError: the model and basis files' own check that the stored drive train
+        # reproduces their matrices (a changed triplet value); it names the file kind and
+        # the stage to rerun
         pass
 
 
