@@ -55,7 +55,7 @@ from pipeline.dynamics.participation import (
     line_participation,
 )
 from pipeline.dynamics.receptances import modal_damping
-from pipeline.io import read_dataset
+from pipeline.io import read_dataset, read_model_and_basis
 from pipeline.paths import PATTERNS
 from pipeline.signal.floor import bearing_load_above_floor
 from pipeline.signal.lines import ascii_label, level_db
@@ -266,12 +266,13 @@ def _finding_row(p: Peak, spectra: xr.Dataset, results: Path, cache: dict) -> di
     where = {"case": p.case, "torque": p.torque}
     key = (p.case, p.torque, p.block)
     if key not in cache:   # the block's own slice, from its response file's provenance
-        response = read_dataset(results / PATTERNS["response"].format(**where, block=p.block))
+        response = read_dataset(results / PATTERNS["response"].format(**where, block=p.block),
+                                stage="response")
         cache[key] = _Solved(response_setup(json.loads(response.attrs["config_slice"]),
-                                            read_dataset(results / PATTERNS["model"]
-                                                         .format(**where)),
-                                            read_dataset(results / PATTERNS["basis"]
-                                                         .format(**where))), {})
+                                            *read_model_and_basis(
+                                                results / PATTERNS["model"].format(**where),
+                                                results / PATTERNS["basis"].format(**where),
+                                                "response")), {})
     solved = cache[key]
     members = np.flatnonzero(spectra["merged_line"].values == p.line)
     bearings = [str(b) for b in spectra["bearing"].values]
@@ -286,7 +287,7 @@ def _finding_row(p: Peak, spectra: xr.Dataset, results: Path, cache: dict) -> di
                     p.bearing, p.component, p.label, p.speed, deviation, closure)
     mode = int(part.dominant()[0])
     share = float(part.shares()[0, mode]) if mode >= 0 else np.nan
-    modes = read_dataset(results / PATTERNS["modes"].format(**where))
+    modes = read_dataset(results / PATTERNS["modes"].format(**where), stage="modes")
     known = 0 <= mode < modes.sizes["mode"]
     mesh_index, harmonic = _line_mesh(spectra, p.line)
     meshes = [str(m) for m in spectra["mesh"].values]

@@ -172,7 +172,7 @@ def case_section(case: dict, results: Path, view: CaseView) -> str:
     out.append(_file_figure(results / PATTERNS["model_figure"].format(case=name),
                             "Assembled drive train in the housing frame: shafts, bearings, "
                             "gears, mesh points and force directions"))
-    modes = read_dataset(results / PATTERNS["modes"].format(case=name, torque=top))
+    modes = read_dataset(results / PATTERNS["modes"].format(case=name, torque=top), stage="modes")
     sweep = (min(_block_speeds(b).min() for b in blocks),
              max(_block_speeds(b).max() for b in blocks))
     out.append(f"<h3>Modes and Campbell diagram (T = {top} N·m)</h3><div class='grid'>")
@@ -395,11 +395,12 @@ def gear_section(name: str, meshes: list[str], torques: list[str], blocks: list[
     and, per torque, the mean mesh stiffness, its peak-to-peak and the STE peak-to-peak
     (stiffness files)."""
     top = torques[-1]
-    modes = read_dataset(results / PATTERNS["modes"].format(case=name, torque=top))
+    modes = read_dataset(results / PATTERNS["modes"].format(case=name, torque=top), stage="modes")
     top_speed = max(float(_block_speeds(b).max()) for b in blocks)
     out = ["<h3>Gears and meshes</h3>"]
     for mesh in meshes:
-        ste = read_dataset(results / PATTERNS["ste"].format(case=name, mesh=mesh, torque=top))
+        ste = read_dataset(results / PATTERNS["ste"].format(case=name, mesh=mesh, torque=top),
+                           stage="ste")
         kind = str(ste.attrs.get("gear_kind", ""))
         out.append(f"<h4>Mesh {html.escape(mesh)} ({html.escape(kind)})</h4>")
         if "gear" in ste.coords:
@@ -419,7 +420,8 @@ def gear_section(name: str, meshes: list[str], torques: list[str], blocks: list[
         rows = []
         for torque in torques:
             k = read_dataset(results / PATTERNS["stiffness"].format(case=name, mesh=mesh,
-                                                                   torque=torque))
+                                                                   torque=torque),
+                             stage="stiffness")
             driver = float(k["normal_load"]) * float(k["measuring_radius"])
             rows.append([torque, f"{driver:.5g}", f"{float(k['mean_mesh_stiffness']):.5g}",
                          f"{float(k['mesh_stiffness_peak_to_peak']):.4g}",
@@ -557,7 +559,7 @@ def findings_section(results: Path) -> str:
     path = results / PATTERNS["findings"]
     if not path.is_file():
         return f'<p class="warn">missing findings {html.escape(str(path))}</p>'
-    ds = read_dataset(path)
+    ds = read_dataset(path, stage="findings")
 
     def text(name: str, i: int, fmt: str = "{:.4g}") -> str:
         v = ds[name].values[i]
@@ -611,7 +613,8 @@ def build_report(study: dict, results: str | Path) -> str:
     results = Path(results)
     cases = study["cases"]
     path = results / PATTERNS["findings"]
-    view = select_view(cases, worst_findings(read_dataset(path)) if path.is_file() else ())
+    view = select_view(cases, worst_findings(read_dataset(path, stage="findings"))
+                       if path.is_file() else ())
     by_name = {c["name"]: c for c in cases}
     shown = [by_name[c.name] for c in view.cases]
     nav = "".join(f'<a href="#case-{c["name"]}">{html.escape(c["name"])}</a>' for c in shown)
