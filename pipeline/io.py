@@ -194,14 +194,22 @@ class Field:
         NaN and ±inf are refused (False: NaN marks a value that does not exist, e.g. the
         lines of a parametrically unstable speed).
     index_of : str or None
-        The values index this dimension of the file: each must lie in [0, its size) (the
-        rows and columns of the COO triplets index ``dof``).
+        The values index this dimension of the file: each must lie in [0, its size / per)
+        (the rows and columns of the COO triplets index ``dof``, the input and output nodes
+        the nodes of six DoF each).
+    per : int
+        DoF per index of ``index_of`` (1, or 6 for a node).
+    from_zero : bool
+        The values start at 0 and increase strictly (the mesh orders of the Fourier lines:
+        the first line is the mean, ``k / mesh_periods`` after it).
     """
 
     dims: tuple[str, ...]
     kind: str = "f"
     finite: bool = True
     index_of: str | None = None
+    per: int = 1
+    from_zero: bool = False
 
 
 _TEXT, _INT = "UOS", "iu"
@@ -221,8 +229,10 @@ def _triplet_fields(*prefixes: str) -> dict:
     return out
 
 
+_ORDER = {"order": Field(("order",), "f", from_zero=True)}
+_NODES = {name: Field((), _INT, index_of="dof", per=6) for name in ("input_node", "output_node")}
 _MESH_LINES = {
-    **_fields(("order",), "f", "order"),
+    **_ORDER,
     **_fields(("order",), "c", "mesh_stiffness_harmonic ste_harmonic"),
     **_fields((), "f", "measuring_radius input_torque angle_span fourier_convergence "
                        "fourier_nodes_per_period"),
@@ -255,9 +265,9 @@ SCHEMA: dict[str, dict[str, Field]] = {
         **_fields(("shaft",), "f", "shaft_speed_ratio"),
         **_fields(("mesh",), _INT, "pinion_teeth mesh_face_resolved"),
         **_fields(("mesh",), "f", "normal_load"),
-        **_fields(("order",), "f", "order"),
+        **_ORDER,
         **_fields(("mesh", "order"), "c", "mesh_stiffness_harmonic ste_harmonic"),
-        **_fields((), _INT, "input_node output_node"),
+        **_NODES,
         **_fields((), "f", "input_torque"),
         **_fields(("dof",), _INT, "dof"),
     },
@@ -386,8 +396,9 @@ def _check_provenance(ds: xr.Dataset, path: Path, stage: str | None) -> None:
 
 def check_field(ds: xr.Dataset, name: str, field: Field, path: Path, stage: str | None) -> None:
     """Refuse (:class:`ResultFileError`) the variable ``name`` of ``ds`` unless it has the
-    dimensions, dtype kind, registry units, (if ``field.finite``) finite values and (if
-    ``field.index_of``) indices within that dimension of ``field``."""
+    dimensions, dtype kind, registry units, (if ``field.finite``) finite values, (if
+    ``field.index_of``) indices within that dimension and (if ``field.from_zero``) values
+    increasing from 0 of ``field``."""
     if name not in ds.variables:
         raise ResultFileError(path, name, "missing", stage)
     var = ds.variables[name]
@@ -404,10 +415,13 @@ def check_field(ds: xr.Dataset, name: str, field: Field, path: Path, stage: str 
     if field.finite and var.dtype.kind in "fc" and not np.all(np.isfinite(var.values)):
         raise ResultFileError(path, name, "NaN or infinite values where none may be", stage)
     if field.index_of is not None:
-        size = ds.sizes.get(field.index_of, 0)
+        size = ds.sizes.get(field.index_of, 0) // field.per
         if var.size and not (var.values.min() >= 0 and var.values.max() < size):
-            raise ResultFileError(path, name, f"indices outside [0, {size}) of dimension "
-                                  f"{field.index_of!r}", stage)
+            what = f"dimension {field.index_of!r}" + (f" / {field.per}" if field.per > 1 else "")
+            raise ResultFileError(path, name, f"indices outside [0, {size}) of {what}", stage)
+    if field.from_zero and var.size and not (var.values[0] == 0
+                                             and np.all(np.diff(var.values) > 0)):
+        raise ResultFileError(path, name, "values that do not increase from 0", stage)
 
 
 def check_same(ds: xr.Dataset, path: Path, other: xr.Dataset, names: tuple[str, ...],

@@ -95,3 +95,17 @@ def test_every_stage_reads_its_own_inputs_unchanged(chain, tmp_path, reader):
         need = needs(reader, stage)
         assert set(need.variables) | set(need.optional) <= set(SCHEMA[stage])
     assert MAINS[reader](chain.argv(reader, tmp_path / "out.nc")) == 0
+
+
+@pytest.mark.parametrize("stage, key, variable, words", [
+    ("response", "model", "output_node", "indices outside [0, 58) of dimension 'dof' / 6"),
+    ("response", "model", "stiffness_row", "indices outside [0, 348) of dimension 'dof'"),
+    ("response", "model", "order", "values that do not increase from 0"),
+    ("model", "stiffness:spur", "order", "values that do not increase from 0"),
+])
+def test_values_out_of_their_range_are_named(chain, tmp_path, stage, key, variable, words):
+    """Found by the damaged-file sweep (tests/result_chain.py mutations, every needed
+    variable): an index one past the end reached an IndexError (fem.static) or scipy's
+    ValueError, orders shifted by one a 'K_0 must be > 0' ValueError of the dynamics."""
+    error = _refusal(chain, stage, key, tmp_path, lambda p: mutate_variable(p, variable, "shift"))
+    assert error.variable == variable and words in str(error)
