@@ -23,7 +23,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--model", required=True, help="result of the model stage")
     parser.add_argument("--output", required=True, help="PNG file to write")
     args = parser.parse_args(argv)
-    ds = read_dataset(args.model)
+    ds = read_dataset(args.model, stage="model")
     count = ds.sizes["dof"]
     fig = drivetrain_figure(ds, f"Drive-train model: {count // 6} nodes, {count} DoF, "
                             f"{ds.sizes['bearing']} bearings, {ds.sizes['mesh']} meshes")

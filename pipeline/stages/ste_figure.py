@@ -26,8 +26,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--output", required=True, help="PNG file to write")
     parser.add_argument("--title", default="", help="figure title")
     args = parser.parse_args(argv)
-    fig = ste_figure([read_dataset(p) for p in args.stiffness],
-                     [read_dataset(p) for p in args.ste], args.title)
+    fig = ste_figure([read_dataset(p, stage="stiffness") for p in args.stiffness],
+                     [read_dataset(p, stage="ste") for p in args.ste], args.title)
     fig.savefig(args.output, dpi=120)
     return 0
 
