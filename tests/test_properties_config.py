@@ -164,3 +164,15 @@ def test_nan_and_inf_are_refused_by_key(path, value):
     with pytest.raises(ConfigError, match="must be a finite number") as info:
         prepare_study(study, DEFAULT_CONFIG_PATH.parent)
     assert _tokens(info.value.path) == list(path)
+
+
+@pytest.mark.parametrize("value", [7, "text", [1.0]])
+def test_case_meshes_of_another_type_are_refused_by_key(value):
+    """Kind: regression of a crash the property found (AttributeError in
+    ``config.load.merge_case``: a case's ``meshes`` that is not a mapping)."""
+    study = default_config()
+    study["cases"]["realistic"]["meshes"] = value
+    with pytest.raises(ConfigError, match="must be of type object") as info:
+        prepare_study(study, DEFAULT_CONFIG_PATH.parent)
+    assert (info.value.path, info.value.case) == ("meshes", "realistic")
+    assert names_a_key(info.value, study)

@@ -73,7 +73,8 @@ def merge_case(base: Mapping, override: Mapping) -> dict:
     not carry over).
     """
     merged = deep_merge(base, override)
-    for name, mesh in (override.get("meshes") or {}).items():
+    meshes = override.get("meshes")   # not a mapping: the merged case's schema refuses it
+    for name, mesh in (meshes.items() if isinstance(meshes, Mapping) else ()):
         excitation = (mesh or {}).get("excitation") if isinstance(mesh, Mapping) else None
         base_mesh = (base.get("meshes") or {}).get(name) or {}
         base_method = (base_mesh.get("excitation") or {}).get("method")
