@@ -30,6 +30,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import scipy.sparse as sp
 import xarray as xr
 
 from pipeline import __version__
@@ -487,7 +488,34 @@ def read_model_and_basis(model: str | Path, basis: str | Path,
     model_ds = read_dataset(model, stage="model", require=needs(reader, "model"))
     basis_ds = read_dataset(basis, stage="basis", require=needs(reader, "basis"))
     check_same(basis_ds, Path(basis), model_ds, ("dof",), "basis")
+    check_rigid_shapes(model_ds, basis_ds, Path(basis))
     return model_ds, basis_ds
+
+
+#: largest ‖K r‖∞ / (max|K| · max|r|) of a rigid shape r of the basis file under the model
+#: file's stiffness K [1]; 7e-18 on the small study's model (round-off), 2e-3 for a shape
+#: shifted by 1 (tests/result_chain.py)
+RIGID_RTOL = 1e-9
+
+
+def check_rigid_shapes(model_ds: xr.Dataset, basis_ds: xr.Dataset, path: Path) -> None:
+    """Refuse (:class:`ResultFileError`) a basis file whose rigid shapes are not zero-energy
+    motions of the model file's stiffness matrix (K r ≈ 0, :data:`RIGID_RTOL`): the static
+    solution and the modal projection rely on them (``fem.static`` refuses a load that does
+    work on them)."""
+    n = model_ds.sizes["dof"]
+    k = sp.coo_matrix((model_ds["stiffness_value"].values, (model_ds["stiffness_row"].values,
+                                                            model_ds["stiffness_col"].values)),
+                      shape=(n, n)).tocsr()
+    shapes = basis_ds["rigid_shape"].values
+    if shapes.size == 0 or k.nnz == 0:
+        return
+    scale = abs(k).max() * np.abs(shapes).max()
+    residual = np.abs(k @ shapes).max() / scale if scale > 0 else np.inf
+    if not residual <= RIGID_RTOL:
+        raise ResultFileError(path, "rigid_shape", f"not rigid motions of the model file's "
+                              f"stiffness (|K r| / (|K| |r|) = {residual:.3g} > {RIGID_RTOL:g})",
+                              "basis")
 
 
 def provenance(ds: xr.Dataset) -> dict[str, str]:

@@ -109,3 +109,11 @@ def test_values_out_of_their_range_are_named(chain, tmp_path, stage, key, variab
     ValueError, orders shifted by one a 'K_0 must be > 0' ValueError of the dynamics."""
     error = _refusal(chain, stage, key, tmp_path, lambda p: mutate_variable(p, variable, "shift"))
     assert error.variable == variable and words in str(error)
+
+
+def test_rigid_shapes_of_another_model_are_refused(chain, tmp_path):
+    """Found by the damaged-file sweep: a shifted rigid shape reached the ValueError 'load is
+    not self-equilibrated' of fem.static in the modes stage."""
+    error = _refusal(chain, "modes", "basis", tmp_path,
+                     lambda p: mutate_variable(p, "rigid_shape", "shift"))
+    assert error.variable == "rigid_shape" and "not rigid motions" in str(error)
