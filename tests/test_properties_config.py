@@ -27,7 +27,7 @@ from pipeline.study.train_spec import train_spec
 
 from support import default_config
 
-SETTINGS = settings(max_examples=25, deadline=None, derandomize=True, database=None,
+SETTINGS = settings(max_examples=60, deadline=None, derandomize=True, database=None,
                     suppress_health_check=[HealthCheck.too_slow])
 
 #: replacements of another type than the value's

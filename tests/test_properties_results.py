@@ -32,7 +32,7 @@ from pipeline.config.errors import ConfigError
 from pipeline.io import ResultFileError
 from pipeline.stages.model import StoredModelError
 
-SETTINGS = settings(max_examples=12, deadline=None, derandomize=True, database=None,
+SETTINGS = settings(max_examples=20, deadline=None, derandomize=True, database=None,
                     suppress_health_check=[HealthCheck.function_scoped_fixture,
                                            HealthCheck.too_slow])
 
