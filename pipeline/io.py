@@ -287,8 +287,8 @@ SCHEMA: dict[str, dict[str, Field]] = {
         **_fields(("shaft",), _TEXT, "shaft"),
         **_fields(("speed",), _INT, "stable"),
         **_fields(("speed", "line"), "f", "frequency", finite=False),
-        **_fields(("line", "mesh"), "f", "mesh_order"),
-        **_fields(("line", "shaft"), "f", "shaft_order"),
+        **_fields(("line", "mesh"), "fiu", "mesh_order"),     # integer orders read alike
+        **_fields(("line", "shaft"), "fiu", "shaft_order"),
         **_fields(("speed", "mesh"), "f", "mesh_frequency"),
         **_fields(("speed", "mesh"), "f", "minimum_mesh_force contact_margin", finite=False),
         **_fields(("speed", "mesh"), _INT, "contact_loss"),
@@ -313,11 +313,16 @@ class Needs:
         Variables it uses when present (checked the same way when they are).
     attrs : tuple of str
         Global attributes it needs.
+    attrs_with : tuple of (str, str)
+        (variable, name): the variable or global attribute ``name`` is needed when the file
+        has the optional variable (the Fourier lines of a synthetic excitation come with
+        their convergence figures and method).
     """
 
     variables: tuple[str, ...]
     optional: tuple[str, ...] = ()
     attrs: tuple[str, ...] = ()
+    attrs_with: tuple[tuple[str, str], ...] = ()
 
 
 _MODEL_TRAIN = ("mass_row mass_col mass_value stiffness_row stiffness_col stiffness_value "
@@ -333,11 +338,17 @@ _BASIS_MODES = Needs(("damping_row", "damping_col", "damping_value", "natural_fr
 #: of excitation of the default study)
 NEEDS: dict[tuple[str, str], Needs] = {
     ("stiffness", "ste"): Needs(
-        ("angle_span", "driver_torque", "fourier_convergence", "fourier_nodes_per_period",
-         "input_torque", "measuring_radius", "mesh_stiffness_harmonic", "normal_load", "order",
-         "pinion_angle", "pinion_teeth", "ste", "ste_harmonic"),
-        optional=("face_load", "face_position", "iso_mesh_stiffness"),
-        attrs=("fourier_method", "mesh")),
+        ("angle_span", "driver_torque", "input_torque", "measuring_radius", "normal_load",
+         "pinion_angle", "pinion_teeth", "ste"),
+        optional=("order", "mesh_stiffness_harmonic", "ste_harmonic", "fourier_convergence",
+                  "fourier_nodes_per_period", "face_load", "face_position",
+                  "iso_mesh_stiffness"),
+        attrs_with=(("mesh_stiffness_harmonic", "fourier_method"),
+                    ("mesh_stiffness_harmonic", "fourier_convergence"),
+                    ("mesh_stiffness_harmonic", "fourier_nodes_per_period"),
+                    ("mesh_stiffness_harmonic", "ste_harmonic"),
+                    ("mesh_stiffness_harmonic", "order"),
+                    ("face_load", "face_position"))),
     ("model", "stiffness"): Needs(
         ("mean_mesh_stiffness", "measuring_radius", "mesh_stiffness_harmonic", "normal_load",
          "order", "pinion_teeth", "ste_harmonic"),
@@ -351,7 +362,11 @@ NEEDS: dict[tuple[str, str], Needs] = {
         (*_MODEL_TRAIN, "input_torque", "mesh_face_resolved", "mesh_stiffness_harmonic",
          "normal_load", "order", "ste_harmonic"), attrs=_MODEL_RECORD),
     ("response", "basis"): _BASIS_MODES,
-    ("spectra", "response"): Needs(tuple(SCHEMA["response"])),
+    ("spectra", "response"): Needs(
+        ("speed", "bearing", "component", "mesh", "stable", "frequency", "mesh_order",
+         "mesh_frequency", "bearing_load", "mesh_force", "dynamic_transmission_error"),
+        optional=("shaft", "shaft_order", "bearing_position", "minimum_mesh_force",
+                  "contact_margin", "contact_loss", "stability_margin")),
 }
 
 
@@ -474,6 +489,9 @@ def read_dataset(path: str | Path, *, stage: str | None = None, require: Needs |
         for key in require.attrs:
             if key not in ds.attrs:
                 raise ResultFileError(path, key, "attribute missing", stage)
+        for present, key in require.attrs_with:
+            if present in ds.variables and key not in ds.variables and key not in ds.attrs:
+                raise ResultFileError(path, key, f"missing (the file has {present!r})", stage)
     for key, value in (same or {}).items():
         if ds.attrs.get(key) != value:
             raise ResultFileError(path, key, f"attribute is {ds.attrs.get(key)!r}, expected "

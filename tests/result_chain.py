@@ -75,11 +75,12 @@ class Chain:
         return out
 
 
-def build_chain(folder: Path) -> Chain:
-    """Run ste, stiffness, model, basis, modes and response on the small study
-    (:func:`support.small_study`) into ``folder`` (about 2 s)."""
+def build_chain(folder: Path, case_name: str = "optimal") -> Chain:
+    """Run ste, stiffness, model, basis, modes and response on one case of the small study
+    (:func:`support.small_study`: ``optimal`` synthetic, ``designed`` analytic with a
+    face-resolved bevel mesh, ``tabulated`` with an STE table) into ``folder`` (2 to 4 s)."""
     study = prepare_study(small_study(folder), folder)
-    case, label, block = study.case("optimal"), "500", "nominal"
+    case, label, block = study.case(case_name), "500", "nominal"
     files: dict[str, Path] = {}
     slices = {"model": model_slice(case, label), "basis": basis_slice(case, label),
               "modes": modes_slice(case, label), "response": response_slice(case, label, block),
@@ -87,8 +88,10 @@ def build_chain(folder: Path) -> Chain:
     slices = {k: canonical_json(v) for k, v in slices.items()}
     for mesh in case.meshes:
         files[f"ste:{mesh}"] = folder / f"ste_{mesh}.nc"
+        table = case.config["meshes"][mesh]["excitation"].get("file")
         ste.main(["--slice", canonical_json(ste_slice(case, mesh, label)),
-                  "--output", str(files[f"ste:{mesh}"])])
+                  "--output", str(files[f"ste:{mesh}"]),
+                  *(["--table", str(folder / table)] if table else [])])
         files[f"stiffness:{mesh}"] = folder / f"stiffness_{mesh}.nc"
         slices["stiffness"] = canonical_json(stiffness_slice(case, mesh, label))
         stiffness.main(["--slice", slices["stiffness"], "--ste", str(files[f"ste:{mesh}"]),

@@ -117,3 +117,13 @@ def test_rigid_shapes_of_another_model_are_refused(chain, tmp_path):
     error = _refusal(chain, "modes", "basis", tmp_path,
                      lambda p: mutate_variable(p, "rigid_shape", "shift"))
     assert error.variable == "rigid_shape" and "not rigid motions" in str(error)
+
+
+@pytest.mark.parametrize("case", ["designed", "tabulated"])
+def test_every_kind_of_excitation_passes_the_checks(tmp_path, case):
+    """The analytic (tooth contact, a face-resolved bevel mesh: thin-slice variables, no
+    Fourier lines in the ste file) and the table excitations' files pass every reader's
+    checks through the command lines, spectra included (the needs were first measured on
+    the synthetic case only: the analytic ste file lacks ``fourier_convergence``)."""
+    chain = build_chain(tmp_path, case)
+    assert MAINS["spectra"](chain.argv("spectra", tmp_path / "spectra.nc")) == 0
