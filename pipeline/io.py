@@ -141,8 +141,6 @@ def write_dataset(
     return path
 
 
-
-
 # ------------------------------------------------------------------------------------ reading
 
 #: provenance attributes every stage result carries (:func:`write_dataset`); a NetCDF file
