@@ -64,3 +64,26 @@ def run_stage(stage: str, args: argparse.Namespace, compute: Callable[[dict], xr
     log.info("wrote %s", args.output)
     return ds
 
+
+
+def run_main(main: Callable[[], int | None], stage: str) -> int:
+    """Run a stage's ``main`` as its command line does; return the exit status.
+
+    A problem the pipeline itself detects and explains (an exception class of a ``pipeline``
+    module: a :class:`~pipeline.config.errors.ConfigError`, a damaged input
+    (:class:`~pipeline.io.ResultFileError`), a singular system, a non-converged eigen-solution,
+    ...) ends in one ``ERROR`` line of the rule's log naming the stage, and status 1: its
+    message already says what is wrong and what to do. Any other exception is a fault of the
+    pipeline: its traceback is logged in full, with a line saying so, and the status is 2.
+    """
+    configure_logging()
+    log = logging.getLogger(f"pipeline.stages.{stage}")
+    try:
+        return int(main() or 0)
+    except Exception as exc:  # noqa: BLE001 - every failure is reported, then the job fails
+        if type(exc).__module__.startswith("pipeline."):
+            log.error("%s stage stopped: %s: %s", stage, type(exc).__name__, exc)
+            return 1
+        log.exception("%s stage stopped on an unexpected error (a fault of the pipeline, not "
+                      "of the study: please report it with this log)", stage)
+        return 2

@@ -40,7 +40,7 @@ import numpy as np
 import xarray as xr
 
 from pipeline import registry
-from pipeline.cli import run_stage, stage_parser
+from pipeline.cli import run_main, run_stage, stage_parser
 from pipeline.fem import assembly, record, static
 from pipeline.io import needs, read_dataset
 from pipeline.modal.eigen import ModalBasis, band_top, mean_modes
@@ -163,4 +163,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_main(main, "basis"))

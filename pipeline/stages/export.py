@@ -49,6 +49,7 @@ import xarray as xr
 
 from pipeline import __version__, registry
 from pipeline.canonical import number_label, speed_label
+from pipeline.cli import run_main
 from pipeline.exchange.load_lines import ROUNDOFF_RTOL, LoadLines, load_lines
 from pipeline.exchange.nastran import NastranIds, write_nastran
 from pipeline.io import write_dataset
@@ -301,4 +302,4 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_main(main, "export"))

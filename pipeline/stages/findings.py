@@ -47,7 +47,7 @@ import xarray as xr
 
 from pipeline import registry
 from pipeline.canonical import number_label
-from pipeline.cli import run_stage, stage_parser
+from pipeline.cli import run_main, run_stage, stage_parser
 from pipeline.dynamics.model import output_stack
 from pipeline.dynamics.participation import (
     LineParticipation,
@@ -398,4 +398,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_main(main, "findings"))

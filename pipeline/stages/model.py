@@ -46,7 +46,7 @@ import scipy.sparse as sp
 import xarray as xr
 
 from pipeline import numerics, registry
-from pipeline.cli import run_stage, stage_parser
+from pipeline.cli import run_main, run_stage, stage_parser
 from pipeline.config.errors import ConfigError
 from pipeline.excitation.face import FaceRows, face_rows
 from pipeline.fem import assembly, record, static
@@ -430,4 +430,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_main(main, "model"))

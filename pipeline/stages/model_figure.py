@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from pipeline.cli import run_main
 from pipeline.io import read_dataset
 from pipeline.plots.drivetrain import drivetrain_figure
 
@@ -32,4 +33,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_main(main, "model_figure"))

@@ -36,7 +36,7 @@ import numpy as np
 import xarray as xr
 
 from pipeline import numerics, registry
-from pipeline.cli import run_stage, stage_parser
+from pipeline.cli import run_main, run_stage, stage_parser
 from pipeline.fem import assembly
 from pipeline.fem.static import mesh_frequency_per_rpm
 from pipeline.io import read_model_and_basis
@@ -255,4 +255,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_main(main, "modes"))

@@ -52,7 +52,7 @@ import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
 from pipeline import __version__, numerics  # noqa: E402
-from pipeline.cli import configure_logging  # noqa: E402
+from pipeline.cli import configure_logging, run_main  # noqa: E402
 from pipeline.gears.summary import summary_from_variables, summary_rows  # noqa: E402
 from pipeline.io import read_dataset  # noqa: E402
 from pipeline.paths import PATTERNS  # noqa: E402
@@ -696,4 +696,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_main(main, "report"))

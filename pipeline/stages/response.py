@@ -58,7 +58,7 @@ import numpy as np
 import xarray as xr
 
 from pipeline import numerics, registry
-from pipeline.cli import run_stage, stage_parser
+from pipeline.cli import run_main, run_stage, stage_parser
 from pipeline.dynamics.contact import minimum_over_period
 from pipeline.dynamics.harmonic_balance import solve_harmonic_balance
 from pipeline.dynamics.model import (
@@ -561,4 +561,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_main(main, "response"))

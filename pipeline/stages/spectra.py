@@ -31,7 +31,7 @@ import logging
 import sys
 from collections.abc import Mapping, Sequence
 
-from pipeline.cli import run_stage, stage_parser
+from pipeline.cli import run_main, run_stage, stage_parser
 from pipeline.io import needs, read_dataset
 from pipeline.signal.line_spectra import compute_spectra
 from pipeline.signal.spectra_file import spectra_file
@@ -98,4 +98,4 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_main(main, "spectra"))

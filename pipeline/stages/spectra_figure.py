@@ -17,6 +17,7 @@ import argparse
 import sys
 from collections.abc import Sequence
 
+from pipeline.cli import run_main
 from pipeline.plots.spectra import (
     campbell_map_figure,
     order_track_figure,
@@ -53,4 +54,4 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_main(main, "spectra_figure"))

@@ -47,7 +47,7 @@ import numpy as np
 import xarray as xr
 
 from pipeline import registry
-from pipeline.cli import run_stage, stage_parser
+from pipeline.cli import run_main, run_stage, stage_parser
 from pipeline.excitation import lines as excitation_lines
 from pipeline.excitation import synthetic
 from pipeline.excitation import table as ste_table
@@ -302,4 +302,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_main(main, "ste"))

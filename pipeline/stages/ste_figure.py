@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from pipeline.cli import run_main
 from pipeline.io import read_dataset
 from pipeline.plots.ste import ste_figure
 
@@ -33,4 +34,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_main(main, "ste_figure"))

@@ -38,7 +38,7 @@ import numpy as np
 import xarray as xr
 
 from pipeline import registry
-from pipeline.cli import run_stage, stage_parser
+from pipeline.cli import run_main, run_stage, stage_parser
 from pipeline.excitation.lines import central_difference_stiffness
 from pipeline.io import needs, read_dataset
 from pipeline.signal.fourier import line_amplitudes, sampled_line_convergence
@@ -166,4 +166,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_main(main, "stiffness"))
