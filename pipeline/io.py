@@ -38,6 +38,7 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
+import netCDF4  # the writer of every result (xarray's netcdf4 engine imports it anyway)
 import numpy as np
 import scipy.sparse as sp
 import xarray as xr
@@ -57,8 +58,6 @@ DEPENDENCIES = ("numpy", "scipy", "xarray", "netCDF4")
 def dependency_versions() -> dict[str, str]:
     """Versions of Python, :data:`DEPENDENCIES` and the netCDF-C and HDF5 libraries that
     netCDF4-python links (the file format's writers)."""
-    import netCDF4  # imported by xarray's netCDF-4 writer anyway
-
     versions = {"python": platform.python_version()}
     versions.update({name: metadata.version(name) for name in DEPENDENCIES})
     versions["netcdf-c"] = netCDF4.__netcdf4libversion__
@@ -177,7 +176,8 @@ def write_dataset(
 
 #: provenance attributes every stage result carries (:func:`write_dataset`); a NetCDF file
 #: without them was not written by this pipeline
-PROVENANCE_KEYS = ("stage", "pipeline_version", "config_hash")
+#: the provenance attributes a file must carry to be read as a stage result
+REQUIRED_PROVENANCE = ("stage", "pipeline_version", "config_hash")
 
 
 class ResultFileError(ValueError):
@@ -427,7 +427,7 @@ def _open(path: Path, stage: str | None) -> xr.Dataset:
 
 
 def _check_provenance(ds: xr.Dataset, path: Path, stage: str | None) -> None:
-    for key in PROVENANCE_KEYS:
+    for key in REQUIRED_PROVENANCE:
         if key not in ds.attrs:
             raise ResultFileError(path, key, "attribute missing: a NetCDF file not written by "
                                   "this pipeline (no provenance)", stage)
@@ -495,7 +495,7 @@ def read_dataset(path: str | Path, *, stage: str | None = None, require: Needs |
     path : path of a file written by :func:`write_dataset`
     stage : str, optional
         The stage that must have written it (attribute ``stage``); with it the file must also
-        carry provenance (:data:`PROVENANCE_KEYS`) of a compatible pipeline version.
+        carry provenance (:data:`REQUIRED_PROVENANCE`) of a compatible pipeline version.
     require : Needs, optional
         What the reader uses (:func:`needs`): each variable is checked against
         ``SCHEMA[stage]`` (:func:`check_field`), each attribute must be present.

@@ -160,7 +160,7 @@ def test_campbell_tracking_guard_counts_lost_points(caplog):
 def test_static_condition_closed_form_and_soft_bearing(pair, caplog):
     """Second method: κ₁ of a small bordered system equals numpy's exact 1-norm condition
     number (rtol 1e-12, n ≤ 4 is below the estimator's exact size). Trigger: the input
-    shaft's bearings at 1 N/m radially (1e8 times softer) raise κ₁ (about 2e7 as given)
+    shaft's bearings at 100 N/m radially (1e6 times softer) raise κ₁ (about 2e7 as given)
     past the limit: a warning and the model file's attribute."""
     k = sp.csr_matrix(np.array([[2.0, -1.0, 0.0], [-1.0, 2.0, -1.0], [0.0, -1.0, 1.0]]))
     n = np.zeros((3, 0))
@@ -171,8 +171,9 @@ def test_static_condition_closed_form_and_soft_bearing(pair, caplog):
     assert static_condition(free, basis) == pytest.approx(np.linalg.cond(a, 1), rel=1e-12)
 
     cfg = spur_pair_study()
-    for bearing in ("B1", "B2"):  # input shaft held radially by the mesh alone: κ₁ ≈ 4e14
-        cfg["bearings"][bearing]["stiffness"].update(radial=1.0, tilt=1.0e-2)
+    for bearing in ("B1", "B2"):  # input shaft held radially by the mesh alone
+        # 100 N/m: the softest stiffness the plausibility ranges accept (study/plausibility.py)
+        cfg["bearings"][bearing]["stiffness"].update(radial=100.0, tilt=1.0)
     with caplog.at_level(logging.WARNING, logger="pipeline.stages.model"):
         model = _model(_case(cfg))
     assert model.attrs["guard_static_condition"] > numerics.STATIC_CONDITION_LIMIT

@@ -31,6 +31,7 @@ from support import import_targets, imported_files
 
 #: Infrastructure: loading, I/O, result names, fingerprints, command line, result paths.
 INFRASTRUCTURE = ("__init__.py", "canonical.py", "io.py", "registry.py", "provenance.py",
+                  "numerics.py",
                   "cli.py", "paths.py", "config/")
 #: Physics: packages (every file under them).
 PHYSICS = ("gears/", "fem/", "modal/", "dynamics/", "excitation/", "signal/", "plots/",
@@ -45,10 +46,17 @@ WORKFLOW = ("workflow.py",)
 ORDER = ("infrastructure", "physics", "study", "stage", "workflow")
 #: Modules with a ``main()`` outside ``stages/`` → why.
 TOOLS = {"config/schema_doc.py": "developer command: regenerates the key table of "
-                                 "config/README.md from the schema (no study, no result file)"}
+                                 "config/README.md from the schema (no study, no result file)",
+         "provenance.py": "user command: prints what produced a result file (python -m "
+                          "pipeline.provenance FILE); writes nothing"}
 
 #: The imports still inside a function: ``file::function: statement`` → why it stays there.
-FUNCTION_IMPORTS: dict[str, str] = {}
+FUNCTION_IMPORTS: dict[str, str] = {
+    "provenance.py::read_provenance: import netCDF4": "the Snakefile imports provenance.py for "
+    "the code fingerprints: the command's NetCDF reader loads only when it runs",
+    "provenance.py::read_provenance: from pipeline.io import PROVENANCE_KEYS": "as above: "
+    "pipeline.io brings xarray and netCDF4 into the Snakefile's process",
+}
 
 #: Known layer violations ``rule: importer → imported`` → why, still to be removed.
 LAYER_VIOLATIONS: dict[str, str] = {}
