@@ -18,9 +18,9 @@ from pathlib import Path
 from typing import Any
 
 import jsonschema
-import yaml
 
 from pipeline.config.errors import ConfigError
+from pipeline.config.yaml_text import read_study_yaml
 
 #: The JSON schema of a study (YAML form), beside the default study.
 SCHEMA_PATH = Path(__file__).resolve().parents[2] / "config" / "schema.yaml"
@@ -39,15 +39,11 @@ _NUMBER_RE = re.compile(r"^[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?$")
 
 
 def load_yaml(path: str | Path) -> dict:
-    """Read a YAML study file into a dict (an empty file gives ``{}``)."""
-    with open(path, encoding="utf-8") as handle:
-        data = yaml.safe_load(handle)
-    if data is None:
-        return {}
-    if not isinstance(data, dict):
-        raise ConfigError("<root>", type(data).__name__,
-                          f"the study file {path} must hold a mapping")
-    return data
+    """Read a YAML study file into a dict, strictly (:func:`~pipeline.config.yaml_text.
+    read_study_yaml`: a duplicate key, a tab in an indentation, a plain ``yes``/``no``/``on``/
+    ``off``, a syntax error, an empty or non-UTF-8 file are each a :class:`ConfigError` naming
+    the file and line)."""
+    return read_study_yaml(path)
 
 
 def deep_merge(base: Mapping, override: Mapping) -> dict:
