@@ -2,7 +2,9 @@
 #
 #   snakemake                               the default study (config/config.yaml)
 #   snakemake --configfile study.yaml       another study, alone (not merged into the default)
-#   snakemake -s path/to/Snakefile ...      from any folder; results under the working folder
+#   snakemake -s path/to/Snakefile --configfile study.yaml
+#                                           from any folder; results under the working folder
+#                                           (the default study there: --config default_study=true)
 #
 # The rules hold no logic: every value comes from one function of pipeline.workflow.
 import os
@@ -28,7 +30,11 @@ min_version("8.0")
 # the rules flag with report(...), captioned from report/captions/.
 report: "report/workflow.rst"
 
-wf.use_default_study(config, workflow.overwrite_configfiles)
+# The study, read again strictly (duplicate keys, tabs, yes/no: pipeline/config/yaml_text.py)
+# in place of Snakemake's own reading; without --configfile the default study, in the
+# workflow's folder or with --config default_study=true (pipeline.workflow.study_config).
+wf.use_study(config, workflow.overwrite_configfiles, workflow.config_settings.config,
+             workflow.basedir)
 STUDY = wf.load_study(config, wf.study_dir(workflow.overwrite_configfiles, workflow.basedir))
 
 # Start of every rule's command: the conda environment's `python` under

@@ -9,8 +9,11 @@ The result paths and log paths (:data:`PATTERNS`, :func:`log_pattern`) live in
 
 from __future__ import annotations
 
+import json
 import shlex
 import sys
+from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
 
 from pipeline.canonical import canonical_json, config_hash
@@ -77,16 +80,87 @@ def study_dir(configfiles: list, basedir: str | Path) -> Path:
     return Path(basedir).resolve() / "config"
 
 
-def use_default_study(config: dict, configfiles: list) -> None:
-    """Without ``--configfile``, run the default study (``--config`` values still override).
+#: The ``--config`` key that runs the default study outside the workflow's folder.
+DEFAULT_STUDY_KEY = "default_study"
 
-    ``config`` is Snakemake's global config dict; it is completed in place.
+
+def study_config(configfiles: list, overrides: Mapping, workdir: str | Path,
+                 basedir: str | Path) -> dict:
+    """The study to run, read strictly (:mod:`pipeline.config.yaml_text`).
+
+    * With ``--configfile`` (``configfiles``): those files, each read again strictly and
+      deep-merged in order (as Snakemake merges them, whose own reading keeps the last of a
+      duplicate key and reads ``no`` as False), then the ``--config`` values (``overrides``).
+    * Without: the default study (``config/config.yaml``) and the ``--config`` values, when
+      Snakemake runs in the workflow's folder ``basedir`` (the repository: the Quick start's
+      ``snakemake``) or with ``--config default_study=true``. Elsewhere (``-s
+      path/to/Snakefile`` in another folder) a forgotten ``--configfile`` would plan the whole
+      default study there: that is refused with what to do.
+
+    Raises
+    ------
+    ConfigError
+        A study file that does not read strictly, or no study given outside the workflow's
+        folder.
     """
+    overrides = dict(overrides)
+    opt_in = overrides.pop(DEFAULT_STUDY_KEY, False)
     if configfiles:
-        return
-    merged = deep_merge(load_yaml(DEFAULT_CONFIG_PATH), config)
+        study: dict = {}
+        for file in configfiles:
+            study = deep_merge(study, load_yaml(file))
+    elif opt_in is True or str(opt_in).lower() == "true" or (
+            Path(workdir).resolve() == Path(basedir).resolve()):
+        study = load_yaml(DEFAULT_CONFIG_PATH)
+    else:
+        raise NoStudyGiven(workdir, basedir)
+    return deep_merge(study, overrides)
+
+
+class NoStudyGiven(ConfigError):
+    """No ``--configfile``, outside the workflow's folder, without ``default_study=true``."""
+
+    def __init__(self, workdir: str | Path, basedir: str | Path):
+        super().__init__("--configfile", None, "no study given")
+        ValueError.__init__(
+            self, f"no study given, and {Path(workdir).resolve()} is not the workflow's folder "
+            f"({Path(basedir).resolve()}): give --configfile PATH of a study, or add --config "
+            f"{DEFAULT_STUDY_KEY}=true to run the default study (config/config.yaml) here")
+
+
+def use_study(config: dict, configfiles: list, overrides: Mapping, basedir: str | Path) -> None:
+    """Replace Snakemake's global ``config`` by :func:`study_config` (from the working folder);
+    on a :class:`~pipeline.config.errors.ConfigError` print it and stop, before anything is
+    planned."""
+    try:
+        study = study_config(configfiles, overrides, Path.cwd(), basedir)
+    except ConfigError as exc:
+        _stop(exc)
     config.clear()
-    config.update(merged)
+    config.update(study)
+
+
+def check_configfiles(files) -> None:
+    """Read every ``--configfile`` strictly, before Snakemake reads it; on a
+    :class:`~pipeline.config.errors.ConfigError` print it and stop.
+
+    Snakemake reads the config files before the Snakefile runs
+    (``snakemake.settings.types.ConfigSettings``, from ``snakemake.cli.args_to_api``): a
+    missing file ends there in a ``FileNotFoundError`` traceback and a YAML syntax error in a
+    message without file or line. The workflow profile (``profiles/default/config.yaml``, read
+    before that) calls this function: each file then ends in one line naming the file, line
+    and column and what to do (:mod:`pipeline.config.yaml_text`).
+    """
+    for file in files:
+        try:
+            load_yaml(file)
+        except ConfigError as exc:
+            _stop(exc)
+
+
+def _stop(exc: ConfigError):
+    print(f"\nStudy configuration error: {exc}\n", file=sys.stderr)
+    raise SystemExit(1) from None
 
 
 def load_study(config: dict, base_dir: str | Path) -> Study:
@@ -158,11 +232,6 @@ def findings_inputs(study: Study) -> list[str]:
     return files
 
 
-def findings_json(study: Study) -> str:
-    """Canonical JSON of the findings stage's slice (:func:`findings_slice`)."""
-    return canonical_json(findings_slice(study.cases.values()))
-
-
 def report_study(study: Study) -> str:
     """JSON summary of the study the report stage reads (cases, their settings and hashes)."""
     keys = ("shafts", "gears", "bearings", "meshes", "operating", "solver", "damping", "modal",
@@ -185,21 +254,139 @@ def _case(study: Study, wildcards) -> Case:
                          f"{sorted(study.cases)}") from None
 
 
-def slice_json(stage: str, study: Study, wildcards) -> str:
-    """Canonical JSON of the config slice the job of ``stage`` reads."""
+def _slice(stage: str, study: Study, wildcards) -> dict:
+    """The config slice the job of ``stage`` reads (:mod:`pipeline.study.slices`)."""
+    if stage == "findings":  # study-wide: no wildcards
+        return findings_slice(study.cases.values())
     case = _case(study, wildcards)
     if stage == "model":
-        return canonical_json(model_slice(case, wildcards.torque))
+        return model_slice(case, wildcards.torque)
     if stage == "basis":
-        return canonical_json(basis_slice(case, wildcards.torque))
+        return basis_slice(case, wildcards.torque)
     if stage == "modes":
-        return canonical_json(modes_slice(case, wildcards.torque))
+        return modes_slice(case, wildcards.torque)
     if stage == "response":
-        return canonical_json(response_slice(case, wildcards.torque, wildcards.block))
+        return response_slice(case, wildcards.torque, wildcards.block)
     if stage == "spectra":
-        return canonical_json(spectra_slice(case, wildcards.torque, wildcards.block))
+        return spectra_slice(case, wildcards.torque, wildcards.block)
     makers = {"ste": ste_slice, "stiffness": stiffness_slice}
-    return canonical_json(makers[stage](case, wildcards.mesh, wildcards.torque))
+    return makers[stage](case, wildcards.mesh, wildcards.torque)
+
+
+def slice_json(stage: str, study: Study, wildcards) -> str:
+    """Canonical JSON of the config slice the job of ``stage`` reads."""
+    return canonical_json(_slice(stage, study, wildcards))
+
+
+@dataclass(frozen=True)
+class SliceArgument:
+    """The ``--slice`` argument of a job: its config slice as canonical JSON (``str()``).
+
+    Not a ``str``: Snakemake records only params of builtin types in its metadata (and prints
+    a changed one whole in the rerun reason, some kB per job), so the slice itself stays out
+    of the record; the rule's ``config`` param (:func:`slice_hash`) stands for it there.
+    """
+
+    text: str
+
+    def __str__(self) -> str:
+        return self.text
+
+
+def slice_argument(stage: str, study: Study, wildcards) -> SliceArgument:
+    """The ``--slice`` argument of the job of ``stage`` (:class:`SliceArgument`)."""
+    return SliceArgument(slice_json(stage, study, wildcards))
+
+
+#: Result files already compared (once per job and Snakemake process).
+_REPORTED: set[str] = set()
+
+
+def slice_hash(stage: str, study: Study, wildcards) -> str:
+    """The rule's ``config`` param: SHA-256 of the job's config slice, the value Snakemake's
+    ``params`` rerun trigger records and compares (the result file's ``config_hash`` too).
+
+    When the job's result file exists and holds another slice, the changed keys are printed
+    once to stderr (:func:`changed_keys`), as the rerun's reason, for example
+    ``model (case optimal, torque 955): config changed: gears.wheel.face_width 0.03 → 0.035``.
+    Only the file's attributes are read (netCDF4), and the slices are compared only when the
+    hashes differ.
+    """
+    piece = _slice(stage, study, wildcards)
+    digest = config_hash(piece)
+    path = Path(PATTERNS[stage].format(**dict(wildcards.items())))
+    if str(path) not in _REPORTED and path.is_file():
+        _REPORTED.add(str(path))
+        stored = _stored_slice(path, digest)
+        if stored is not None:
+            print(f"{_job_label(stage, wildcards)}: config changed: "
+                  f"{changes_text(changed_keys(stored, _plain(piece)))}", file=sys.stderr)
+    return digest
+
+
+def _plain(piece) -> object:
+    """The slice as its JSON reads back (tuples as lists, numpy scalars as numbers)."""
+    return json.loads(canonical_json(piece))
+
+
+def _stored_slice(path: Path, digest: str):
+    """The config slice stored in the result file ``path``, or None when its ``config_hash``
+    is ``digest`` (unchanged) or the file holds no readable slice."""
+    import netCDF4  # only when a result exists: a fresh plan does not load it
+
+    try:
+        with netCDF4.Dataset(path) as ds:
+            if getattr(ds, "config_hash", None) == digest:
+                return None
+            text = getattr(ds, "config_slice", None)
+    except OSError:  # a file being written, or not NetCDF: Snakemake decides alone
+        return None
+    return json.loads(text) if text else None
+
+
+def _job_label(stage: str, wildcards) -> str:
+    names = ("case", "mesh", "torque", "block")
+    values = dict(wildcards.items())
+    return f"{stage} ({', '.join(f'{n} {values[n]}' for n in names if n in values)})"
+
+
+def changed_keys(old, new, prefix: str = "") -> list[tuple[str, object, object]]:
+    """The entries that differ between two config slices: (dotted key, old, new), sorted by
+    key; a key only in one slice has :data:`MISSING` on the other side. Lists of equal length
+    are compared item by item (``speeds[2]``), others whole."""
+    if isinstance(old, dict) and isinstance(new, dict):
+        found = []
+        for key in sorted(set(old) | set(new)):
+            name = f"{prefix}.{key}" if prefix else str(key)
+            found += changed_keys(old.get(key, MISSING), new.get(key, MISSING), name)
+        return found
+    if isinstance(old, list) and isinstance(new, list) and len(old) == len(new):
+        found = []
+        for index, (a, b) in enumerate(zip(old, new, strict=True)):
+            found += changed_keys(a, b, f"{prefix}[{index}]")
+        return found
+    return [] if old == new else [(prefix or "<slice>", old, new)]
+
+
+class _Missing:
+    def __repr__(self) -> str:
+        return "(none)"
+
+
+#: Placeholder of a key absent from one side of :func:`changed_keys`.
+MISSING = _Missing()
+
+
+def changes_text(changes: list[tuple[str, object, object]], limit: int = 6) -> str:
+    """``key old → new`` of the first ``limit`` changes, then how many more."""
+    def shown(value) -> str:
+        text = repr(value) if value is MISSING else json.dumps(value, ensure_ascii=False)
+        return text if len(text) <= 60 else text[:57] + "..."
+
+    parts = [f"{key} {shown(a)} → {shown(b)}" for key, a, b in changes[:limit]]
+    if len(changes) > limit:
+        parts.append(f"and {len(changes) - limit} more")
+    return "; ".join(parts) if parts else "(the same slice, another hash)"
 
 
 def stiffness_inputs(study: Study, wildcards) -> dict[str, str]:

@@ -11,7 +11,8 @@ rule basis:
     conda:
         "../envs/pipeline.yaml"
     params:
-        slice=lambda w: wf.slice_json("basis", STUDY, w),
+        slice=lambda w: wf.slice_argument("basis", STUDY, w),
+        config=lambda w: wf.slice_hash("basis", STUDY, w),
         code=wf.code("basis"),
     shell:
         f"{PYTHON} -m pipeline.stages.basis"

@@ -13,7 +13,8 @@ rule findings:
     conda:
         "../envs/pipeline.yaml"
     params:
-        slice=wf.findings_json(STUDY),
+        slice=lambda w: wf.slice_argument("findings", STUDY, w),
+        config=lambda w: wf.slice_hash("findings", STUDY, w),
         code=wf.code("findings"),
     shell:
         f"{PYTHON} -m pipeline.stages.findings"

@@ -10,7 +10,8 @@ rule model:
     conda:
         "../envs/pipeline.yaml"
     params:
-        slice=lambda w: wf.slice_json("model", STUDY, w),
+        slice=lambda w: wf.slice_argument("model", STUDY, w),
+        config=lambda w: wf.slice_hash("model", STUDY, w),
         code=wf.code("model"),
         stiffness=lambda w, input: wf.stiffness_arguments(input),
     shell:

@@ -14,7 +14,8 @@ rule modes:
     conda:
         "../envs/pipeline.yaml"
     params:
-        slice=lambda w: wf.slice_json("modes", STUDY, w),
+        slice=lambda w: wf.slice_argument("modes", STUDY, w),
+        config=lambda w: wf.slice_hash("modes", STUDY, w),
         code=wf.code("modes"),
     shell:
         f"{PYTHON} -m pipeline.stages.modes"

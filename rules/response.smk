@@ -11,7 +11,8 @@ rule response:
     conda:
         "../envs/pipeline.yaml"
     params:
-        slice=lambda w: wf.slice_json("response", STUDY, w),
+        slice=lambda w: wf.slice_argument("response", STUDY, w),
+        config=lambda w: wf.slice_hash("response", STUDY, w),
         code=wf.code("response"),
     shell:
         f"{PYTHON} -m pipeline.stages.response"

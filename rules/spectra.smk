@@ -14,7 +14,8 @@ rule spectra:
     conda:
         "../envs/pipeline.yaml"
     params:
-        slice=lambda w: wf.slice_json("spectra", STUDY, w),
+        slice=lambda w: wf.slice_argument("spectra", STUDY, w),
+        config=lambda w: wf.slice_hash("spectra", STUDY, w),
         code=wf.code("spectra"),
         torque=lambda w: wf.torque_value(STUDY, w),
     shell:

@@ -9,7 +9,8 @@ rule ste:
     conda:
         "../envs/pipeline.yaml"
     params:
-        slice=lambda w: wf.slice_json("ste", STUDY, w),
+        slice=lambda w: wf.slice_argument("ste", STUDY, w),
+        config=lambda w: wf.slice_hash("ste", STUDY, w),
         code=lambda w: wf.code("ste", STUDY, w),
         table=lambda w, input: wf.table_argument(input.table),
     shell:

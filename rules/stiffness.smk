@@ -10,7 +10,8 @@ rule stiffness:
     conda:
         "../envs/pipeline.yaml"
     params:
-        slice=lambda w: wf.slice_json("stiffness", STUDY, w),
+        slice=lambda w: wf.slice_argument("stiffness", STUDY, w),
+        config=lambda w: wf.slice_hash("stiffness", STUDY, w),
         code=wf.code("stiffness"),
     shell:
         f"{PYTHON} -m pipeline.stages.stiffness"

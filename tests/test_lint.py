@@ -75,7 +75,8 @@ def test_lint_reports_nothing(tmp_path):
     """Snakemake's own linter on the workflow with the default study (nothing is run): exit
     status 0 and no lint printed (rules without a software environment, path compositions
     with '+', ...)."""
-    result = run_snakemake(["--lint"], cwd=tmp_path, check=False)
+    result = run_snakemake(["--lint", "--config", "default_study=true"], cwd=tmp_path,
+                           check=False)
     output = result.stdout + result.stderr
     assert result.returncode == 0, output
     assert "Lints for" not in output, output

@@ -311,9 +311,10 @@ def test_editing_the_table_file_plans_only_the_tabulated_mesh(copy_of_run):
 
 
 def test_default_study_dry_run_from_any_folder(tmp_path):
-    """Without --configfile the default study is planned: one ste and one stiffness job per
-    case, mesh and torque, from a folder outside the repository."""
-    result = run_snakemake(["-n"], cwd=tmp_path)
+    """Without --configfile, from a folder outside the repository, the default study is
+    planned with ``--config default_study=true`` (without it: nothing,
+    tests/test_workflow_edges.py): one ste and one stiffness job per case, mesh and torque."""
+    result = run_snakemake(["-n", "--config", "default_study=true"], cwd=tmp_path)
     default = prepare_study(load_yaml(DEFAULT_CONFIG_PATH),
                                 DEFAULT_CONFIG_PATH.parent)
     count = sum(len(c.meshes) * len(c.torques) for c in default.cases.values())

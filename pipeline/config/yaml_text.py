@@ -156,6 +156,9 @@ def parse_study_yaml(text: str, file: str | Path = "<study>") -> dict:
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         problem = " ".join(p for p in (exc.context, exc.problem) if p)
+        began = exc.context_mark
+        if began is not None and mark is not None and began.line != mark.line:
+            problem += f" (the construct began on line {began.line + 1}, column {began.column + 1})"
         raise StudyFileError(file, mark.line + 1 if mark else None,
                              mark.column + 1 if mark else None,
                              f"YAML syntax: {problem}; fix the file there") from None
