@@ -9,6 +9,7 @@ The result paths and log paths (:data:`PATTERNS`, :func:`log_pattern`) live in
 
 from __future__ import annotations
 
+import hashlib
 import json
 import shlex
 import sys
@@ -246,6 +247,18 @@ def report_study(study: Study) -> str:
                                "description": first["description"], "cases": cases})
 
 
+def report_argument(study: Study) -> SliceArgument:
+    """The report's ``--study`` argument (:func:`report_study`), out of Snakemake's params
+    record like a slice (:class:`SliceArgument`)."""
+    return SliceArgument(report_study(study))
+
+
+def report_hash(study: Study) -> str:
+    """The report rule's ``config`` param: SHA-256 of :func:`report_study` (what Snakemake's
+    ``params`` rerun trigger records for the report)."""
+    return hashlib.sha256(report_study(study).encode("utf-8")).hexdigest()
+
+
 def _case(study: Study, wildcards) -> Case:
     try:
         return study.case(wildcards.case)
@@ -378,12 +391,23 @@ MISSING = _Missing()
 
 
 def changes_text(changes: list[tuple[str, object, object]], limit: int = 6) -> str:
-    """``key old → new`` of the first ``limit`` changes, then how many more."""
-    def shown(value) -> str:
-        text = repr(value) if value is MISSING else json.dumps(value, ensure_ascii=False)
+    """``key old → new`` of the first ``limit`` changes, then how many more.
+
+    Numbers are shown with 12 significant digits (``2e+08``), in full where that hides the
+    change; other values as JSON, cut at 60 characters.
+    """
+    def shown(value, digits: int | None) -> str:
+        if value is MISSING:
+            return repr(value)
+        if isinstance(value, float) and digits is not None:
+            return f"{value:.{digits}g}"
+        text = json.dumps(value, ensure_ascii=False)
         return text if len(text) <= 60 else text[:57] + "..."
 
-    parts = [f"{key} {shown(a)} → {shown(b)}" for key, a, b in changes[:limit]]
+    parts = []
+    for key, old, new in changes[:limit]:
+        digits = 12 if shown(old, 12) != shown(new, 12) else None
+        parts.append(f"{key} {shown(old, digits)} → {shown(new, digits)}")
     if len(changes) > limit:
         parts.append(f"and {len(changes) - limit} more")
     return "; ".join(parts) if parts else "(the same slice, another hash)"

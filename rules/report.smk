@@ -10,7 +10,8 @@ rule report:
     conda:
         "../envs/pipeline.yaml"
     params:
-        study=wf.report_study(STUDY),
+        study=wf.report_argument(STUDY),
+        config=wf.report_hash(STUDY),
         code=wf.code("report"),
     shell:
         f"{PYTHON} -m pipeline.stages.report"

@@ -140,10 +140,18 @@ def test_bearing_stiffness_edit_reruns_from_the_model(copy_of_run):
     model (and its figure), basis, modes, response and what follows rerun, never ste or
     stiffness."""
     study = yaml.safe_load((copy_of_run / "study.yaml").read_text())
+    old = study["bearings"]["B1"]["stiffness"]["radial"]
     study["bearings"]["B1"]["stiffness"]["radial"] *= 1.1
     write_yaml(study, copy_of_run / "study.yaml")
     assert _stages(planned(copy_of_run)) == {"model", "basis", "modes", "response", "spectra",
                                              "export", "report"}
+    # the dry run names the key once per job (issue #15), and no slice JSON
+    result = run_snakemake(["--configfile", "study.yaml", "-n"], cwd=copy_of_run)
+    new = study["bearings"]["B1"]["stiffness"]["radial"]
+    line = (f"model (case optimal, torque 955): config changed: bearings.B1.stiffness.radial "
+            f"{old:.12g} → {new:.12g}")
+    assert result.stderr.count(line) == 1, result.stderr
+    assert '{"' not in result.stdout
 
 
 def test_added_speed_block_reruns_no_existing_response(copy_of_run):

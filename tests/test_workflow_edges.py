@@ -137,6 +137,8 @@ def test_changed_keys_are_dotted_and_sorted():
                                               "speeds[1]", "torques"]
     assert wf.changes_text(changes[1:2]) == "gears.wheel.face_width 0.03 → 0.035"
     assert wf.changes_text(changes[:1]) == 'added (none) → "x"'
+    assert wf.changes_text([("k", 2e8, 4.5e-7)]) == "k 200000000 → 4.5e-07"
+    assert wf.changes_text([("k", 1.0, 1.0 + 2**-52)]) == "k 1.0 → 1.0000000000000002"
     assert wf.changes_text(changes, limit=2).endswith("; and 3 more")
     assert wf.changed_keys(old, old) == []
 
@@ -169,7 +171,7 @@ def test_slice_hash_names_the_changed_keys_of_an_existing_result(tmp_path, monke
     old = study.case("optimal").config["bearings"]["B1"]["stiffness"]["radial"]
     assert new_hash != config_hash(piece)
     assert err.startswith("model (case optimal, torque 955): config changed: ")
-    assert f"B1.stiffness.radial {old!r} → {2 * old!r}" in err
+    assert f"B1.stiffness.radial {old:.12g} → {2 * old:.12g}" in err
     wf.slice_hash("model", edited, w)
     assert capsys.readouterr().err == ""  # once per job
 
