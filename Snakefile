@@ -42,6 +42,10 @@ STUDY = wf.load_study(config, wf.study_dir(workflow.overwrite_configfiles, workf
 PYTHON = wf.interpreter(DeploymentMethod.CONDA in workflow.deployment_settings.deployment_method,
                         workflow.basedir)
 
+# Snakemake's recorded params of an output: a job whose record holds its slice's hash is not
+# compared with its result file (pipeline.workflow.slice_hash names the changed keys).
+RECORDED = wf.recorded_params(workflow)
+
 wildcard_constraints:
     **wf.WILDCARDS
 

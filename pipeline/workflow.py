@@ -13,7 +13,7 @@ import hashlib
 import json
 import shlex
 import sys
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -315,21 +315,47 @@ def slice_argument(stage: str, study: Study, wildcards) -> SliceArgument:
 _REPORTED: set[str] = set()
 
 
-def slice_hash(stage: str, study: Study, wildcards) -> str:
+def recorded_params(workflow) -> Callable[[str], list | None]:
+    """The params Snakemake recorded for an output file (``workflow.persistence.params``), or
+    None when it has no record (or no persistence yet): ``slice_hash``'s shortcut, which
+    reads a result file only for a job whose recorded params lack its new hash."""
+    def recorded(path: str) -> list | None:
+        persistence = getattr(workflow, "persistence", None)
+        if persistence is None:
+            return None
+        from snakemake.io import IOFile  # the record's key is Snakemake's file object
+
+        try:
+            return persistence.params(IOFile(path))
+        except (OSError, ValueError, TypeError, AssertionError):
+            return None  # no readable record (another Snakemake): read the result file instead
+
+    return recorded
+
+
+def slice_hash(stage: str, study: Study, wildcards,
+               recorded: Callable[[str], list | None] | None = None) -> str:
     """The rule's ``config`` param: SHA-256 of the job's config slice, the value Snakemake's
     ``params`` rerun trigger records and compares (the result file's ``config_hash`` too).
 
     When the job's result file exists and holds another slice, the changed keys are printed
     once to stderr (:func:`changed_keys`), as the rerun's reason, for example
     ``model (case optimal, torque 955): config changed: gears.wheel.face_width 0.03 → 0.035``.
-    Only the file's attributes are read (netCDF4), and the slices are compared only when the
-    hashes differ.
+    ``recorded`` (:func:`recorded_params`): when Snakemake's record of the file holds this
+    hash, nothing is read (the common case: a plan of thousands of unchanged jobs opens no
+    file); else only the file's attributes are read (netCDF4, ~6 ms CPU), and the slices are
+    compared only when the hashes differ.
     """
     piece = _slice(stage, study, wildcards)
     digest = config_hash(piece)
     path = Path(PATTERNS[stage].format(**dict(wildcards.items())))
-    if str(path) not in _REPORTED and path.is_file():
-        _REPORTED.add(str(path))
+    if str(path) in _REPORTED:
+        return digest
+    _REPORTED.add(str(path))
+    params = recorded(str(path)) if recorded is not None else None
+    if params is not None and repr(digest) in params:
+        return digest
+    if path.is_file():
         stored = _stored_slice(path, digest)
         if stored is not None:
             print(f"{_job_label(stage, wildcards)}: config changed: "

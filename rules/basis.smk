@@ -12,7 +12,7 @@ rule basis:
         "../envs/pipeline.yaml"
     params:
         slice=lambda w: wf.slice_argument("basis", STUDY, w),
-        config=lambda w: wf.slice_hash("basis", STUDY, w),
+        config=lambda w: wf.slice_hash("basis", STUDY, w, RECORDED),
         code=wf.code("basis"),
     shell:
         f"{PYTHON} -m pipeline.stages.basis"

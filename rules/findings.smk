@@ -14,7 +14,7 @@ rule findings:
         "../envs/pipeline.yaml"
     params:
         slice=lambda w: wf.slice_argument("findings", STUDY, w),
-        config=lambda w: wf.slice_hash("findings", STUDY, w),
+        config=lambda w: wf.slice_hash("findings", STUDY, w, RECORDED),
         code=wf.code("findings"),
     shell:
         f"{PYTHON} -m pipeline.stages.findings"

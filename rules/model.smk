@@ -11,7 +11,7 @@ rule model:
         "../envs/pipeline.yaml"
     params:
         slice=lambda w: wf.slice_argument("model", STUDY, w),
-        config=lambda w: wf.slice_hash("model", STUDY, w),
+        config=lambda w: wf.slice_hash("model", STUDY, w, RECORDED),
         code=wf.code("model"),
         stiffness=lambda w, input: wf.stiffness_arguments(input),
     shell:

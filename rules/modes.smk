@@ -15,7 +15,7 @@ rule modes:
         "../envs/pipeline.yaml"
     params:
         slice=lambda w: wf.slice_argument("modes", STUDY, w),
-        config=lambda w: wf.slice_hash("modes", STUDY, w),
+        config=lambda w: wf.slice_hash("modes", STUDY, w, RECORDED),
         code=wf.code("modes"),
     shell:
         f"{PYTHON} -m pipeline.stages.modes"

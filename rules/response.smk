@@ -12,7 +12,7 @@ rule response:
         "../envs/pipeline.yaml"
     params:
         slice=lambda w: wf.slice_argument("response", STUDY, w),
-        config=lambda w: wf.slice_hash("response", STUDY, w),
+        config=lambda w: wf.slice_hash("response", STUDY, w, RECORDED),
         code=wf.code("response"),
     shell:
         f"{PYTHON} -m pipeline.stages.response"

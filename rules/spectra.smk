@@ -15,7 +15,7 @@ rule spectra:
         "../envs/pipeline.yaml"
     params:
         slice=lambda w: wf.slice_argument("spectra", STUDY, w),
-        config=lambda w: wf.slice_hash("spectra", STUDY, w),
+        config=lambda w: wf.slice_hash("spectra", STUDY, w, RECORDED),
         code=wf.code("spectra"),
         torque=lambda w: wf.torque_value(STUDY, w),
     shell:

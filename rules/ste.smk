@@ -10,7 +10,7 @@ rule ste:
         "../envs/pipeline.yaml"
     params:
         slice=lambda w: wf.slice_argument("ste", STUDY, w),
-        config=lambda w: wf.slice_hash("ste", STUDY, w),
+        config=lambda w: wf.slice_hash("ste", STUDY, w, RECORDED),
         code=lambda w: wf.code("ste", STUDY, w),
         table=lambda w, input: wf.table_argument(input.table),
     shell:

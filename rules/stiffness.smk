@@ -11,7 +11,7 @@ rule stiffness:
         "../envs/pipeline.yaml"
     params:
         slice=lambda w: wf.slice_argument("stiffness", STUDY, w),
-        config=lambda w: wf.slice_hash("stiffness", STUDY, w),
+        config=lambda w: wf.slice_hash("stiffness", STUDY, w, RECORDED),
         code=wf.code("stiffness"),
     shell:
         f"{PYTHON} -m pipeline.stages.stiffness"

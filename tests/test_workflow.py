@@ -148,7 +148,8 @@ def test_bearing_stiffness_edit_reruns_from_the_model(copy_of_run):
     # the dry run names the key once per job (issue #15), and no slice JSON
     result = run_snakemake(["--configfile", "study.yaml", "-n"], cwd=copy_of_run)
     new = study["bearings"]["B1"]["stiffness"]["radial"]
-    line = (f"model (case optimal, torque 955): config changed: bearings.B1.stiffness.radial "
+    line = (f"model (case optimal, torque 955): config changed: "
+            f"case_config.bearings.B1.stiffness.radial "
             f"{old:.12g} → {new:.12g}")
     assert result.stderr.count(line) == 1, result.stderr
     assert '{"' not in result.stdout
