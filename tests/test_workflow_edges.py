@@ -175,6 +175,22 @@ def test_slice_hash_names_the_changed_keys_of_an_existing_result(tmp_path, monke
     wf.slice_hash("model", edited, w)
     assert capsys.readouterr().err == ""  # once per job
 
+    # Snakemake's record holding the new hash: the file is not compared (nothing printed)
+    wf._REPORTED.clear()
+    assert wf.slice_hash("model", edited, w, lambda p: [repr(new_hash), "'code'"]) == new_hash
+    assert capsys.readouterr().err == ""
+    # a record with another hash, or none: the file is compared
+    for record in ([repr(config_hash(piece))], None):
+        wf._REPORTED.clear()
+        wf.slice_hash("model", edited, w, lambda p, r=record: r)
+        assert "B1.stiffness.radial" in capsys.readouterr().err
+
+
+def test_recorded_params_without_persistence_is_none():
+    """Before Snakemake has a persistence (or with none), no record: the file decides."""
+    assert wf.recorded_params(SimpleNamespace(persistence=None))("results/x.nc") is None
+    assert wf.recorded_params(SimpleNamespace())("results/x.nc") is None
+
 
 def test_slice_argument_is_the_json_and_is_not_recorded():
     """The ``--slice`` text is the canonical JSON; not a builtin type, so Snakemake leaves it
