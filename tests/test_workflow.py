@@ -140,10 +140,19 @@ def test_bearing_stiffness_edit_reruns_from_the_model(copy_of_run):
     model (and its figure), basis, modes, response and what follows rerun, never ste or
     stiffness."""
     study = yaml.safe_load((copy_of_run / "study.yaml").read_text())
+    old = study["bearings"]["B1"]["stiffness"]["radial"]
     study["bearings"]["B1"]["stiffness"]["radial"] *= 1.1
     write_yaml(study, copy_of_run / "study.yaml")
     assert _stages(planned(copy_of_run)) == {"model", "basis", "modes", "response", "spectra",
                                              "export", "report"}
+    # the dry run names the key once per job (issue #15), and no slice JSON
+    result = run_snakemake(["--configfile", "study.yaml", "-n"], cwd=copy_of_run)
+    new = study["bearings"]["B1"]["stiffness"]["radial"]
+    line = (f"model (case optimal, torque 955): config changed: "
+            f"case_config.bearings.B1.stiffness.radial "
+            f"{old:.12g} → {new:.12g}")
+    assert result.stderr.count(line) == 1, result.stderr
+    assert '{"' not in result.stdout
 
 
 def test_added_speed_block_reruns_no_existing_response(copy_of_run):
@@ -311,9 +320,10 @@ def test_editing_the_table_file_plans_only_the_tabulated_mesh(copy_of_run):
 
 
 def test_default_study_dry_run_from_any_folder(tmp_path):
-    """Without --configfile the default study is planned: one ste and one stiffness job per
-    case, mesh and torque, from a folder outside the repository."""
-    result = run_snakemake(["-n"], cwd=tmp_path)
+    """Without --configfile, from a folder outside the repository, the default study is
+    planned with ``--config default_study=true`` (without it: nothing,
+    tests/test_workflow_edges.py): one ste and one stiffness job per case, mesh and torque."""
+    result = run_snakemake(["-n", "--config", "default_study=true"], cwd=tmp_path)
     default = prepare_study(load_yaml(DEFAULT_CONFIG_PATH),
                                 DEFAULT_CONFIG_PATH.parent)
     count = sum(len(c.meshes) * len(c.torques) for c in default.cases.values())
