@@ -22,9 +22,12 @@ study that does it, and the message expected. Keys of an entry:
 ``files``
     extra files of the study folder: name → text, or name → ``{linear_table: {teeth, torques,
     points}}`` (an STE table of ``tests/support.linear_table``);
+``replace``
+    ``[old, new]`` pairs applied to the default study's *text* (the first occurrence of each
+    ``old``, which must occur): the YAML pitfalls of a real file (a duplicate key, a tab);
 ``text``
-    the study file's whole text instead of the default study (the YAML pitfalls); ``hex``: its
-    bytes in hexadecimal (a binary file).
+    the study file's whole text instead of the default study; ``hex``: its bytes in
+    hexadecimal (a binary file).
 
 The change is applied in that order: ``delete``, ``rename``, ``set``, ``shift``, ``scale``.
 """
@@ -41,11 +44,12 @@ from typing import Any
 
 import yaml
 
-from support import SNAKEFILE, default_config, linear_table, write_yaml
+from support import DEFAULT_CONFIG, SNAKEFILE, default_config, linear_table, write_yaml
 
 CORPUS_DIR = Path(__file__).resolve().parent / "bad_inputs"
 
-_KEYS = {"expect", "set", "shift", "scale", "delete", "rename", "files", "text", "hex"}
+_KEYS = {"expect", "set", "shift", "scale", "delete", "rename", "files", "replace", "text",
+         "hex"}
 
 
 @dataclass(frozen=True)
@@ -113,6 +117,14 @@ def apply_entry(entry: dict, folder: Path) -> Path:
     if "text" in entry:
         study.write_text(entry["text"], encoding="utf-8")
         return study
+    if "replace" in entry:
+        text = DEFAULT_CONFIG.read_text(encoding="utf-8")
+        for old, new in entry["replace"]:
+            if old not in text:
+                raise ValueError(f"corpus entry: {old!r} is not in the default study's text")
+            text = text.replace(old, new, 1)
+        study.write_text(text, encoding="utf-8")
+        return study
     cfg = default_config()
     for dotted in entry.get("delete") or []:
         for container, key in _targets(cfg, _parts(dotted)):
@@ -148,6 +160,7 @@ jobs = json.loads(sys.stdin.read())
 out = []
 for folder, args in jobs:
     os.chdir(folder)
+    sys.argv = ["snakemake", *args]  # the workflow profile reads the command line from here
     err, std = io.StringIO(), io.StringIO()
     code = 0
     with contextlib.redirect_stderr(err), contextlib.redirect_stdout(std):

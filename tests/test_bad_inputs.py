@@ -19,8 +19,18 @@ CORPUS = load_corpus()
 IDS = [case.name for case in CORPUS]
 
 
-def _matches(path: str, reason: str, case) -> bool:
-    return path == case.path and all(text in reason for text in case.reasons)
+def _matches(path: str, message: str, case) -> bool:
+    """The key path is the entry's; the message (reason, or for a study file that cannot be
+    read the whole message with its line and column) holds every text of the entry."""
+    return path == case.path and all(text in message for text in case.reasons)
+
+
+def _names_the_place(message: str, case) -> bool:
+    """The message names the key (``'PATH'``) or, for a file that cannot be read as YAML
+    (path ``<file>``/``<root>``), the study file."""
+    if case.path.startswith("<"):
+        return "study.yaml" in message
+    return f"'{case.path}'" in message
 
 
 def _load(study_file):
@@ -47,8 +57,8 @@ def test_bad_input_in_process(tmp_path, case):
         return
     with pytest.raises(ConfigError) as info:
         prepare_study(_load(study_file), tmp_path)
-    assert _matches(info.value.path, info.value.reason, case), str(info.value)
-    assert f"'{case.path}'" in str(info.value)
+    assert _matches(info.value.path, str(info.value), case), str(info.value)
+    assert _names_the_place(str(info.value), case), str(info.value)
 
 
 @pytest.fixture(scope="module")
@@ -79,7 +89,7 @@ def test_bad_input_through_snakemake(snakemake_runs, case):
     else:
         assert result["code"] != 0, stderr[-3000:]
         assert "Study configuration error" in stderr, stderr[-3000:]
-        assert f"'{case.path}'" in stderr, stderr[-3000:]
+        assert _names_the_place(stderr, case), stderr[-3000:]
         assert all(text in stderr for text in case.reasons), stderr[-3000:]
     assert all(text in stderr for text in case.reasons), stderr[-3000:]
     assert not (folder / "results").exists()

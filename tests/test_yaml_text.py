@@ -39,7 +39,8 @@ def test_yaml11_number_texts_stay_strings():
 def test_duplicate_key_names_both_lines():
     error = _refusal("gears:\n  wheel:\n    teeth: 40\n    teeth: 41\n")
     assert (error.line, error.column) == (4, 5)
-    assert "key 'teeth' is given twice" in str(error)
+    assert "key 'gears.wheel.teeth' is given twice" in str(error)
+    assert error.path == "gears.wheel.teeth"
     assert "first on line 3" in str(error)
     assert str(error).startswith("study.yaml line 4, column 5: ")
 

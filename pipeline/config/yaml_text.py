@@ -63,18 +63,32 @@ class StudyFileError(ConfigError):
         ValueError.__init__(self, f"{self.file}{where}: {reason}")
 
 
-def _dotted(parents: tuple, key) -> str:
-    return ".".join(str(p) for p in (*parents, key))
-
-
 class _StrictLoader(yaml.SafeLoader):
     """SafeLoader refusing duplicate keys and the ambiguous YAML 1.1 booleans."""
 
     file = "<study>"
 
+    def _key_path(self, node) -> str:
+        """Dotted key path of ``node`` (``operating.speeds_rpm[0].name``), "" at the top."""
+        return getattr(self, "_paths", {}).get(id(node), "")
+
+    def _name_children(self, node, names) -> None:
+        paths = self.__dict__.setdefault("_paths", {})
+        parent = self._key_path(node)
+        for child, name in names:
+            paths[id(child)] = (f"{parent}[{name}]" if isinstance(name, int)
+                                else f"{parent}.{name}" if parent else str(name))
+
+    def construct_sequence(self, node, deep=False):
+        if isinstance(node, yaml.SequenceNode):
+            self._name_children(node, [(child, i) for i, child in enumerate(node.value)])
+        return super().construct_sequence(node, deep=deep)
+
     def construct_mapping(self, node, deep=False):
         if isinstance(node, yaml.MappingNode):
             seen: dict = {}
+            self._name_children(node, [(v, k.value) for k, v in node.value
+                                       if isinstance(k, yaml.ScalarNode)])
             for key_node, _value in node.value:
                 if key_node.tag == "tag:yaml.org,2002:merge":  # `<<:` entries may be overridden
                     continue
@@ -85,11 +99,12 @@ class _StrictLoader(yaml.SafeLoader):
                     continue
                 if first is not None:
                     mark = key_node.start_mark
+                    dotted = ".".join(p for p in (self._key_path(node), str(key)) if p)
                     raise StudyFileError(
                         self.file, mark.line + 1, mark.column + 1,
-                        f"key {key!r} is given twice in one mapping (first on line {first}); "
-                        "YAML would keep only the last: delete or merge one of them",
-                        path=str(key), value=key)
+                        f"key '{dotted}' is given twice in one mapping (first on line "
+                        f"{first}); YAML would keep only the last: delete or merge one of them",
+                        path=dotted, value=key)
                 seen[key] = key_node.start_mark.line + 1
         return super().construct_mapping(node, deep=deep)
 
