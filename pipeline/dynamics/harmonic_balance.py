@@ -48,6 +48,7 @@ in :mod:`pipeline.dynamics.result` (shared with the Newmark and spectral solvers
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping, Sequence
 
 import numpy as np
@@ -66,9 +67,10 @@ from .model import (
 from .options import DEFAULT_OPTIONS, SolverOptions
 from .receptances import receptance_chunks
 from .reduced_problem import ReducedProblem, apply_coupling, reduced_problem
-from .result import Response, SolverTrouble, finish_response
+from .result import Response, SolverTrouble, assemble_response, static_offset
+from .stability import mark_unstable
 
-__all__ = ["prepare", "solve_harmonic_balance", "solve_reduced"]
+__all__ = ["concatenate_chunks", "prepare", "solve_harmonic_balance", "solve_reduced"]
 
 
 def _real_coupling(prob: ReducedProblem):
@@ -273,16 +275,41 @@ def solve_harmonic_balance(
     fe, prob, basis, static = prepare(system, meshes, mesh_frequencies, options, basis)
     shaft_speeds = options.spin(shaft_speeds)
     reduction = options.reduction
-    y, yo = [], []
-    for _sl, h, out_fn in receptance_chunks(system, prob, fe, outputs, reduction, basis,
-                                            shaft_speeds, static):
-        yc = solve_reduced(prob, h)
-        y.append(yc)
-        yo.append(out_fn(prob.forcing[None] - apply_coupling(prob, yc)))
-    y = np.concatenate(y)
-    g = np.concatenate(yo)
-    return finish_response(system, meshes, prob, y, g, fe, outputs, f"harmonic_balance/{reduction}",
-                           {"lattice_points": prob.lattice.size,
-                            "collisions": len(prob.groups.collisions()),
-                            "shaft_dimensions": prob.lattice.n_shaft},
-                           basis, static_load, stability, on_unstable, shaft_speeds)
+    label = f"harmonic_balance/{reduction}"
+    diagnostics = {"lattice_points": prob.lattice.size,
+                   "collisions": len(prob.groups.collisions()),
+                   "shaft_dimensions": prob.lattice.n_shaft}
+    offset = static_offset(system, meshes, static_load, outputs,
+                           basis.rigid if basis is not None else None)
+    # each chunk of speeds is summed into its lines at once (as in the spectral iteration):
+    # the output coefficients at every lattice point, (n_s, P, R) complex (~30 MB per speed
+    # for 8 meshes at N = 1 and 22 bearings), are never held for more than one chunk
+    parts = []
+    for sl, h, out_fn in receptance_chunks(system, prob, fe, outputs, reduction, basis,
+                                           shaft_speeds, static):
+        y = solve_reduced(prob, h)
+        g = out_fn(prob.forcing[None] - apply_coupling(prob, y))
+        parts.append(assemble_response(prob, y, g, fe[sl], outputs, label, offset, diagnostics,
+                                       meshes))
+    resp = concatenate_chunks(parts, diagnostics)
+    if stability == "none":
+        return resp
+    return mark_unstable(resp, system, meshes, basis, mode=stability, on_unstable=on_unstable,
+                         shaft_speeds=shaft_speeds)
+
+
+def concatenate_chunks(parts: Sequence[Response], diagnostics: dict) -> Response:
+    """One :class:`Response` of the responses of consecutive speed chunks of one lattice
+    (equal lines, outputs and method): every per-speed array joined along the speed axis
+    (axis 0), ``diagnostics`` those of the whole call."""
+    if not parts:
+        raise ValueError("no speed chunks to join (no speeds)")
+    return dataclasses.replace(
+        parts[0], frequencies=np.concatenate([p.frequencies for p in parts]),
+        mesh_frequencies=np.concatenate([p.mesh_frequencies for p in parts]),
+        dte=np.concatenate([p.dte for p in parts]),
+        mesh_force=np.concatenate([p.mesh_force for p in parts]),
+        outputs={k: np.concatenate([p.outputs[k] for p in parts]) for k in parts[0].outputs},
+        stable=np.concatenate([np.asarray(p.stable) for p in parts]),
+        stability_reason=tuple(r for p in parts for r in p.stability_reason),
+        diagnostics=diagnostics)
