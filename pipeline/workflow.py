@@ -13,6 +13,7 @@ import shlex
 import sys
 from pathlib import Path
 
+from pipeline import resources as resources  # re-exported for the rules (wf.resources)
 from pipeline.canonical import canonical_json, config_hash
 from pipeline.config.errors import ConfigError
 from pipeline.config.load import DEFAULT_CONFIG_PATH, deep_merge, load_yaml

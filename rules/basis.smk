@@ -8,6 +8,9 @@ rule basis:
         wf.PATTERNS["basis"],
     log:
         wf.log_pattern("basis"),
+    threads: wf.resources.threads("basis")
+    resources:
+        mem_mb=lambda w, input: wf.resources.mem_mb("basis", STUDY, w, input.size_mb),
     conda:
         "../envs/pipeline.yaml"
     params:

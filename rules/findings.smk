@@ -10,6 +10,9 @@ rule findings:
         bearings=wf.PATTERNS["findings_bearings_csv"],
     log:
         "results/logs/findings.log",
+    threads: wf.resources.threads("findings")
+    resources:
+        mem_mb=lambda w, input: wf.resources.mem_mb("findings", STUDY, w, input.size_mb),
     conda:
         "../envs/pipeline.yaml"
     params:

@@ -7,6 +7,9 @@ rule model:
         wf.PATTERNS["model"],
     log:
         wf.log_pattern("model"),
+    threads: wf.resources.threads("model")
+    resources:
+        mem_mb=lambda w, input: wf.resources.mem_mb("model", STUDY, w, input.size_mb),
     conda:
         "../envs/pipeline.yaml"
     params:
@@ -27,6 +30,9 @@ rule model_figure:
                category="Drive-train model", subcategory="{case}"),
     log:
         wf.log_pattern("model_figure"),
+    threads: wf.resources.threads("model_figure")
+    resources:
+        mem_mb=lambda w, input: wf.resources.mem_mb("model_figure", STUDY, w, input.size_mb),
     conda:
         "../envs/pipeline.yaml"
     params:

@@ -11,6 +11,9 @@ rule modes:
                       category="Critical modes", subcategory="{case}"),
     log:
         wf.log_pattern("modes"),
+    threads: wf.resources.threads("modes")
+    resources:
+        mem_mb=lambda w, input: wf.resources.mem_mb("modes", STUDY, w, input.size_mb),
     conda:
         "../envs/pipeline.yaml"
     params:

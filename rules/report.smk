@@ -7,6 +7,9 @@ rule report:
                category="Study report"),
     log:
         "results/logs/report.log",
+    threads: wf.resources.threads("report")
+    resources:
+        mem_mb=lambda w, input: wf.resources.mem_mb("report", STUDY, w, input.size_mb),
     conda:
         "../envs/pipeline.yaml"
     params:

@@ -8,6 +8,9 @@ rule response:
         wf.PATTERNS["response"],
     log:
         wf.log_pattern("response"),
+    threads: wf.resources.threads("response")
+    resources:
+        mem_mb=lambda w, input: wf.resources.mem_mb("response", STUDY, w, input.size_mb),
     conda:
         "../envs/pipeline.yaml"
     params:

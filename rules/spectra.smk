@@ -11,6 +11,9 @@ rule spectra:
         export=directory(wf.PATTERNS["export"]),
     log:
         wf.log_pattern("spectra"),
+    threads: wf.resources.threads("spectra")
+    resources:
+        mem_mb=lambda w, input: wf.resources.mem_mb("spectra", STUDY, w, input.size_mb),
     conda:
         "../envs/pipeline.yaml"
     params:

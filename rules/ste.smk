@@ -6,6 +6,9 @@ rule ste:
         wf.PATTERNS["ste"],
     log:
         wf.log_pattern("ste"),
+    threads: wf.resources.threads("ste")
+    resources:
+        mem_mb=lambda w, input: wf.resources.mem_mb("ste", STUDY, w, input.size_mb),
     conda:
         "../envs/pipeline.yaml"
     params:

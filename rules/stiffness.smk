@@ -7,6 +7,9 @@ rule stiffness:
         wf.PATTERNS["stiffness"],
     log:
         wf.log_pattern("stiffness"),
+    threads: wf.resources.threads("stiffness")
+    resources:
+        mem_mb=lambda w, input: wf.resources.mem_mb("stiffness", STUDY, w, input.size_mb),
     conda:
         "../envs/pipeline.yaml"
     params:
@@ -26,6 +29,9 @@ rule ste_figure:
                category="STE and mesh stiffness", subcategory="{case}"),
     log:
         wf.log_pattern("ste_figure"),
+    threads: wf.resources.threads("ste_figure")
+    resources:
+        mem_mb=lambda w, input: wf.resources.mem_mb("ste_figure", STUDY, w, input.size_mb),
     conda:
         "../envs/pipeline.yaml"
     params:

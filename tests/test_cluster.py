@@ -19,6 +19,7 @@ from pathlib import Path
 import pytest
 import yaml
 
+from pipeline import resources
 from pipeline import workflow as wf
 from pipeline.io import read_dataset
 from pipeline.paths import PATTERNS
@@ -84,27 +85,36 @@ def test_every_grouped_or_resourced_rule_exists():
 
 
 def test_slurm_profile_plans_resources_and_groups(tmp_path):
-    """Dry run with the SLURM profile: each rule's planned mem_mb and runtime are the
-    profile's (set-resources, else default-resources), and the ste and stiffness jobs are
-    planned in a group job."""
+    """Dry run with the SLURM profile: each rule's planned runtime is the profile's
+    (set-resources, else default-resources); its mem_mb is the rule's own (pipeline/resources.py,
+    passed through: the profile sets no mem_mb per rule and no cpus_per_task), known in a dry
+    run for the jobs whose inputs exist (the ste jobs) and <TBD> for the others; the ste and
+    stiffness jobs are planned in a group job."""
     profile = _profile("slurm")
     _needs_plugin(profile["executor"])
     tiny_study(tmp_path)
     result = run_snakemake(["--configfile", "study.yaml", "--profile", str(REPO / "profiles/slurm"),
                             "-n"], cwd=tmp_path)
-    planned: dict[str, set[tuple[int, int]]] = {}
+    planned: dict[str, set[tuple[str, int]]] = {}
     rule = None
     for line in result.stdout.splitlines():
         if match := re.match(r"\s*(?:local)?rule (\w+):", line):
             rule = match.group(1)
-        elif (match := re.search(r"resources: .*\bmem_mb=(\d+),.*\bruntime=(\d+)", line)) \
-                and rule != "all":
-            planned.setdefault(rule, set()).add((int(match.group(1)), int(match.group(2))))
+        elif (match := re.search(r"resources: .*\bmem_mb=(\d+|<TBD>),.*\bruntime=(\d+)",
+                                 line)) and rule != "all":
+            planned.setdefault(rule, set()).add((match.group(1), int(match.group(2))))
     default = profile["default-resources"]
+    assert "cpus_per_task" not in default
     assert set(planned) == set(profile["set-resources"]) | {"model", "basis"}
     for name, values in planned.items():
         wanted = {**default, **profile["set-resources"].get(name, {})}
-        assert values == {(wanted["mem_mb"], wanted["runtime"])}, name
+        assert "mem_mb" not in profile["set-resources"].get(name, {}), name
+        assert {runtime for _mem, runtime in values} == {wanted["runtime"]}, name
+        memory = {mem for mem, _runtime in values}
+        if name == "ste":
+            assert memory == {str(resources.mem_mb("ste", None, None))}
+        else:
+            assert memory == {"<TBD>"}, name
     assert "Group job mesh" in result.stdout and "Group job figures" in result.stdout
 
 

@@ -12,42 +12,35 @@ executor: slurm
 jobs: 100                     # jobs queued or running at a time
 latency-wait: 60              # s to wait for a job's files to show on the shared file system
 retries: 1                    # once more on a node failure or a pre-emption
-# Resources per job. Measured peak memory: 100-190 MB for every stage on a one-torque study of
-# the default gearbox (3 speeds per block); mem_mb leaves room for longer speed blocks and
-# larger models. runtime in minutes. One core per job: the stages run single-threaded (the
-# Snakefile sets one BLAS thread per job).
+# Resources per job. Memory and cores come from the rules: every rule announces
+# resources: mem_mb (sbatch --mem) and threads (sbatch --cpus-per-task, 1: the stages run
+# single-threaded, the Snakefile sets one BLAS thread per job) from the job's size
+# (pipeline/resources.py, fitted to measured peaks; docs/resources.md). Set neither mem_mb
+# nor cpus_per_task per rule here: set-resources and a cpus_per_task resource would override
+# the rules' figures. mem_mb under default-resources only serves a rule without figures.
+# runtime in minutes (not measured per job size: a cluster's nodes differ too much).
 default-resources:
   mem_mb: 1000
   runtime: 15
-  cpus_per_task: 1
   disk_mb: 1000                # scratch space: the stages write only to the results folder
 set-resources:
   ste:
-    mem_mb: 500
     runtime: 10
   stiffness:
-    mem_mb: 500
     runtime: 10
   ste_figure:
-    mem_mb: 500
     runtime: 10
   model_figure:
-    mem_mb: 500
     runtime: 10
   modes:
-    mem_mb: 2000
     runtime: 60
   response:
-    mem_mb: 4000
     runtime: 120
   spectra:
-    mem_mb: 2000
     runtime: 30
   findings:                    # one job: re-solves the speed of each finding (10 by default)
-    mem_mb: 2000
     runtime: 30
   report:
-    mem_mb: 2000
     runtime: 30
 # The small jobs in fewer submissions (a batch job costs seconds to tens of seconds to start):
 # the ste and stiffness jobs of up to four (case, mesh, torque) triples in one, and up to four
