@@ -18,9 +18,10 @@ the workflow). Per job it pairs
 It prints one row per rule: jobs, the largest announced mem_mb, the largest measured max RSS,
 the largest ratio measured/announced over the rule's jobs, the longest and the summed job
 time and the summed CPU time; then the total wall time. The exit status is 1 when a job's
-peak exceeded its announcement (or a job's announcement was not found), 0 otherwise. The edge study
-(5 torques × 2,000 speeds of the 8-mesh large gearbox, 117 jobs) takes about 20 minutes on 2
-shared cores; its table is in README.md (Benchmarks) and docs/resources.md.
+peak exceeded its announcement (or a job's announcement was not found), 0 otherwise. The
+edge study (5 torques × 2,000 speeds of the 8-mesh large gearbox, 117 jobs) costs about
+10 min of job CPU (the 5 responses 90 s CPU each); on the shared 2-core machine of 2026-12-20
+(load 14–19) one response took 22 min wall. The measured table is in docs/resources.md §2.
 """
 
 from __future__ import annotations

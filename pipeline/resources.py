@@ -6,7 +6,7 @@ scheduler (``profiles/slurm``: ``--mem``, ``--cpus-per-task``) or a local run wi
 ``--resources mem_mb=N`` places the jobs. The figures come from the job's size, known when the
 job is scheduled (docs/resources.md):
 
-* the size of its input files, ``input.size_mb`` [MB] (Snakemake evaluates the callable when
+* the size of its input files, ``input.size_mb`` [MiB] (Snakemake evaluates the callable when
   the inputs exist): the model and basis files carry the degrees of freedom and the modes,
   the response files the speeds × lines × outputs the spectra, findings and report read;
 * for the response job, whose result is made in the job, the speeds of its block n_s, the
@@ -73,14 +73,14 @@ RULES: dict[str, RuleMemory] = {
     "ste": RuleMemory(110.0),
     "stiffness": RuleMemory(110.0),
     "ste_figure": RuleMemory(150.0),
-    "model_figure": RuleMemory(150.0, per_input=1.0),
-    "model": RuleMemory(160.0, per_input=1.0),
-    "basis": RuleMemory(160.0, per_input=4.0),
-    "modes": RuleMemory(200.0, per_input=4.0),
-    "response": RuleMemory(160.0, per_input=4.0, per_result=3.0, chunk=CHUNK_MB),
-    "spectra": RuleMemory(110.0, per_input=4.0),
-    "findings": RuleMemory(160.0, per_input=1.0),
-    "report": RuleMemory(230.0, per_input=1.0),
+    "model_figure": RuleMemory(170.0, per_input=1.0),
+    "model": RuleMemory(170.0, per_input=1.0),
+    "basis": RuleMemory(160.0, per_input=100.0),
+    "modes": RuleMemory(200.0, per_input=16.0),
+    "response": RuleMemory(160.0, per_input=8.0, per_result=4.0, chunk=CHUNK_MB),
+    "spectra": RuleMemory(110.0, per_input=11.0),
+    "findings": RuleMemory(160.0, per_input=6.0),
+    "report": RuleMemory(230.0, per_input=8.0),
 }
 
 
@@ -134,7 +134,7 @@ def response_result_mb(case: Case, block: str) -> float:
 def mem_mb(rule: str, study: Study, wildcards, input_mb: float = 0.0) -> int:
     """Announced memory [MB] of one job of ``rule`` (module docstring's formula):
     ``wildcards`` of the job (case, torque, block where the rule has them), ``input_mb`` the
-    size of its input files [MB] (Snakemake's ``input.size_mb``)."""
+    size of its input files [MiB] (Snakemake's ``input.size_mb``)."""
     fit = RULES[rule]
     result = 0.0
     if fit.per_result:
