@@ -27,13 +27,16 @@ torques × 2,000 speeds of the 8-mesh large gearbox) and a small study
 (benchmarks/bench_load.py; the table is in docs/resources.md), CHUNK_r = 200 MB for the
 response, and MARGIN = 1.3 over the fit (ceil₅₀: rounded up to a multiple of 50 MB). The
 stages are single-threaded (one BLAS thread per job, set by the Snakefile): every rule
-announces 1 thread.
+announces 1 thread. A job announcing more than this machine's memory is named on stderr
+when Snakemake sizes it, before it starts (:func:`oversize_warning`).
 """
 
 from __future__ import annotations
 
 import itertools
 import math
+import os
+import sys
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -42,8 +45,8 @@ import numpy as np
 from pipeline.study.cases import Case, Study
 from pipeline.study.layout import shaft_torques
 
-__all__ = ["MARGIN", "RULES", "RuleMemory", "line_count", "mem_mb", "response_result_mb",
-           "threads"]
+__all__ = ["MARGIN", "RULES", "RuleMemory", "line_count", "machine_mem_mb", "mem_mb",
+           "oversize_warning", "response_result_mb", "threads"]
 
 #: factor over the fitted peak [1]
 MARGIN = 1.3
@@ -140,7 +143,30 @@ def mem_mb(rule: str, study: Study, wildcards, input_mb: float = 0.0) -> int:
     if fit.per_result:
         result = response_result_mb(study.case(wildcards.case), wildcards.block)
     need = fit.base + fit.per_input * float(input_mb) + fit.per_result * result + fit.chunk
-    return int(50 * math.ceil(MARGIN * need / 50))
+    announced = int(50 * math.ceil(MARGIN * need / 50))
+    warning = oversize_warning(rule, wildcards, announced, machine_mem_mb())
+    if warning:
+        print(warning, file=sys.stderr)
+    return announced
+
+
+def machine_mem_mb() -> float:
+    """Physical memory of this machine [MB] (``SC_PHYS_PAGES`` × page size)."""
+    return os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE") / 1e6
+
+
+def oversize_warning(rule: str, wildcards, announced: int, machine_mb: float) -> str | None:
+    """The message printed before a job starts that announces more memory than this machine
+    has (Snakemake scales such a job down to ``--resources mem_mb`` and runs it: on this
+    machine it would run out of memory); None when it fits."""
+    if announced <= machine_mb:
+        return None
+    labels = dict(wildcards.items()) if hasattr(wildcards, "items") else vars(wildcards or {})
+    where = ", ".join(f"{k}={v}" for k, v in labels.items())
+    return (f"pipeline.resources: job {rule} ({where or 'the study'}) needs about {announced} "
+            f"MB, more than this machine's {machine_mb:.0f} MB: run it on a larger node "
+            f"(profiles/slurm) or split it (fewer speeds per block in operating.speeds_rpm, "
+            f"fewer torques or cases per study)")
 
 
 def threads(rule: str) -> int:

@@ -160,3 +160,20 @@ def test_small_study_runs_within_its_announced_memory(tmp_path):
         assert job.peak_rss_mb > 50.0, job               # the process was seen
         assert job.threads == 1, job
     assert bench_load.over(jobs) == [], bench_load.table(bench_load.per_rule(jobs), _wall)
+
+
+def test_oversize_job_is_named_before_it_starts(monkeypatch, capsys):
+    """Exact text: a job announcing more than this machine's memory is named on stderr when
+    Snakemake sizes it (before it starts; Snakemake itself would scale it down and run it),
+    with its wildcards and the two figures; nothing is printed when it fits."""
+    edge = prepare_study(load_yaml(REPO / "examples" / "large" / "edge.yaml"),
+                         REPO / "examples" / "large")
+    w = SimpleNamespace(case="base", torque="400", block="sweep")
+    monkeypatch.setattr(resources, "machine_mem_mb", lambda: 1e6)
+    announced = resources.mem_mb("response", edge, w, 10.0)
+    assert capsys.readouterr().err == ""
+    monkeypatch.setattr(resources, "machine_mem_mb", lambda: 500.0)
+    assert resources.mem_mb("response", edge, w, 10.0) == announced
+    err = capsys.readouterr().err
+    assert (f"job response (case=base, torque=400, block=sweep) needs about {announced} MB, "
+            "more than this machine's 500 MB") in err
