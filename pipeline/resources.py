@@ -21,11 +21,12 @@ The formula, per rule r (MB = 10⁶ bytes, Snakemake's unit),
 
     mem_mb = ceil₅₀( MARGIN · (BASE_r + IN_r · input_mb + OUT_r · result_mb + CHUNK_r) )
 
-with BASE_r the measured peak of the rule's smallest job (imports and libraries, 100–230 MB),
-IN_r and OUT_r fitted to the measured peaks of the edge study (examples/large/edge.yaml: 5
-torques × 2,000 speeds of the 8-mesh large gearbox) and a small study
-(benchmarks/bench_load.py; the table is in docs/resources.md), CHUNK_r = 200 MB for the
-response, and MARGIN = 1.3 over the fit (ceil₅₀: rounded up to a multiple of 50 MB). The
+with BASE_r the measured peak of the rule's smallest job for the rules of fixed size (imports
+and libraries, 110–200 MB) and the intercept of the fit for the findings and the report, IN_r
+and OUT_r fitted to the measured peaks of the edge study (examples/large/edge.yaml: 5 torques
+× 2,000 speeds of the 8-mesh large gearbox; findings and report also at 2 of its torques) and
+a one-mesh study (benchmarks/bench_load.py; the table is docs/resources.md §2), CHUNK_r = 200 MB
+for the response, and MARGIN = 1.3 over the fit (ceil₅₀: rounded up to a multiple of 50 MB). The
 stages are single-threaded (one BLAS thread per job, set by the Snakefile): every rule
 announces 1 thread. A job announcing more than this machine's memory is named on stderr
 when Snakemake sizes it, before it starts (:func:`oversize_warning`).
@@ -60,7 +61,7 @@ MAX_ENUMERATED_POINTS = 2_000_000
 class RuleMemory:
     """Fitted memory of one rule's jobs (module docstring).
 
-    base : peak of its smallest job [MB]; per_input : MB per MB of input files [1];
+    base : fixed part [MB]; per_input : MB per MiB of input files [1];
     per_result : MB per MB of the response result made in the job [1]; chunk : the solvers'
     receptance chunk [MB] (response only)
     """
@@ -82,8 +83,8 @@ RULES: dict[str, RuleMemory] = {
     "modes": RuleMemory(200.0, per_input=16.0),
     "response": RuleMemory(160.0, per_input=8.0, per_result=4.0, chunk=CHUNK_MB),
     "spectra": RuleMemory(110.0, per_input=11.0),
-    "findings": RuleMemory(160.0, per_input=6.0),
-    "report": RuleMemory(230.0, per_input=8.0),
+    "findings": RuleMemory(420.0, per_input=4.0),
+    "report": RuleMemory(800.0, per_input=4.0),
 }
 
 
