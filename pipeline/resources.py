@@ -111,7 +111,7 @@ def line_count(case: Case) -> int:
         freq = np.abs(grid @ (fe / fe.max()))
         lines = np.unique(np.round(freq * 1e9)).size
     if _has_shaft_orders(cfg):
-        lines *= 2 * int(cfg["solver"].get("shaft_harmonics", 3)) + 1
+        lines *= 2 * int(cfg["solver"]["shaft_harmonics"]) + 1
     return int(lines)
 
 

@@ -65,7 +65,8 @@ def test_profile_keys_are_options_of_the_installed_snakemake(path, cli_options):
     misspelt or retired key would be an error at the first cluster run)."""
     profile = yaml.safe_load(path.read_text())
     _needs_plugin(profile.get("executor", ""))
-    unknown = sorted(set(profile) - cli_options)
+    yte = {"__use_yte__", "__definitions__"}  # YTE directives (the default profile's check)
+    unknown = sorted(set(profile) - cli_options - yte)
     assert unknown == [], f"{path}: not options of snakemake {unknown}"
 
 

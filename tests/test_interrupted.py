@@ -162,11 +162,15 @@ def runs(tmp_path_factory) -> dict:
 def test_second_run_in_the_same_folder_is_refused(runs):
     """Kind: invariant of Snakemake's lock. A second run in a folder whose run is under way
     exits non-zero with Snakemake's lock message, before running any job; the first run's
-    results are intact (they equal run B's: test_resumed_run_equals_uninterrupted_run)."""
+    results are intact (they equal run B's: test_resumed_run_equals_uninterrupted_run).
+    Snakemake checks the files of jobs under way before it takes the lock: a second run that
+    starts while a job of the first is writing refuses on those files instead ("Incomplete
+    files ... --rerun-incomplete"), with the same effect."""
     second = runs["second"]
     assert runs["second_ended_before_first"], "run A ended before the second run was refused"
     assert second.returncode != 0
-    assert LOCKED in second.stdout + second.stderr
+    text = second.stdout + second.stderr
+    assert LOCKED in text or INCOMPLETE in text, text[-2000:]
     assert not _job_outputs(second.stdout + second.stderr)
 
 

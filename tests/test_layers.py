@@ -41,7 +41,7 @@ STUDY = ("study/",)
 #: The stages: one module per Snakemake rule (and the ad-hoc figure command).
 STAGES = ("stages/",)
 #: The Snakemake workflow helpers (top of the stack: nothing below imports them).
-WORKFLOW = ("workflow.py",)
+WORKFLOW = ("workflow.py", "resources.py")
 #: Order of the layers, bottom first.
 ORDER = ("infrastructure", "physics", "study", "stage", "workflow")
 #: Modules with a ``main()`` outside ``stages/`` → why.
@@ -56,6 +56,10 @@ FUNCTION_IMPORTS: dict[str, str] = {
     "the code fingerprints: the command's NetCDF reader loads only when it runs",
     "provenance.py::read_provenance: from pipeline.io import PROVENANCE_KEYS": "as above: "
     "pipeline.io brings xarray and netCDF4 into the Snakefile's process",
+    "workflow.py::_stored_slice: import netCDF4": "read only when a plan must name the keys a "
+    "result's stored slice changed: the Snakefile's import stays light",
+    "workflow.py::recorded: from snakemake.io import IOFile": "the workflow module is imported "
+    "without Snakemake by the tests and tools; only the rules' params call it",
 }
 
 #: Known layer violations ``rule: importer → imported`` → why, still to be removed.
