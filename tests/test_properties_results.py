@@ -74,10 +74,11 @@ def _check(chain, names, stage, folder, data):
         assert variable is None or error.variable in (variable, None) or \
             variable in error.reason, str(error)
         assert "\n" not in str(error)
-    except (ConfigError, StoredModelError):
-        # StoredModelError: the model and basis files' own check that the stored drive train
-        # reproduces their matrices (a changed triplet value); it names the file kind and
-        # the stage to rerun
+    except StoredModelError as error:
+        # the model and basis files' own check that the stored drive train reproduces their
+        # matrices (a changed triplet value): it names the damaged file and the stage to rerun
+        assert str(copies[key]) in str(error) and "rerun the" in str(error), str(error)
+    except ConfigError:
         pass
 
 

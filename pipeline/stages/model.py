@@ -383,18 +383,19 @@ def stored_drive_train(model_ds: xr.Dataset, model: assembly.DriveTrain | None =
     it is checked against, (matrix name, dataset, file label, stage to rerun) each; default:
     M, K and C of this file. :class:`StoredModelError` names the file and the matrix when they
     differ (a file edited or written by another version)."""
+    where = _source(model_ds, "the model file")
     for key in ("drive_train", "mesh_geometry", "drive_sense"):
         if key not in model_ds.attrs:
-            raise StoredModelError(f"the model file: attribute {key!r} is missing (written by "
-                                   "an older pipeline version): rerun the model stage")
+            raise StoredModelError(f"{where}: attribute {key!r} is missing (written by an "
+                                   "older pipeline version): rerun the model stage")
     if model is None:
         model = record.loads(model_ds.attrs["drive_train"])
     built = BuiltModel(model, record.loads(model_ds.attrs["mesh_geometry"]),
                        json.loads(model_ds.attrs["drive_sense"]), int(model_ds["input_node"]),
                        int(model_ds["output_node"]), int(model_ds.attrs.get("load_sense", 1)))
     if [m.name for m in model.meshes] != model_ds["mesh"].values.tolist():
-        raise StoredModelError("the model file: the meshes of the stored model differ from "
-                               "its mesh coordinate")
+        raise StoredModelError(f"{where}: the meshes of the stored model differ from its "
+                               "mesh coordinate")
     assemble_one = {"mass": assembly.mass_matrix, "stiffness": assembly.stiffness_matrix,
                     "damping": assembly.damping_matrix}
     for name, ds, label, stage in checks or tuple((n, model_ds, "model", "model")
@@ -403,14 +404,21 @@ def stored_drive_train(model_ds: xr.Dataset, model: assembly.DriveTrain | None =
         gap = abs(assemble_one[name](model) - stored)
         scale = abs(stored).max() if stored.nnz else 0.0
         if gap.nnz and gap.max() > 1e-12 * max(scale, 1e-300):
-            raise StoredModelError(f"the stored drive train does not reproduce the {label} "
-                                   f"file's {name} matrix (largest difference {gap.max():.3e} "
-                                   f"of {scale:.3e}): rerun the {stage} stage")
+            raise StoredModelError(f"{_source(ds, f'the {label} file')}: the stored drive train "
+                                   f"does not reproduce the {label} file's {name} matrix "
+                                   f"(largest difference {gap.max():.3e} of {scale:.3e}): "
+                                   f"delete it and rerun the {stage} stage")
     return built
 
 
+def _source(ds: xr.Dataset, fallback: str) -> str:
+    """The file a dataset was read from (xarray's ``encoding['source']``), else ``fallback``."""
+    return str(ds.encoding.get("source") or fallback)
+
+
 class StoredModelError(RuntimeError):
-    """A model file whose stored model is missing or does not match its matrices."""
+    """A model file whose stored model is missing or does not match its matrices; the
+    message names the file (when the dataset was read from one) and the stage to rerun."""
 
 
 def main(argv: list[str] | None = None) -> int:
