@@ -367,8 +367,11 @@ def slice_hash(stage: str, study: Study, wildcards,
     if path.is_file():
         stored = _stored_slice(path, digest)
         if stored is not None:
-            print(f"{_job_label(stage, wildcards)}: config changed: "
-                  f"{changes_text(changed_keys(stored, _plain(piece)))}", file=sys.stderr)
+            # a case's merged study sits under case_config: name its keys as the study does
+            changes = [(key.removeprefix("case_config."), a, b)
+                       for key, a, b in changed_keys(stored, _plain(piece))]
+            print(f"{_job_label(stage, wildcards)}: config changed: {changes_text(changes)}",
+                  file=sys.stderr)
     return digest
 
 

@@ -149,7 +149,7 @@ def test_bearing_stiffness_edit_reruns_from_the_model(copy_of_run):
     result = run_snakemake(["--configfile", "study.yaml", "-n"], cwd=copy_of_run)
     new = study["bearings"]["B1"]["stiffness"]["radial"]
     line = (f"model (case optimal, torque 955): config changed: "
-            f"case_config.bearings.B1.stiffness.radial "
+            f"bearings.B1.stiffness.radial "
             f"{old:.12g} → {new:.12g}")
     assert result.stderr.count(line) == 1, result.stderr
     assert '{"' not in result.stdout

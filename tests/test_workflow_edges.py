@@ -171,7 +171,7 @@ def test_slice_hash_names_the_changed_keys_of_an_existing_result(tmp_path, monke
     old = study.case("optimal").config["bearings"]["B1"]["stiffness"]["radial"]
     assert new_hash != config_hash(piece)
     assert err.startswith("model (case optimal, torque 955): config changed: ")
-    assert f"B1.stiffness.radial {old:.12g} → {2 * old:.12g}" in err
+    assert f": bearings.B1.stiffness.radial {old:.12g} → {2 * old:.12g}" in err
     wf.slice_hash("model", edited, w)
     assert capsys.readouterr().err == ""  # once per job
 
