@@ -8,12 +8,11 @@ iteration diverges or stalls fall back to the direct reduced solve and are repor
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from .harmonic_balance import prepare, solve_reduced
+from .harmonic_balance import concatenate_chunks, prepare, solve_reduced
 from .model import MeshExcitation, ModalReduction, OutputOperator
 from .options import DEFAULT_OPTIONS, SolverOptions
 from .receptances import receptance_chunks
@@ -110,14 +109,7 @@ def solve_spectral(
         back.append(fb)
     diag = {"converged": np.concatenate(conv), "fell_back": np.concatenate(back),
             "iterations": np.concatenate(its), "radius_estimate": np.concatenate(rad)}
-    resp = dataclasses.replace(
-        parts[0], frequencies=np.concatenate([p.frequencies for p in parts]),
-        mesh_frequencies=np.concatenate([p.mesh_frequencies for p in parts]),
-        dte=np.concatenate([p.dte for p in parts]),
-        mesh_force=np.concatenate([p.mesh_force for p in parts]),
-        outputs={k: np.concatenate([p.outputs[k] for p in parts]) for k in parts[0].outputs},
-        stable=np.concatenate([np.asarray(p.stable) for p in parts]),
-        stability_reason=tuple(r for p in parts for r in p.stability_reason), diagnostics=diag)
+    resp = concatenate_chunks(parts, diag)
     if stability == "none":
         return resp
     return mark_unstable(resp, system, meshes, basis, mode=stability, on_unstable=on_unstable,
