@@ -90,6 +90,5 @@ def test_bad_input_through_snakemake(snakemake_runs, case):
         assert result["code"] != 0, stderr[-3000:]
         assert "Study configuration error" in stderr, stderr[-3000:]
         assert _names_the_place(stderr, case), stderr[-3000:]
-        assert all(text in stderr for text in case.reasons), stderr[-3000:]
     assert all(text in stderr for text in case.reasons), stderr[-3000:]
     assert not (folder / "results").exists()
